@@ -1,0 +1,92 @@
+// The controller node's logic without node handles (unit-testable): validates each JointState,
+// feeds the GaitPhaseEstimator, takes theta3 from the estimate (eq. 10) or, with
+// theta3_source = ground_truth, from the WalkerState of the same stamp, and computes the hip
+// motor torque with SelfExcitationLaw. The ROS wiring is ControllerNodelet.
+#pragma once
+
+#include <ros/time.h>
+#include <sensor_msgs/JointState.h>
+#include <walker_msgs/WalkerState.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "walker_control/ros/joint_state_reader.h"
+#include "walker_control/self_excitation_law.h"
+
+namespace walker_control
+{
+struct ControllerOptions
+{
+  SelfExcitationConfig law;
+  PhaseEstimatorConfig phase;
+};
+
+struct ControllerCounters
+{
+  std::uint64_t joint_states = 0;     // accepted
+  std::uint64_t walker_states = 0;    // accepted (ground_truth only)
+  std::uint64_t commands = 0;
+  std::array<std::uint64_t, static_cast<int>(JointStateError::kCount)> rejected{};
+  std::uint64_t rejected_walker_states = 0;  // non-finite ground truth
+  std::uint64_t unpaired = 0;  // ground_truth: a JointState whose WalkerState never came
+  std::uint64_t rejectedTotal() const
+  {
+    std::uint64_t n = rejected_walker_states;
+    for (auto r : rejected)
+      n += r;
+    return n;
+  }
+};
+
+struct HipCommand
+{
+  ros::Time stamp;     // the stamp of the JointState answered
+  double torque_nm = 0.0;
+  double theta3_rad = 0.0;  // what the law used
+  SwingLeg swing = SwingLeg::kInner;
+  bool knee_free = false;
+};
+
+class ControllerLogic
+{
+public:
+  explicit ControllerLogic(const ControllerOptions& options);
+
+  // Both return true when a command is due (filled in *command). On a rejected message they
+  // return false and explain in *why (left untouched otherwise).
+  bool onJointState(const sensor_msgs::JointState& msg, HipCommand* command, std::string* why);
+  bool onWalkerState(const walker_msgs::WalkerState& msg, HipCommand* command, std::string* why);
+
+  void setGain(double k_nm_per_rad) { law_.setGain(k_nm_per_rad); }
+  void setMaxTorque(double max_torque_nm);
+  const SelfExcitationLaw& law() const { return law_; }
+  const GaitPhaseEstimator& phase() const { return estimator_; }
+  const ControllerCounters& counters() const { return counters_; }
+  const ControllerOptions& options() const { return options_; }
+  // The stamp of the last accepted JointState (zero before the first).
+  const ros::Time& lastStamp() const { return last_stamp_; }
+  bool haveState() const { return have_state_; }
+
+private:
+  bool compute(double true_theta3_rad, HipCommand* command);
+
+  ControllerOptions options_;
+  SelfExcitationLaw law_;
+  GaitPhaseEstimator estimator_;
+  JointStateReader reader_;
+  ControllerCounters counters_;
+  ros::Time last_stamp_;
+  bool have_state_ = false;
+
+  // The latest accepted JointState, waiting for its WalkerState (ground_truth) or answered.
+  JointStateReading pending_reading_;
+  bool pending_ = false;
+  // The latest WalkerState's stamp and true theta3 (ground_truth).
+  ros::Time truth_stamp_;
+  double truth_theta3_rad_ = 0.0;
+  bool have_truth_ = false;
+};
+
+}  // namespace walker_control

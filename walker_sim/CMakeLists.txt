@@ -1,0 +1,91 @@
+cmake_minimum_required(VERSION 3.10)
+project(walker_sim)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# ROS components are for the nodes (nodes.cmake); the core and its tools use none of them.
+find_package(catkin REQUIRED COMPONENTS
+  walker_control
+  walker_msgs
+  roscpp
+  nodelet
+  sensor_msgs
+  geometry_msgs
+  visualization_msgs
+  rosgraph_msgs
+  std_srvs
+  tf2_ros
+  diagnostic_updater
+)
+find_package(Eigen3 REQUIRED)
+find_package(urdfdom REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES walker_sim_core walker_sim_urdf
+  CATKIN_DEPENDS walker_control walker_msgs roscpp nodelet sensor_msgs geometry_msgs
+    visualization_msgs rosgraph_msgs std_srvs tf2_ros diagnostic_updater
+  DEPENDS EIGEN3 urdfdom
+)
+
+include_directories(include ${EIGEN3_INCLUDE_DIRS})
+
+# The ROS-free hybrid-dynamics core: model, integrators, events, metrics.
+add_library(walker_sim_core
+  src/parameters.cpp
+  src/walker_model.cpp
+  src/simulator.cpp
+  src/torque_source.cpp
+)
+target_include_directories(walker_sim_core PUBLIC ${walker_control_INCLUDE_DIRS})
+target_link_libraries(walker_sim_core ${walker_control_LIBRARIES})
+target_compile_options(walker_sim_core PRIVATE -Wall -Wextra)
+
+# Building the model from a URDF, in its own unit (urdfdom).
+add_library(walker_sim_urdf src/urdf_loader.cpp)
+target_include_directories(walker_sim_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(walker_sim_urdf walker_sim_core ${urdfdom_LIBRARIES})
+target_compile_options(walker_sim_urdf PRIVATE -Wall -Wextra)
+
+install(TARGETS walker_sim_core walker_sim_urdf
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# The ROS nodes (thin wrappers) and the analysis tool live in their own files.
+foreach(part nodes analysis)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${part}.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/${part}.cmake)
+  endif()
+endforeach()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(walker_sim_core_bench test/bench_core.cpp)
+  target_link_libraries(walker_sim_core_bench walker_sim_urdf walker_sim_core benchmark::benchmark)
+  set_target_properties(walker_sim_core_bench PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(orocos_kdl REQUIRED)
+  set(WALKER_URDF_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../walker_description/urdf")
+  catkin_add_gtest(test_walker_core
+    test/test_energy.cpp
+    test/test_impacts.cpp
+    test/test_simulator.cpp
+    test/test_outcomes.cpp
+    test/test_urdf_loader.cpp
+    test/test_kdl_dynamics.cpp
+    test/test_no_allocation.cpp
+  )
+  target_compile_definitions(test_walker_core PRIVATE WALKER_URDF_DIR="${WALKER_URDF_DIR}")
+  target_include_directories(test_walker_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(test_walker_core walker_sim_urdf walker_sim_core ${orocos_kdl_LIBRARIES})
+endif()

@@ -1,0 +1,84 @@
+#include "walker_sim/parameters.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace walker_sim
+{
+const char* legName(Leg leg) { return leg == Leg::kInner ? "inner" : "outer"; }
+
+SegmentParameters uniformBar(double mass_kg, double length_m)
+{
+  SegmentParameters bar;
+  bar.mass_kg = mass_kg;
+  bar.length_m = length_m;
+  bar.com_m = 0.5 * length_m;
+  bar.inertia_kgm2 = mass_kg * length_m * length_m / 12.0;
+  return bar;
+}
+
+WalkerParameters WalkerParameters::paperUniform()
+{
+  WalkerParameters p;
+  for (auto& leg : p.legs)
+  {
+    leg.thigh = uniformBar(2.0, 0.4);
+    leg.shank = uniformBar(2.0, 0.4);
+    leg.knee_damping_nms = 0.15;
+    leg.knee_offset_rad = 0.0;
+  }
+  return p;
+}
+
+namespace
+{
+bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+void checkSegment(const SegmentParameters& s, const std::string& name, std::ostringstream& error)
+{
+  if (!error.str().empty())
+    return;
+  if (!positive(s.mass_kg))
+    error << name << ".mass_kg must be > 0, got " << s.mass_kg;
+  else if (!positive(s.length_m))
+    error << name << ".length_m must be > 0, got " << s.length_m;
+  else if (!std::isfinite(s.com_m) || s.com_m < 0.0 || s.com_m > s.length_m)
+    error << name << ".com_m must be in [0, " << s.length_m << "], got " << s.com_m;
+  else if (!positive(s.inertia_kgm2))
+    error << name << ".inertia_kgm2 must be > 0, got " << s.inertia_kgm2;
+}
+}  // namespace
+
+std::string validate(const WalkerParameters& p)
+{
+  std::ostringstream error;
+  for (Leg leg : {Leg::kInner, Leg::kOuter})
+  {
+    const LegParameters& l = p.leg(leg);
+    const std::string name = std::string(legName(leg)) + "_leg";
+    checkSegment(l.thigh, name + ".thigh", error);
+    checkSegment(l.shank, name + ".shank", error);
+    if (!error.str().empty())
+      break;
+    if (!std::isfinite(l.knee_offset_rad) || std::abs(l.knee_offset_rad) > 0.5)
+      error << name << ".knee_offset_rad must be in [-0.5, 0.5], got " << l.knee_offset_rad;
+    else if (!std::isfinite(l.knee_damping_nms) || l.knee_damping_nms < 0.0)
+      error << name << ".knee_damping_nms must be >= 0, got " << l.knee_damping_nms;
+    if (!error.str().empty())
+      break;
+  }
+  if (!error.str().empty())
+    return error.str();
+  if (!std::isfinite(p.hip_damping_nms) || p.hip_damping_nms < 0.0)
+    error << "hip_damping_nms must be >= 0, got " << p.hip_damping_nms;
+  else if (!std::isfinite(p.slope_rad) || std::abs(p.slope_rad) > 0.3)
+    error << "slope_rad must be in [-0.3, 0.3], got " << p.slope_rad;
+  else if (!std::isfinite(p.heel_strike_velocity_factor) || p.heel_strike_velocity_factor <= 0.0 ||
+           p.heel_strike_velocity_factor > 1.0)
+    error << "heel_strike_velocity_factor must be in (0, 1], got " << p.heel_strike_velocity_factor;
+  else if (!positive(p.gravity_mps2))
+    error << "gravity_mps2 must be > 0, got " << p.gravity_mps2;
+  return error.str();
+}
+
+}  // namespace walker_sim
