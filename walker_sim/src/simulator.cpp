@@ -123,13 +123,14 @@ double Simulator::torqueAt(double t, const Vector3& theta, const Vector3& omega)
   return source_->hipTorqueNm(query);
 }
 
-void Simulator::rhs(double t, const Vector8& y, Vector8* dy, KneeTorques* knees)
+void Simulator::rhs(double t, const Vector8& y, Vector8* dy, KneeTorques* knees,
+                    WalkerModel::EventKinematics* kinematics)
 {
   ++rhs_evaluations_;
   const Vector3 theta = y.head<3>();
   const Vector3 omega = y.segment<3>(3);
   const double tau = torqueAt(t, theta, omega);
-  const Vector3 accel = model_.accelerations(state_.stance, state_.phase, theta, omega, tau, knees);
+  const Vector3 accel = model_.accelerations(state_.stance, state_.phase, theta, omega, tau, knees, kinematics, &trig_cache_);
   const double t2 = WalkerModel::swingTorque(state_.stance, tau);
   dy->head<3>() = omega;
   dy->segment<3>(3) = accel;
@@ -137,7 +138,8 @@ void Simulator::rhs(double t, const Vector8& y, Vector8* dy, KneeTorques* knees)
   (*dy)[7] = t2 * (omega[1] - omega[0]);
 }
 
-void Simulator::eventValues(double t, const Vector8& y, EventValues* g, const KneeTorques* known)
+void Simulator::eventValues(double t, const Vector8& y, EventValues* g, const KneeTorques* known,
+                            const WalkerModel::EventKinematics* known_kinematics)
 {
   const Vector3 theta = y.head<3>();
   const Vector3 omega = y.segment<3>(3);
@@ -145,7 +147,8 @@ void Simulator::eventValues(double t, const Vector8& y, EventValues* g, const Kn
   const WalkerParameters& p = model_.parameters();
   const bool free_knee = state_.phase == Phase::kKneeFree;
   (*g)[kKneeSlot] = free_knee ? theta[2] - theta[1] + p.leg(state_.swing()).knee_offset_rad : 1.0;
-  const WalkerModel::EventKinematics k = model_.eventKinematics(stance, theta, omega);
+  const WalkerModel::EventKinematics k =
+      known_kinematics ? *known_kinematics : model_.eventKinematics(stance, theta, omega);
   (*g)[kTipSlot] = k.tip.y();
   (*g)[kTipRateSlot] = k.tip_velocity.y();
   (*g)[kFallSlot] = k.hip.y() - options_.fall_hip_height_ratio * p.leg(stance).length_m();
@@ -618,6 +621,7 @@ void Simulator::stepAdaptive(double t_limit)
   }
   Vector8 k2, k3, k4, k5, k6, k7, y1;
   KneeTorques knees1;
+  WalkerModel::EventKinematics kinematics1;
   for (;;)
   {
     rhs(t0 + c2 * h, y0 + h * (a21 * k1), &k2);
@@ -626,7 +630,7 @@ void Simulator::stepAdaptive(double t_limit)
     rhs(t0 + c5 * h, y0 + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4), &k5);
     rhs(t0 + h, y0 + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5), &k6);
     y1 = y0 + h * (a71 * k1 + a73 * k3 + a74 * k4 + a75 * k5 + a76 * k6);
-    rhs(t0 + h, y1, &k7, &knees1);
+    rhs(t0 + h, y1, &k7, &knees1, &kinematics1);
     const Vector8 err = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
     double sum = 0.0;
     for (int i = 0; i < 6; ++i)
@@ -661,7 +665,7 @@ void Simulator::stepAdaptive(double t_limit)
   const double t1 = (truncated && h == t_limit - t0) ? t_limit : t0 + h;
 
   EventValues g1;
-  eventValues(t1, y1, &g1, &knees1);
+  eventValues(t1, y1, &g1, &knees1, &kinematics1);
   const EventValues g0 = events_now_;
   auto interpolate = [&dense, t1, &y1](double t) { return t >= t1 ? y1 : dense(t); };
   if (!processSpan(t0, g0, t1, y1, g1, interpolate))
@@ -695,9 +699,10 @@ void Simulator::stepFixed(double t_limit, bool paper_events)
   ++accepted_steps_;
   Vector8 f1;
   KneeTorques knees1;
-  rhs(t1, y1, &f1, &knees1);
+  WalkerModel::EventKinematics kinematics1;
+  rhs(t1, y1, &f1, &knees1, &kinematics1);
   EventValues g1;
-  eventValues(t1, y1, &g1, &knees1);
+  eventValues(t1, y1, &g1, &knees1, &kinematics1);
   if (!paper_events)
   {
     const EventValues g0 = events_now_;

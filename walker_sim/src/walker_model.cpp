@@ -27,10 +27,14 @@ Vector2 chainPoint(const Vector4& d, const Vector4& phi)
   return p;
 }
 
+// The equations reduced to the phase-1 coordinates: the symmetric mass matrix m, the right-hand
+// side r = Q - h - dV/dtheta, and the free-body rows 0 and 3 (the shanks') for the knee torques.
 struct WalkerModel::Terms
 {
-  Matrix4 mass;   // M_phi
-  Vector4 rhs;    // Q - h - dV/dphi, in body angles
+  double m00, m01, m02, m11, m12, m22;
+  double r0, r1, r2;
+  double row0[4], row3[4];  // M_phi(0, :) and M_phi(3, :)
+  double body_rhs0, body_rhs3;
 };
 
 WalkerModel::WalkerModel(const WalkerParameters& parameters)
@@ -71,6 +75,11 @@ WalkerModel::WalkerModel(const WalkerParameters& parameters)
     c.swing_knee_damping = w.knee_damping_nms;
     c.sin_stance_offset = std::sin(s.knee_offset_rad);
     c.cos_stance_offset = std::cos(s.knee_offset_rad);
+    // phi0 - phi1 = -phi_off: the locked stance knee's constant coupling.
+    c.stance_knee_coupling_cos = c.inertia_matrix(0, 1) * std::cos(s.knee_offset_rad);
+    c.stance_knee_coupling_sin = c.inertia_matrix(0, 1) * std::sin(-s.knee_offset_rad);
+    c.stance_leg_inertia = c.inertia_matrix(0, 0) + c.inertia[0] + 2.0 * c.stance_knee_coupling_cos +
+                           c.inertia_matrix(1, 1) + c.inertia[1];
   }
 }
 
@@ -96,18 +105,57 @@ double WalkerModel::hipMotorTorque(Leg stance, double swing_torque_nm)
   return swingTorque(stance, swing_torque_nm);
 }
 
-WalkerModel::Trig WalkerModel::trig(const Chain& c, const Vector3& theta) const
+void SinCosCache::evaluate(const Vector3& theta, double s[3], double c[3])
+{
+  bool near = valid_;
+  for (int i = 0; i < 3 && near; ++i)
+    near = std::abs(theta[i] - reference_[i]) <= kMaxIncrement_rad;
+  if (!near)
+  {
+    for (int i = 0; i < 3; ++i)
+      ::sincos(theta[i], &sin_[i], &cos_[i]);
+    reference_ = theta;
+    valid_ = true;
+    for (int i = 0; i < 3; ++i)
+    {
+      s[i] = sin_[i];
+      c[i] = cos_[i];
+    }
+    return;
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    const double d = theta[i] - reference_[i];
+    const double d2 = d * d;
+    // Taylor series to d^9 and d^10: the remainder is below 1e-21 for |d| <= 0.05.
+    constexpr double s3 = -1.0 / 6.0, s5 = 1.0 / 120.0, s7 = -1.0 / 5040.0, s9 = 1.0 / 362880.0;
+    constexpr double c2 = -0.5, c4 = 1.0 / 24.0, c6 = -1.0 / 720.0, c8 = 1.0 / 40320.0,
+                     c10 = -1.0 / 3628800.0;
+    const double sd = d + d * d2 * (s3 + d2 * (s5 + d2 * (s7 + d2 * s9)));
+    const double cd = 1.0 + d2 * (c2 + d2 * (c4 + d2 * (c6 + d2 * (c8 + d2 * c10))));
+    s[i] = sin_[i] * cd + cos_[i] * sd;
+    c[i] = cos_[i] * cd - sin_[i] * sd;
+  }
+}
+
+WalkerModel::Trig WalkerModel::trig(const Chain& c, const Vector3& theta, SinCosCache* cache) const
 {
   Trig t;
+  double sines[3], cosines[3];
+  if (cache)
+    cache->evaluate(theta, sines, cosines);
+  else
+    for (int i = 0; i < 3; ++i)
+      ::sincos(theta[i], &sines[i], &cosines[i]);
   // phi1 = theta1 - pi; phi0 = phi1 - stance offset, by a fixed rotation.
-  double s1, c1;
-  ::sincos(theta[0], &s1, &c1);
-  t.s[1] = -s1;
-  t.c[1] = -c1;
+  t.s[1] = -sines[0];
+  t.c[1] = -cosines[0];
   t.s[0] = t.s[1] * c.cos_stance_offset - t.c[1] * c.sin_stance_offset;
   t.c[0] = t.c[1] * c.cos_stance_offset + t.s[1] * c.sin_stance_offset;
-  ::sincos(theta[1], &t.s[2], &t.c[2]);
-  ::sincos(theta[2], &t.s[3], &t.c[3]);
+  t.s[2] = sines[1];
+  t.c[2] = cosines[1];
+  t.s[3] = sines[2];
+  t.c[3] = cosines[2];
   return t;
 }
 
@@ -116,63 +164,85 @@ void WalkerModel::evaluate(const Chain& c, const Trig& trig, const Vector4& rate
 {
   const double* s = trig.s;
   const double* co = trig.c;
-  double rate_sq[4];
-  for (int k = 0; k < 4; ++k)
-    rate_sq[k] = rate[k] * rate[k];
+  const Matrix4& d = c.inertia_matrix;
+  // cos and sin of phi_k - phi_l for the pairs that vary (phi0 - phi1 is the fixed knee offset).
+  const double c02 = co[0] * co[2] + s[0] * s[2], s02 = s[0] * co[2] - co[0] * s[2];
+  const double c03 = co[0] * co[3] + s[0] * s[3], s03 = s[0] * co[3] - co[0] * s[3];
+  const double c12 = co[1] * co[2] + s[1] * s[2], s12 = s[1] * co[2] - co[1] * s[2];
+  const double c13 = co[1] * co[3] + s[1] * s[3], s13 = s[1] * co[3] - co[1] * s[3];
+  const double c23 = co[2] * co[3] + s[2] * s[3], s23 = s[2] * co[3] - co[2] * s[3];
+  const double r_stance = rate[1] * rate[1], r2 = rate[2] * rate[2], r3 = rate[3] * rate[3];
+
+  const double m02 = d(0, 2) * c02, m03 = d(0, 3) * c03, m12 = d(1, 2) * c12, m13 = d(1, 3) * c13;
+  const double m23 = d(2, 3) * c23;
+  t->m00 = c.stance_leg_inertia;
+  t->m01 = m02 + m12;
+  t->m02 = m03 + m13;
+  t->m11 = d(2, 2) + c.inertia[2];
+  t->m12 = m23;
+  t->m22 = d(3, 3) + c.inertia[3];
+
+  // Centripetal terms h_k = sum_l D_kl sin(phi_k - phi_l) phi_l'^2; phi0' = phi1'.
+  const double h0 = c.stance_knee_coupling_sin * r_stance + d(0, 2) * s02 * r2 + d(0, 3) * s03 * r3;
+  const double h1 = -c.stance_knee_coupling_sin * r_stance + d(1, 2) * s12 * r2 + d(1, 3) * s13 * r3;
+  const double h2 = -(d(0, 2) * s02 + d(1, 2) * s12) * r_stance + d(2, 3) * s23 * r3;
+  const double h3 = -(d(0, 3) * s03 + d(1, 3) * s13) * r_stance - d(2, 3) * s23 * r2;
   const double g = parameters_.gravity_mps2;
-  double centripetal[4] = {0.0, 0.0, 0.0, 0.0};
+  double gravity[4];
   for (int k = 0; k < 4; ++k)
-  {
-    t->mass(k, k) = c.inertia_matrix(k, k) + c.inertia[k];
-    for (int l = k + 1; l < 4; ++l)
-    {
-      const double d = c.inertia_matrix(k, l);
-      const double m = d * (co[k] * co[l] + s[k] * s[l]);
-      t->mass(k, l) = m;
-      t->mass(l, k) = m;
-      const double ds = d * (s[k] * co[l] - co[k] * s[l]);  // D_kl sin(phi_k - phi_l)
-      centripetal[k] += ds * rate_sq[l];
-      centripetal[l] -= ds * rate_sq[k];
-    }
-  }
-  for (int k = 0; k < 4; ++k)
-  {
-    const double gravity = g * c.gravity_moment[k] * (s[k] * cos_slope_ + co[k] * sin_slope_);
-    t->rhs[k] = -centripetal[k] - gravity;
-  }
+    gravity[k] = g * c.gravity_moment[k] * (s[k] * cos_slope_ + co[k] * sin_slope_);
+
   const double hip = swing_torque - parameters_.hip_damping_nms * (rate[2] - rate[1]);
   const double knee = -c.swing_knee_damping * (rate[3] - rate[2]);
-  t->rhs[2] += hip - knee;
-  t->rhs[1] -= hip;
-  t->rhs[3] += knee;
+  const double body_rhs0 = -h0 - gravity[0];
+  const double body_rhs1 = -h1 - gravity[1] - hip;
+  t->r0 = body_rhs0 + body_rhs1;
+  t->r1 = -h2 - gravity[2] + hip - knee;
+  t->r2 = -h3 - gravity[3] + knee;
+  t->body_rhs0 = body_rhs0;
+  t->body_rhs3 = t->r2;
+  t->row0[0] = d(0, 0) + c.inertia[0];
+  t->row0[1] = c.stance_knee_coupling_cos;
+  t->row0[2] = m02;
+  t->row0[3] = m03;
+  t->row3[0] = m03;
+  t->row3[1] = m13;
+  t->row3[2] = m23;
+  t->row3[3] = t->m22;
 }
 
 Vector3 WalkerModel::solve(const Terms& t, Phase phase) const
 {
-  const int* coordinate = kCoordinate[phaseIndex(phase)];
-  Matrix3 m = Matrix3::Zero();
-  Vector3 r = Vector3::Zero();
-  for (int k = 0; k < 4; ++k)
-  {
-    r[coordinate[k]] += t.rhs[k];
-    for (int l = 0; l < 4; ++l)
-      m(coordinate[k], coordinate[l]) += t.mass(k, l);
-  }
   if (phase == Phase::kKneeFree)
-    return m.llt().solve(r);
-  const Eigen::Matrix2d m2 = m.topLeftCorner<2, 2>();
-  const Eigen::Vector2d a = m2.inverse() * r.head<2>();
-  return Vector3(a[0], a[1], a[1]);
+  {
+    // Symmetric 3x3 by its adjugate.
+    const double a00 = t.m11 * t.m22 - t.m12 * t.m12;
+    const double a01 = t.m02 * t.m12 - t.m01 * t.m22;
+    const double a02 = t.m01 * t.m12 - t.m02 * t.m11;
+    const double a11 = t.m00 * t.m22 - t.m02 * t.m02;
+    const double a12 = t.m01 * t.m02 - t.m00 * t.m12;
+    const double a22 = t.m00 * t.m11 - t.m01 * t.m01;
+    const double inv_det = 1.0 / (t.m00 * a00 + t.m01 * a01 + t.m02 * a02);
+    return Vector3((a00 * t.r0 + a01 * t.r1 + a02 * t.r2) * inv_det,
+                   (a01 * t.r0 + a11 * t.r1 + a12 * t.r2) * inv_det,
+                   (a02 * t.r0 + a12 * t.r1 + a22 * t.r2) * inv_det);
+  }
+  // Phase 2: theta3 moves with theta2.
+  const double m00 = t.m00, m01 = t.m01 + t.m02, m11 = t.m11 + 2.0 * t.m12 + t.m22;
+  const double r0 = t.r0, r1 = t.r1 + t.r2;
+  const double inv_det = 1.0 / (m00 * m11 - m01 * m01);
+  const double a0 = (m11 * r0 - m01 * r1) * inv_det;
+  const double a1 = (m00 * r1 - m01 * r0) * inv_det;
+  return Vector3(a0, a1, a1);
 }
 
 Matrix3 WalkerModel::massMatrix(Leg stance, const Vector3& theta) const
 {
   Terms t;
-  evaluate(chain(stance), trig(chain(stance), theta), Vector4::Zero(), 0.0, &t);
-  Matrix3 m = Matrix3::Zero();
-  for (int k = 0; k < 4; ++k)
-    for (int l = 0; l < 4; ++l)
-      m(kCoordinate[0][k], kCoordinate[0][l]) += t.mass(k, l);
+  const Chain& c = chain(stance);
+  evaluate(c, trig(c, theta), Vector4::Zero(), 0.0, &t);
+  Matrix3 m;
+  m << t.m00, t.m01, t.m02, t.m01, t.m11, t.m12, t.m02, t.m12, t.m22;
   return m;
 }
 
@@ -269,10 +339,19 @@ Vector2 chainVelocity(const Vector4& d, const Vector4& phi, const Vector4& rate)
 WalkerModel::EventKinematics WalkerModel::eventKinematics(Leg stance, const Vector3& theta,
                                                           const Vector3& omega) const
 {
-  const Chain& c = chain(stance);
-  const Trig t = trig(c, theta);
-  const Vector4 rate = bodyRates(omega);
+  const Trig t = trig(chain(stance), theta);
   EventKinematics k;
+  eventKinematics(stance, omega, &t, &k);
+  return k;
+}
+
+void WalkerModel::eventKinematics(Leg stance, const Vector3& omega, const void* trig_values,
+                                  EventKinematics* out) const
+{
+  const Chain& c = chain(stance);
+  const Trig& t = *static_cast<const Trig*>(trig_values);
+  const Vector4 rate = bodyRates(omega);
+  EventKinematics& k = *out;
   k.tip.setZero();
   k.tip_velocity.setZero();
   k.hip.setZero();
@@ -282,7 +361,6 @@ WalkerModel::EventKinematics WalkerModel::eventKinematics(Leg stance, const Vect
     k.tip_velocity += c.d_tip[b] * rate[b] * Vector2(t.c[b], t.s[b]);
     k.hip += c.d_hip[b] * Vector2(t.s[b], -t.c[b]);
   }
-  return k;
 }
 
 Vector2 WalkerModel::swingTipVelocity(Leg stance, const Vector3& theta, const Vector3& omega) const
@@ -337,19 +415,28 @@ KneeTorques WalkerModel::kneeTorques(Leg stance, Phase phase, const Vector3& the
 }
 
 Vector3 WalkerModel::accelerations(Leg stance, Phase phase, const Vector3& theta, const Vector3& omega,
-                                   double hip_torque_nm, KneeTorques* knees) const
+                                   double hip_torque_nm, KneeTorques* knees,
+                                   EventKinematics* kinematics, SinCosCache* cache) const
 {
   Terms t;
   const Chain& c = chain(stance);
-  evaluate(c, trig(c, theta), bodyRates(omega), swingTorque(stance, hip_torque_nm), &t);
+  const Trig tr = trig(c, theta, cache);
+  evaluate(c, tr, bodyRates(omega), swingTorque(stance, hip_torque_nm), &t);
+  if (kinematics)
+    eventKinematics(stance, omega, &tr, kinematics);
   const Vector3 a = solve(t, phase);
   if (knees)
   {
     // Residual of the free four-body equations: the torque the stopper applies to each shank.
-    const Vector4 body_accel = bodyRates(a);
-    const double stance_stopper = t.mass.row(0).dot(body_accel) - t.rhs[0];
-    knees->stance_nm = -stance_stopper;
-    knees->swing_nm = phase == Phase::kKneeLocked ? -(t.mass.row(3).dot(body_accel) - t.rhs[3]) : 0.0;
+    const double accel[4] = {a[0], a[0], a[1], a[2]};
+    double row0 = -t.body_rhs0, row3 = -t.body_rhs3;
+    for (int k = 0; k < 4; ++k)
+    {
+      row0 += t.row0[k] * accel[k];
+      row3 += t.row3[k] * accel[k];
+    }
+    knees->stance_nm = -row0;
+    knees->swing_nm = phase == Phase::kKneeLocked ? -row3 : 0.0;
   }
   return a;
 }

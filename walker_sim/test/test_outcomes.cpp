@@ -92,13 +92,16 @@ TEST(Outcomes, FallBackward)
 TEST(Outcomes, LiftingFootThatDoesNotLift)
 {
   const WalkerModel model(uniformParameters());
-  SelfExcitationTorque law(model, lawConfig(4.0));
-  const Outcome run = simulate(model, paperInitialState(model, 0.25), &law, 20.0);
+  // The front foot lands while the straight swing leg still swings backward and the stance leg
+  // has stopped: the impulse drives the rear foot into the floor.
+  const Outcome run = simulate(model, lockedKnee(kPi + 0.15, -0.16, Vector3(0.0, 2.0, 2.0)), nullptr, 1.0);
   ASSERT_TRUE(run.stopped);
   EXPECT_EQ(run.reason, EventType::kFootDidNotLift);
+  EXPECT_EQ(run.count(EventType::kHeelStrike), 1);
   const GaitEventRecord* e = run.first(EventType::kFootDidNotLift);
   ASSERT_NE(e, nullptr);
   EXPECT_LE(model.swingTipVelocity(e->stance, e->theta_rad, e->omega_before_radps).y(), 0.0);
+  EXPECT_NEAR(model.swingTipPosition(e->stance, e->theta_rad).y(), 0.0, 1e-10);
 }
 
 TEST(Outcomes, StepTimeout)

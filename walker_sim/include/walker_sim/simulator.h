@@ -165,8 +165,10 @@ private:
 
   Vector8 packState() const;
   void unpackState(double t, const Vector8& y);
-  void rhs(double t, const Vector8& y, Vector8* dy, KneeTorques* knees = nullptr);
-  void eventValues(double t, const Vector8& y, EventValues* g, const KneeTorques* known = nullptr);
+  void rhs(double t, const Vector8& y, Vector8* dy, KneeTorques* knees = nullptr,
+           WalkerModel::EventKinematics* kinematics = nullptr);
+  void eventValues(double t, const Vector8& y, EventValues* g, const KneeTorques* known = nullptr,
+                   const WalkerModel::EventKinematics* known_kinematics = nullptr);
   double torqueAt(double t, const Vector3& theta, const Vector3& omega);
 
   void prepare();
@@ -218,6 +220,7 @@ private:
   EventValues events_now_; // g at the current state
   bool have_events_ = false;
   int heel_strikes_ = 0;
+  SinCosCache trig_cache_;
   long rhs_evaluations_ = 0;
   long accepted_steps_ = 0;
   long rejected_steps_ = 0;

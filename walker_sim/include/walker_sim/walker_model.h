@@ -38,6 +38,23 @@ struct HeelStrikeResult
   double lifting_foot_normal_velocity_mps;  // > 0: the foot that leaves the floor really lifts
 };
 
+// Sines and cosines of the three coordinates by angle addition from a reference where libm
+// evaluated them: an integrator's stages differ from its step's start by small increments.
+// Accurate to a few ulp (the series is truncated far below double precision for |increment| <=
+// kMaxIncrement_rad); the reference moves whenever an angle strays further.
+class SinCosCache
+{
+public:
+  static constexpr double kMaxIncrement_rad = 0.05;
+  void evaluate(const Vector3& theta, double s[3], double c[3]);
+
+private:
+  Vector3 reference_ = Vector3::Zero();
+  double sin_[3] = {0.0, 0.0, 0.0};
+  double cos_[3] = {1.0, 1.0, 1.0};
+  bool valid_ = false;
+};
+
 class WalkerModel
 {
 public:
@@ -88,9 +105,11 @@ public:
 
   KneeTorques kneeTorques(Leg stance, Phase phase, const Vector3& theta, const Vector3& omega,
                           double hip_torque_nm) const;
-  // accelerations() and kneeTorques() from one evaluation of the equations.
+  struct EventKinematics;
+  // accelerations(), kneeTorques() and eventKinematics() from one evaluation of the equations.
   Vector3 accelerations(Leg stance, Phase phase, const Vector3& theta, const Vector3& omega,
-                        double hip_torque_nm, KneeTorques* knees) const;
+                        double hip_torque_nm, KneeTorques* knees,
+                        EventKinematics* kinematics = nullptr, SinCosCache* cache = nullptr) const;
 
   // Knee strike (plastic): the momenta of theta1 and of the locked swing leg are kept.
   Vector3 kneeStrikeRates(Leg stance, const Vector3& theta, const Vector3& omega) const;
@@ -105,6 +124,7 @@ public:
     Vector2 tip, tip_velocity, hip;
   };
   EventKinematics eventKinematics(Leg stance, const Vector3& theta, const Vector3& omega) const;
+  void eventKinematics(Leg stance, const Vector3& omega, const void* trig, EventKinematics* out) const;
 
   // The absolute shank angle of the swing leg measured from the true vertical.
   double trueTheta3(const Vector3& theta) const { return theta[2] + parameters_.slope_rad; }
@@ -122,13 +142,14 @@ private:
     double swing_offset_rad;
     double swing_knee_damping;
     double sin_stance_offset, cos_stance_offset;
+    double stance_knee_coupling_cos, stance_knee_coupling_sin, stance_leg_inertia;
   };
   struct Terms;
   struct Trig  // sines and cosines of the four body angles
   {
     double s[4], c[4];
   };
-  Trig trig(const Chain& c, const Vector3& theta) const;
+  Trig trig(const Chain& c, const Vector3& theta, SinCosCache* cache = nullptr) const;
 
   const Chain& chain(Leg stance) const { return chains_[index(stance)]; }
   void evaluate(const Chain& c, const Trig& trig, const Vector4& phi_rate, double swing_torque,

@@ -1,0 +1,173 @@
+// The controller node's logic without a master: malformed JointStates are rejected and counted,
+// commands echo the state's stamp, ground truth pairs by stamp, the law and the phase estimator
+// are the core's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "walker_control/ros/controller_logic.h"
+
+using walker_control::ControllerLogic;
+using walker_control::ControllerOptions;
+using walker_control::HipCommand;
+using walker_control::JointStateError;
+
+namespace
+{
+sensor_msgs::JointState state(double hip, double inner, double outer, double t = 1.0)
+{
+  sensor_msgs::JointState m;
+  m.header.stamp = ros::Time(t);
+  m.name = {"hip", "inner_knee", "outer_knee"};
+  m.position = {hip, inner, outer};
+  m.velocity = {0.0, 0.0, 0.0};
+  m.effort = {0.0, 0.0, 0.0};
+  return m;
+}
+
+ControllerOptions options(walker_control::Theta3Source source = walker_control::Theta3Source::kEstimate)
+{
+  ControllerOptions o;
+  o.law.gain_nm_per_rad = 6.0;
+  o.law.max_torque_nm = 20.0;
+  o.law.theta3_source = source;
+  return o;
+}
+}  // namespace
+
+TEST(ControllerLogic, AnswersWithTheStateStampAndTheLaw)
+{
+  ControllerLogic logic(options());
+  HipCommand c;
+  std::string why;
+  // Outer knee flexes first: the outer pair swings, its knee is free.
+  ASSERT_TRUE(logic.onJointState(state(0.3, 0.0, 0.5, 2.5), &c, &why)) << why;
+  EXPECT_EQ(c.stamp, ros::Time(2.5));
+  EXPECT_EQ(c.swing, walker_control::SwingLeg::kOuter);
+  EXPECT_TRUE(c.knee_free);
+  // Outer swings: alpha = -hip, beta = outer knee; theta3 = -0.15 + 0.5 = 0.35; T2 = -2.1;
+  // the hip motor sense is -T2 for the outer pair.
+  EXPECT_NEAR(c.theta3_rad, 0.35, 1e-12);
+  EXPECT_NEAR(c.torque_nm, 2.1, 1e-12);
+  EXPECT_TRUE(why.empty());
+}
+
+TEST(ControllerLogic, LockedKneeMeansZeroTorque)
+{
+  ControllerLogic logic(options());
+  HipCommand c;
+  std::string why;
+  ASSERT_TRUE(logic.onJointState(state(0.3, 0.0, 0.0), &c, &why));
+  EXPECT_FALSE(c.knee_free);
+  EXPECT_EQ(c.torque_nm, 0.0);
+}
+
+TEST(ControllerLogic, RejectsAndCountsMalformedStates)
+{
+  ControllerLogic logic(options());
+  HipCommand c;
+  std::string why;
+  sensor_msgs::JointState m = state(0.1, 0.0, 0.2);
+  m.name[1] = "left_knee";
+  EXPECT_FALSE(logic.onJointState(m, &c, &why));
+  EXPECT_NE(why.find("inner_knee"), std::string::npos) << why;
+
+  m = state(0.1, 0.0, 0.2);
+  m.position.pop_back();
+  why.clear();
+  EXPECT_FALSE(logic.onJointState(m, &c, &why));
+  EXPECT_NE(why.find("sizes differ"), std::string::npos) << why;
+
+  m = state(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.2);
+  why.clear();
+  EXPECT_FALSE(logic.onJointState(m, &c, &why));
+  m = state(0.1, 0.0, 0.2);
+  m.velocity[2] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(logic.onJointState(m, &c, &why));
+
+  sensor_msgs::JointState empty;
+  EXPECT_FALSE(logic.onJointState(empty, &c, &why));
+
+  const auto& n = logic.counters();
+  EXPECT_EQ(n.rejected[static_cast<int>(JointStateError::kMissingJoint)], 2u);  // renamed, empty
+  EXPECT_EQ(n.rejected[static_cast<int>(JointStateError::kSizeMismatch)], 1u);
+  EXPECT_EQ(n.rejected[static_cast<int>(JointStateError::kNonFinite)], 2u);
+  EXPECT_EQ(n.rejectedTotal(), 5u);
+  EXPECT_EQ(n.joint_states, 0u);
+  EXPECT_EQ(n.commands, 0u);
+  // And it still works afterwards.
+  why.clear();
+  EXPECT_TRUE(logic.onJointState(state(0.1, 0.0, 0.2), &c, &why)) << why;
+}
+
+TEST(ControllerLogic, ExtraJointsAndAnyOrderAreFine)
+{
+  ControllerLogic logic(options());
+  HipCommand c;
+  std::string why;
+  sensor_msgs::JointState m;
+  m.header.stamp = ros::Time(3.0);
+  m.name = {"outer_knee_right", "outer_knee", "hip", "inner_knee"};
+  m.position = {0.5, 0.5, 0.3, 0.0};
+  ASSERT_TRUE(logic.onJointState(m, &c, &why)) << why;
+  EXPECT_NEAR(c.torque_nm, 2.1, 1e-12);
+}
+
+TEST(ControllerLogic, GroundTruthPairsByStampInEitherOrder)
+{
+  ControllerLogic logic(options(walker_control::Theta3Source::kGroundTruth));
+  HipCommand c;
+  std::string why;
+  walker_msgs::WalkerState truth;
+  truth.header.stamp = ros::Time(1.0);
+  truth.theta_rad[2] = 0.2;
+  truth.slope_rad = 0.01;
+  // JointState first: no command until the WalkerState of its stamp.
+  EXPECT_FALSE(logic.onJointState(state(0.3, 0.0, 0.5, 1.0), &c, &why));
+  ASSERT_TRUE(logic.onWalkerState(truth, &c, &why));
+  EXPECT_EQ(c.stamp, ros::Time(1.0));
+  EXPECT_NEAR(c.theta3_rad, 0.21, 1e-12);
+  EXPECT_NEAR(c.torque_nm, 6.0 * 0.21, 1e-12);  // outer swings: hip torque = -T2 = k*theta3
+  // WalkerState first.
+  truth.header.stamp = ros::Time(1.001);
+  EXPECT_FALSE(logic.onWalkerState(truth, &c, &why));
+  ASSERT_TRUE(logic.onJointState(state(0.3, 0.0, 0.5, 1.001), &c, &why));
+  EXPECT_EQ(c.stamp, ros::Time(1.001));
+  // A WalkerState of another stamp does not answer.
+  truth.header.stamp = ros::Time(1.003);
+  EXPECT_FALSE(logic.onJointState(state(0.3, 0.0, 0.5, 1.002), &c, &why));
+  EXPECT_FALSE(logic.onWalkerState(truth, &c, &why));
+  EXPECT_EQ(logic.counters().commands, 2u);
+}
+
+TEST(ControllerLogic, GainAndSaturationChangeLive)
+{
+  ControllerLogic logic(options());
+  HipCommand c;
+  std::string why;
+  logic.setGain(10.0);
+  ASSERT_TRUE(logic.onJointState(state(0.3, 0.0, 0.5), &c, &why));
+  EXPECT_NEAR(c.torque_nm, 3.5, 1e-12);
+  logic.setMaxTorque(1.0);
+  ASSERT_TRUE(logic.onJointState(state(0.3, 0.0, 0.5), &c, &why));
+  EXPECT_NEAR(c.torque_nm, 1.0, 1e-12);
+}
+
+TEST(KneeStoppers, FromTheUrdfLowerLimits)
+{
+  const std::string urdf = R"(<robot name="w"><link name="base_link"/><link name="a"/><link name="b"/><link name="c"/>
+    <joint name="hip" type="revolute"><parent link="base_link"/><child link="a"/><axis xyz="0 1 0"/>
+      <limit lower="-1.5" upper="1.5" effort="10" velocity="10"/></joint>
+    <joint name="inner_knee" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/>
+      <limit lower="-0.0349" upper="1.6" effort="10" velocity="10"/></joint>
+    <joint name="outer_knee" type="revolute"><parent link="base_link"/><child link="c"/><axis xyz="0 1 0"/>
+      <limit lower="0" upper="1.6" effort="10" velocity="10"/></joint></robot>)";
+  double inner = 1, outer = 1;
+  EXPECT_EQ(walker_control::kneeStoppersFromUrdf(urdf, &inner, &outer), "");
+  EXPECT_DOUBLE_EQ(inner, -0.0349);
+  EXPECT_DOUBLE_EQ(outer, 0.0);
+  std::string bad = urdf;
+  bad.replace(bad.find("outer_knee"), 10, "outer_kne3");
+  EXPECT_NE(walker_control::kneeStoppersFromUrdf(bad, &inner, &outer).find("outer_knee"), std::string::npos);
+}
