@@ -1,0 +1,106 @@
+# The walker suite's entry points (see README.md):
+#   make demo          install the Debian packages, build, run the main job
+#   make test          install the Debian packages, build, run every check and test
+#   make bench         build and run every benchmark executable (*_bench*)
+#   make format        clang-format every C++ file;  make format-check  only check
+# Each step is skipped when its inputs did not change, so re-running is fast.
+#
+# Variables: BUILD_DIR (build), JOBS (2), CMAKE_ARGS (extra cmake arguments),
+# SKIP_PACKAGES (catkin packages not to build, e.g. SKIP_PACKAGES="walker_driver walker_sim").
+
+SHELL := /bin/bash
+MAKEFLAGS += --no-print-directory
+.DEFAULT_GOAL := demo
+
+BUILD_DIR ?= build
+JOBS ?= 2
+CMAKE_ARGS ?=
+SKIP_PACKAGES ?=
+empty :=
+space := $(empty) $(empty)
+CATKIN_BLACKLIST := $(subst $(space),;,$(strip $(subst ;, ,$(SKIP_PACKAGES))))
+SYSTEM_PYTHON := /usr/bin/python3
+PACKAGE_LIST := debian-packages.txt
+
+# Debian's ROS scripts start with `#!/usr/bin/env python3`: when python3 on PATH is another
+# interpreter (pyenv, a venv), put one that is Debian's first.
+PYTHON_SHIM := $(CURDIR)/$(BUILD_DIR)/system-python
+export PATH := $(PYTHON_SHIM):$(PATH)
+
+CONFIGURED := $(BUILD_DIR)/.configured
+INPUTS := $(BUILD_DIR)/.configure-inputs
+DEVEL_SETUP := $(BUILD_DIR)/devel/setup.bash
+
+.PHONY: demo test bench format format-check deps configure build clean help FORCE
+
+help:
+	@sed -n 's/^#   //p' $(firstword $(MAKEFILE_LIST))
+
+# ---------------------------------------------------------------- main jobs
+# The main job. For now: load and validate the URDFs, show the robot in rviz when a display
+# exists. (The simulation issue replaces this recipe.)
+demo: build
+	@set -e; source $(DEVEL_SETUP); \
+	for f in walker_description/urdf/walker.urdf walker_description/urdf/walker_uniform.urdf; do \
+	  echo "== check_urdf $$f"; check_urdf "$$f"; \
+	done; \
+	if [ -n "$$DISPLAY" ]; then \
+	  echo "== roslaunch walker_description display.launch (close rviz to stop)"; \
+	  roslaunch walker_description display.launch; \
+	else \
+	  echo; \
+	  echo "No display (\$$DISPLAY is not set), so rviz is not started. To see the robot:"; \
+	  echo "  on a desktop:  source $(DEVEL_SETUP) && roslaunch walker_description display.launch"; \
+	  echo "  over ssh:      ssh -X this-machine, then the same command"; \
+	  echo "  headless:      make test stores rviz screenshots in $(BUILD_DIR)/test_results/walker_description/screenshots/"; \
+	fi
+
+# A failed set-up or build still ends with the summary line.
+test:
+	@$(MAKE) build || { echo "make test: set-up or build failed, no test ran"; echo "0 passed, 1 failed"; exit 1; }
+	@BUILD_DIR=$(BUILD_DIR) JOBS=$(JOBS) SKIP_PACKAGES="$(CATKIN_BLACKLIST)" tools/run-tests.sh
+
+bench: build
+	@set -e; source $(DEVEL_SETUP); found=0; \
+	for exe in $$(find $(BUILD_DIR)/devel/lib/*/ -maxdepth 1 -type f -name '*_bench*' -perm -u+x 2>/dev/null | sort); do \
+	  found=1; echo "== $$exe"; "$$exe"; \
+	done; \
+	if [ $$found -eq 0 ]; then echo "bench: no benchmark executables (*_bench*) in $(BUILD_DIR)/devel/lib/*/"; fi
+
+format:
+	@tools/format.sh
+
+format-check:
+	@tools/format.sh --check
+
+# ---------------------------------------------------------------- set-up steps
+deps:
+	@tools/install-deps.sh $(PACKAGE_LIST)
+
+$(PYTHON_SHIM)/python3:
+	@mkdir -p $(PYTHON_SHIM)
+	@ln -sf $(SYSTEM_PYTHON) $@
+
+# What configuring depends on besides CMakeLists.txt: the set of packages, CMAKE_ARGS and
+# SKIP_PACKAGES.
+# The file is rewritten only when that changes, so cmake reruns only then.
+$(INPUTS): FORCE
+	@mkdir -p $(BUILD_DIR)
+	@{ find . \( -path ./$(BUILD_DIR) -o -path ./.git \) -prune -o -name package.xml -print | sort; \
+	   echo 'CMAKE_ARGS=$(CMAKE_ARGS)'; echo 'SKIP_PACKAGES=$(CATKIN_BLACKLIST)'; } > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
+
+$(CONFIGURED): CMakeLists.txt $(INPUTS) | deps $(PYTHON_SHIM)/python3
+	cmake -S . -B $(BUILD_DIR) -DPYTHON_EXECUTABLE=$(SYSTEM_PYTHON) -DCMAKE_BUILD_TYPE=Release \
+	  "-DCATKIN_BLACKLIST_PACKAGES=$(CATKIN_BLACKLIST)" $(CMAKE_ARGS)
+	@touch $@
+
+configure: $(CONFIGURED)
+
+build: $(CONFIGURED)
+	cmake --build $(BUILD_DIR) -- -j$(JOBS)
+
+clean:
+	rm -rf $(BUILD_DIR)
+
+FORCE:

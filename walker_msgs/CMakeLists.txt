@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.10)
+project(walker_msgs)
+
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs
+  message_generation
+  std_msgs
+)
+
+add_message_files(
+  FILES
+  GaitEvent.msg
+  HipTorque.msg
+  WalkerState.msg
+)
+
+add_service_files(
+  FILES
+  Reset.srv
+)
+
+generate_messages(
+  DEPENDENCIES
+  geometry_msgs
+  std_msgs
+)
+
+catkin_package(
+  CATKIN_DEPENDS geometry_msgs message_runtime std_msgs
+)
