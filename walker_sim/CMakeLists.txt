@@ -26,7 +26,7 @@ find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES walker_sim_core walker_sim_urdf
+  LIBRARIES walker_sim_core walker_sim_urdf walker_sim_analysis
   CATKIN_DEPENDS walker_control walker_msgs roscpp nodelet sensor_msgs geometry_msgs
     visualization_msgs rosgraph_msgs std_srvs tf2_ros diagnostic_updater
   DEPENDS EIGEN3 urdfdom
@@ -58,14 +58,15 @@ install(TARGETS walker_sim_core walker_sim_urdf
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
+find_package(benchmark QUIET)
+
 # The ROS nodes (thin wrappers) and the analysis tool live in their own files.
 foreach(part nodes analysis)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${part}.cmake)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cmake/${part}.cmake")
     include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/${part}.cmake)
   endif()
 endforeach()
 
-find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(walker_sim_core_bench test/bench_core.cpp)
   target_link_libraries(walker_sim_core_bench walker_sim_urdf walker_sim_core benchmark::benchmark)
@@ -84,6 +85,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_urdf_loader.cpp
     test/test_kdl_dynamics.cpp
     test/test_no_allocation.cpp
+    test/gtest_main.cpp
   )
   target_compile_definitions(test_walker_core PRIVATE WALKER_URDF_DIR="${WALKER_URDF_DIR}")
   target_include_directories(test_walker_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})

@@ -324,6 +324,7 @@ void Simulator::kneeStrike(double t, const Vector8& y)
 {
   unpackState(t, y);
   const Leg stance = state_.stance;
+  const Vector3 theta_at_event = state_.theta_rad;
   Vector3 theta = state_.theta_rad;
   theta[2] = theta[1] - model_.parameters().leg(state_.swing()).knee_offset_rad;
   const Vector3 before = state_.omega_radps;
@@ -346,7 +347,7 @@ void Simulator::kneeStrike(double t, const Vector8& y)
     e.time_s = t;
     e.stance = stance;
     e.step_index = state_.step_index;
-    e.theta_rad = theta;
+    e.theta_rad = theta_at_event;
     e.omega_before_radps = before;
     e.omega_after_radps = after;
     e.energy_lost_j = lost;
@@ -358,7 +359,7 @@ void Simulator::kneeStrike(double t, const Vector8& y)
   {
     if (tip.x() < 0.0)
       heelStrike(t, packState());
-    else
+    else if (options_.detect_scuff)
       fail(EventType::kScuff, t, packState());
     return;
   }
@@ -500,21 +501,28 @@ bool Simulator::processSpan(double t0, const EventValues& g0, double t1, const V
     found[count++] = LocatedEvent{findRoot(g, t0, g0[slot], t1, g1[slot]), slot};
   };
   consider(kKneeSlot, knee_free && knee_armed_, Crossing::kFalling);
-  consider(kTipSlot, !knee_free || tip_armed_, Crossing::kFalling);
+  consider(kTipSlot, !knee_free || (tip_armed_ && options_.detect_scuff), Crossing::kFalling);
   consider(kTipRateSlot, !knee_free || tip_armed_, Crossing::kRising);
   consider(kFallSlot, true, Crossing::kFalling);
   consider(kTimeoutSlot, true, Crossing::kRising);
   consider(kStanceKneeSlot, true, Crossing::kEither);
   consider(kSwingKneeSlot, !knee_free, Crossing::kEither);
-  std::sort(found, found + count,
-            [](const LocatedEvent& a, const LocatedEvent& b) { return a.time_s < b.time_s; });
+  for (int i = 1; i < count; ++i)  // in time order (at most kSlotCount entries)
+    for (int j = i; j > 0 && found[j].time_s < found[j - 1].time_s; --j)
+      std::swap(found[j], found[j - 1]);
 
-  auto terminal = [](int slot) {
-    return slot == kKneeSlot || slot == kTipSlot || slot == kFallSlot || slot == kTimeoutSlot;
+  auto terminal = [&](const LocatedEvent& e) {
+    if (e.slot == kTipSlot && !knee_free && !options_.detect_scuff)
+    {
+      // Without scuff detection a straight swing leg passing behind the stance foot goes on.
+      const Vector8 y = interpolate(e.time_s);
+      return model_.swingTipPosition(state_.stance, y.head<3>()).x() < 0.0;
+    }
+    return e.slot == kKneeSlot || e.slot == kTipSlot || e.slot == kFallSlot || e.slot == kTimeoutSlot;
   };
   int cut = -1;
   for (int i = 0; i < count && cut < 0; ++i)
-    if (terminal(found[i].slot))
+    if (terminal(found[i]))
       cut = i;
   const double t_end = cut >= 0 ? found[cut].time_s : t1;
   emitSamples(t0, t_end, interpolate);
@@ -750,7 +758,7 @@ void Simulator::stepFixed(double t_limit, bool paper_events)
   {
     knee_armed_ = knee_armed_ || g1[kKneeSlot] > o.paper_knee_angle_rad;
     tip_armed_ = tip_armed_ || tip > o.paper_heel_height_m;
-    if (tip_armed_ && tip < 0.0)
+    if (tip_armed_ && tip < 0.0 && options_.detect_scuff)
     {
       fail(EventType::kScuff, t1, y1);
       return;
@@ -768,7 +776,7 @@ void Simulator::stepFixed(double t_limit, bool paper_events)
       heelStrike(t1, y1);
       return;
     }
-    if (tip < 0.0)
+    if (tip < 0.0 && options_.detect_scuff)
     {
       fail(EventType::kScuff, t1, y1);
       return;

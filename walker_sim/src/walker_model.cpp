@@ -10,11 +10,6 @@ namespace walker_sim
 namespace
 {
 constexpr double kPi = 3.14159265358979323846;
-// Which generalized coordinate moves each body, per phase.
-constexpr int kCoordinate[2][4] = {{0, 0, 1, 2}, {0, 0, 1, 1}};
-
-int phaseIndex(Phase phase) { return phase == Phase::kKneeFree ? 0 : 1; }
-
 Vector2 direction(double phi) { return Vector2(std::sin(phi), -std::cos(phi)); }
 Vector2 directionRate(double phi) { return Vector2(std::cos(phi), std::sin(phi)); }
 }  // namespace

@@ -7,11 +7,11 @@ namespace
 {
 using namespace walker_sim;
 
-void walk(benchmark::State& state, IntegratorKind kind, double tolerance, double dt)
+void walk(benchmark::State& state, IntegratorKind kind, double tolerance, double dt, double k = 6.0)
 {
   const WalkerModel model(WalkerParameters::paperUniform());
   walker_control::SelfExcitationConfig config;
-  config.gain_nm_per_rad = 6.0;
+  config.gain_nm_per_rad = k;
   config.theta3_source = walker_control::Theta3Source::kGroundTruth;
   SelfExcitationTorque law(model, config);
   SimulatorOptions options;
@@ -20,7 +20,7 @@ void walk(benchmark::State& state, IntegratorKind kind, double tolerance, double
   options.integrator.fixed_step_s = dt;
   Simulator sim(model, options);
   sim.setTorqueSource(&law);
-  // Start on the converged gait.
+  // Start on the gait this integrator converges to.
   sim.reset(paperInitialState(model, 0.22));
   sim.advanceSteps(30);
   const HybridState on_cycle = sim.state();
@@ -44,7 +44,8 @@ void walk(benchmark::State& state, IntegratorKind kind, double tolerance, double
 void BM_WalkAdaptive1e10(benchmark::State& s) { walk(s, IntegratorKind::kAdaptive, 1e-10, 0.25e-3); }
 void BM_WalkAdaptive1e12(benchmark::State& s) { walk(s, IntegratorKind::kAdaptive, 1e-12, 0.25e-3); }
 void BM_WalkFixedRk4_250us(benchmark::State& s) { walk(s, IntegratorKind::kFixedStep, 1e-10, 0.25e-3); }
-void BM_WalkPaperRk4_2ms(benchmark::State& s) { walk(s, IntegratorKind::kPaperFixedStep, 1e-10, 2e-3); }
+// The paper's scheme at 2 ms lets the k = 6 gait die out (docs/reproduction.md); k = 7 walks.
+void BM_WalkPaperRk4_2ms_k7(benchmark::State& s) { walk(s, IntegratorKind::kPaperFixedStep, 1e-10, 2e-3, 7.0); }
 
 void BM_Accelerations(benchmark::State& state)
 {
@@ -61,6 +62,6 @@ void BM_Accelerations(benchmark::State& state)
 BENCHMARK(BM_WalkAdaptive1e10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WalkAdaptive1e12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WalkFixedRk4_250us)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_WalkPaperRk4_2ms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WalkPaperRk4_2ms_k7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Accelerations);
 BENCHMARK_MAIN();

@@ -69,6 +69,17 @@ TEST(Outcomes, ScuffStopsTheWalker)
   EXPECT_EQ(run.count(EventType::kScuff), 1);
 }
 
+TEST(Outcomes, ScuffDetectionCanBeSwitchedOff)
+{
+  const WalkerModel model(uniformParameters());
+  SelfExcitationTorque law(model, lawConfig(3.0));
+  SimulatorOptions options;
+  options.detect_scuff = false;
+  const Outcome run = simulate(model, paperInitialState(model, 0.14), &law, 20.0, options);
+  EXPECT_EQ(run.count(EventType::kScuff), 0);
+  EXPECT_GE(run.count(EventType::kHeelStrike), 2);
+}
+
 TEST(Outcomes, FallForward)
 {
   const WalkerModel model(uniformParameters());
@@ -204,6 +215,7 @@ TEST(Events, AreLocatedOnTheirSurfaces)
     if (e.type == EventType::kKneeStrike)
     {
       EXPECT_NEAR(e.omega_after_radps[1], e.omega_after_radps[2], 1e-15);
+      EXPECT_NEAR(e.theta_rad[2] - e.theta_rad[1], 0.0, 1e-10);  // the knee angle at the event
       ++knee;
     }
   }

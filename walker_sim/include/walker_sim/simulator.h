@@ -36,6 +36,9 @@ struct SimulatorOptions
   double max_step_duration_s = 5.0;    // a step that lasts longer is a stall
   // false: integrate the continuous phase only, with no events (tests of the integrators).
   bool events = true;
+  // false: a swing tip below the floor in phase 1 is not a scuff (the paper does not say that it
+  // checked); the walker goes on as if the floor were not there.
+  bool detect_scuff = true;
 };
 
 // Values match walker_msgs/GaitEvent.
@@ -63,7 +66,7 @@ struct GaitEventRecord
   double time_s;
   Leg stance;       // before the event
   int step_index;   // before the event
-  Vector3 theta_rad;
+  Vector3 theta_rad;  // at the event (knee strike: before the knee is set straight)
   Vector3 omega_before_radps;
   Vector3 omega_after_radps;  // impacts: after (heel strike: in the new coordinates)
   double energy_lost_j = 0.0;

@@ -1,0 +1,60 @@
+# walker_sim's analysis part: the ROS-free library walker_sim_analysis, the walker_analysis tool,
+# its tests and benchmarks, and the figure script. Included by walker_sim/CMakeLists.txt after
+# catkin_package(); paths are relative to walker_sim/.
+get_filename_component(WALKER_ANALYSIS_DESCRIPTION_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../walker_description" ABSOLUTE)
+find_package(Threads REQUIRED)
+
+add_library(walker_sim_analysis
+  src/analysis/report.cpp
+  src/analysis/model_options.cpp
+  src/analysis/swing_leg.cpp
+  src/analysis/gait.cpp
+  src/analysis/parallel.cpp
+  src/analysis/studies.cpp
+  src/analysis/cli.cpp
+  src/analysis/commands.cpp
+)
+target_include_directories(walker_sim_analysis PUBLIC include)
+target_compile_definitions(walker_sim_analysis PRIVATE
+  WALKER_DESCRIPTION_SOURCE_DIR="${WALKER_ANALYSIS_DESCRIPTION_DIR}"
+  WALKER_DESCRIPTION_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/walker_description")
+target_link_libraries(walker_sim_analysis walker_sim_urdf walker_sim_core Threads::Threads)
+target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
+
+add_executable(walker_analysis src/analysis/walker_analysis_main.cpp)
+target_link_libraries(walker_analysis walker_sim_analysis)
+set_target_properties(walker_analysis PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_walker_analysis
+    test/analysis/test_main.cpp
+    test/analysis/test_swing_leg.cpp
+    test/analysis/test_gait.cpp
+    test/analysis/test_commands.cpp
+  )
+  if(TARGET test_walker_analysis)
+    target_link_libraries(test_walker_analysis walker_sim_analysis)
+    add_dependencies(test_walker_analysis walker_analysis)
+    target_compile_definitions(test_walker_analysis PRIVATE
+      WALKER_ANALYSIS_EXE="$<TARGET_FILE:walker_analysis>")
+  endif()
+endif()
+
+# Google Benchmark: rosrun walker_sim walker_analysis_bench
+# find_package(benchmark) is done by walker_sim/CMakeLists.txt
+if(benchmark_FOUND)
+  add_executable(walker_analysis_bench test/analysis/bench_analysis.cpp)
+  target_link_libraries(walker_analysis_bench walker_sim_analysis benchmark::benchmark)
+  set_target_properties(walker_analysis_bench PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS walker_analysis_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+catkin_install_python(PROGRAMS scripts/walker_plots
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS walker_sim_analysis walker_analysis
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,0 +1,61 @@
+// Command-line parsing for walker_analysis: each subcommand declares its options (with help and
+// defaults); values are read typed and range-checked, and every error names the option.
+#pragma once
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace walker_sim {
+namespace analysis {
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class OptionParser {
+ public:
+  OptionParser(std::string program, std::string command, std::string summary);
+
+  // A valued option ("--k 6"; "--k=6" works too). default_text is shown in --help only.
+  void add(const std::string& name, const std::string& metavar, const std::string& help,
+           const std::string& default_text = "");
+  void flag(const std::string& name, const std::string& help);
+  void section(const std::string& title);  // a heading in --help
+
+  // Throws UsageError for unknown options, missing values and positional arguments.
+  void parse(const std::vector<std::string>& args);
+
+  bool helpRequested() const { return help_; }
+  std::string help() const;
+
+  bool has(const std::string& name) const;
+  bool flagSet(const std::string& name) const { return has(name); }
+  std::string text(const std::string& name, const std::string& fallback = "") const;
+  // A number in [lo, hi]; fallback when absent. Throws UsageError naming the option otherwise.
+  double number(const std::string& name, double fallback,
+                double lo = -std::numeric_limits<double>::infinity(),
+                double hi = std::numeric_limits<double>::infinity()) const;
+  long integer(const std::string& name, long fallback, long lo, long hi) const;
+  std::vector<double> numbers(const std::string& name, const std::vector<double>& fallback) const;
+  // One of the allowed words.
+  std::string choice(const std::string& name, const std::string& fallback,
+                     const std::vector<std::string>& allowed) const;
+
+ private:
+  struct Spec {
+    std::string name, metavar, help, default_text;
+    bool flag = false;
+    bool heading = false;
+  };
+  const Spec* find(const std::string& name) const;
+
+  std::string program_, command_, summary_;
+  std::vector<Spec> specs_;
+  std::vector<std::pair<std::string, std::string>> values_;
+  bool help_ = false;
+};
+
+}  // namespace analysis
+}  // namespace walker_sim

@@ -1,0 +1,176 @@
+#include "walker_sim/analysis/cli.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace walker_sim {
+namespace analysis {
+OptionParser::OptionParser(std::string program, std::string command, std::string summary)
+    : program_(std::move(program)), command_(std::move(command)), summary_(std::move(summary)) {}
+
+void OptionParser::add(const std::string& name, const std::string& metavar, const std::string& help,
+                       const std::string& default_text) {
+  Spec s;
+  s.name = name;
+  s.metavar = metavar;
+  s.help = help;
+  s.default_text = default_text;
+  specs_.push_back(s);
+}
+
+void OptionParser::flag(const std::string& name, const std::string& help) {
+  Spec s;
+  s.name = name;
+  s.help = help;
+  s.flag = true;
+  specs_.push_back(s);
+}
+
+void OptionParser::section(const std::string& title) {
+  Spec s;
+  s.name = title;
+  s.heading = true;
+  specs_.push_back(s);
+}
+
+const OptionParser::Spec* OptionParser::find(const std::string& name) const {
+  for (const Spec& s : specs_)
+    if (!s.heading && s.name == name) return &s;
+  return nullptr;
+}
+
+void OptionParser::parse(const std::vector<std::string>& args) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    std::string a = args[i];
+    if (a == "--help" || a == "-h") {
+      help_ = true;
+      continue;
+    }
+    if (a.size() < 3 || a.compare(0, 2, "--") != 0)
+      throw UsageError("unexpected argument '" + a + "' (options start with --; see --help)");
+    std::string value;
+    bool inline_value = false;
+    const size_t eq = a.find('=');
+    if (eq != std::string::npos) {
+      value = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      inline_value = true;
+    }
+    const std::string name = a.substr(2);
+    const Spec* spec = find(name);
+    if (!spec) {
+      std::string hint;
+      for (const Spec& s : specs_)
+        if (!s.heading &&
+            (s.name.find(name) != std::string::npos || name.find(s.name) != std::string::npos))
+          hint = " (did you mean --" + s.name + "?)";
+      throw UsageError("unknown option --" + name + hint);
+    }
+    if (spec->flag) {
+      if (inline_value) throw UsageError("--" + name + " takes no value");
+      values_.emplace_back(name, "");
+      continue;
+    }
+    if (!inline_value) {
+      if (i + 1 >= args.size())
+        throw UsageError("--" + name + " needs a value (" + spec->metavar + ")");
+      value = args[++i];
+    }
+    for (auto& kv : values_)
+      if (kv.first == name) throw UsageError("--" + name + " given twice");
+    values_.emplace_back(name, value);
+  }
+}
+
+std::string OptionParser::help() const {
+  std::ostringstream out;
+  out << "usage: " << program_ << " " << command_ << " [options]\n\n" << summary_ << "\n";
+  size_t width = 0;
+  for (const Spec& s : specs_)
+    if (!s.heading) width = std::max(width, s.name.size() + (s.flag ? 0 : s.metavar.size() + 1));
+  for (const Spec& s : specs_) {
+    if (s.heading) {
+      out << "\n" << s.name << ":\n";
+      continue;
+    }
+    std::string left = "--" + s.name + (s.flag ? "" : " " + s.metavar);
+    out << "  " << left << std::string(width + 4 - left.size(), ' ') << s.help;
+    if (!s.default_text.empty()) out << " [" << s.default_text << "]";
+    out << "\n";
+  }
+  out << "  --help" << std::string(width, ' ') << "this help\n";
+  return out.str();
+}
+
+bool OptionParser::has(const std::string& name) const {
+  for (const auto& kv : values_)
+    if (kv.first == name) return true;
+  return false;
+}
+
+std::string OptionParser::text(const std::string& name, const std::string& fallback) const {
+  for (const auto& kv : values_)
+    if (kv.first == name) return kv.second;
+  return fallback;
+}
+
+double OptionParser::number(const std::string& name, double fallback, double lo, double hi) const {
+  if (!has(name)) return fallback;
+  const std::string t = text(name);
+  char* end = nullptr;
+  const double x = std::strtod(t.c_str(), &end);
+  if (t.empty() || *end != '\0' || !std::isfinite(x))
+    throw UsageError("--" + name + ": expected a number, got '" + t + "'");
+  if (x < lo || x > hi) {
+    std::ostringstream m;
+    m << "--" << name << ": " << t << " is out of range [" << lo << ", " << hi << "]";
+    throw UsageError(m.str());
+  }
+  return x;
+}
+
+long OptionParser::integer(const std::string& name, long fallback, long lo, long hi) const {
+  if (!has(name)) return fallback;
+  const std::string t = text(name);
+  char* end = nullptr;
+  const long x = std::strtol(t.c_str(), &end, 10);
+  if (t.empty() || *end != '\0')
+    throw UsageError("--" + name + ": expected an integer, got '" + t + "'");
+  if (x < lo || x > hi)
+    throw UsageError("--" + name + ": " + t + " is out of range [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return x;
+}
+
+std::vector<double> OptionParser::numbers(const std::string& name,
+                                          const std::vector<double>& fallback) const {
+  if (!has(name)) return fallback;
+  std::vector<double> out;
+  std::stringstream in(text(name));
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError("--" + name + ": expected comma-separated numbers, got '" + text(name) +
+                       "'");
+    out.push_back(x);
+  }
+  if (out.empty()) throw UsageError("--" + name + ": expected at least one number");
+  return out;
+}
+
+std::string OptionParser::choice(const std::string& name, const std::string& fallback,
+                                 const std::vector<std::string>& allowed) const {
+  const std::string v = text(name, fallback);
+  for (const std::string& a : allowed)
+    if (a == v) return v;
+  std::string list;
+  for (size_t i = 0; i < allowed.size(); ++i)
+    list += (i ? (i + 1 == allowed.size() ? " or " : ", ") : "") + allowed[i];
+  throw UsageError("--" + name + ": expected " + list + ", got '" + v + "'");
+}
+
+}  // namespace analysis
+}  // namespace walker_sim

@@ -1,0 +1,605 @@
+#include "walker_sim/analysis/gait.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "walker_sim/analysis/ode.h"
+
+namespace walker_sim {
+namespace analysis {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool sameSegment(const SegmentParameters& a, const SegmentParameters& b) {
+  return a.mass_kg == b.mass_kg && a.length_m == b.length_m && a.com_m == b.com_m &&
+         a.inertia_kgm2 == b.inertia_kgm2;
+}
+
+bool sameLeg(const LegParameters& a, const LegParameters& b) {
+  return sameSegment(a.thigh, b.thigh) && sameSegment(a.shank, b.shank) &&
+         a.knee_offset_rad == b.knee_offset_rad && a.knee_damping_nms == b.knee_damping_nms;
+}
+}  // namespace
+
+SimulatorOptions analysisSimulatorOptions(double tolerance) {
+  SimulatorOptions o;
+  o.integrator.kind = IntegratorKind::kAdaptive;
+  o.integrator.tolerance = tolerance;
+  return o;
+}
+
+GaitSystem::GaitSystem(const WalkerParameters& parameters,
+                       const walker_control::SelfExcitationConfig& control,
+                       const SimulatorOptions& options, int map_steps)
+    : model_(std::make_unique<WalkerModel>(parameters)), control_(control), options_(options) {
+  const std::string error = walker_control::SelfExcitationLaw::validate(control);
+  if (!error.empty()) throw std::invalid_argument("controller: " + error);
+  torque_ = std::make_unique<SelfExcitationTorque>(*model_, control_);
+  simulator_ = std::make_unique<Simulator>(*model_, options_);
+  simulator_->setTorqueSource(torque_.get());
+  symmetric_ = sameLeg(parameters.leg(Leg::kInner), parameters.leg(Leg::kOuter));
+  if (map_steps < 0 || map_steps > 2)
+    throw std::invalid_argument("map steps must be 0 (automatic), 1 or 2");
+  map_steps_ = map_steps > 0 ? map_steps : (symmetric_ ? 1 : 2);
+}
+
+void GaitSystem::setGain(double k) {
+  control_.gain_nm_per_rad = k;
+  torque_->law().setGain(k);
+}
+
+HybridState GaitSystem::stateFromSection(const Section& x, Leg stance) const {
+  const WalkerModel& m = *model_;
+  const double offset = m.parameters().leg(otherLeg(stance)).knee_offset_rad;
+  HybridState s;
+  s.stance = stance;
+  s.phase = Phase::kKneeFree;
+  double theta2 = kPi - x[0];
+  auto height = [&](double t2) {
+    return m.swingTipPosition(stance, Vector3(x[0], t2, t2 - offset)).y();
+  };
+  for (int i = 0; i < 40; ++i) {
+    const double h = height(theta2);
+    if (std::abs(h) < 1e-15) break;
+    const double eps = 1e-7;
+    const double slope = (height(theta2 + eps) - height(theta2 - eps)) / (2.0 * eps);
+    if (!(std::abs(slope) > 1e-12)) break;
+    theta2 -= h / slope;
+  }
+  s.theta_rad = Vector3(x[0], theta2, theta2 - offset);
+  s.omega_radps = x.tail<3>();
+  return s;
+}
+
+Section GaitSystem::sectionOf(const HybridState& state) {
+  return Section(state.theta_rad[0], state.omega_radps[0], state.omega_radps[1],
+                 state.omega_radps[2]);
+}
+
+StepMapResult GaitSystem::run(const HybridState& start, int steps) {
+  StepMapResult r;
+  Simulator& sim = *simulator_;
+  sim.onStep([&r](const StepRecord& record) { r.steps.push_back(record); });
+  sim.onEvent(nullptr);
+  sim.reset(start);
+  r.steps_done = sim.advanceSteps(steps, steps * options_.max_step_duration_s + 1.0);
+  sim.onStep(nullptr);
+  r.end = sim.state();
+  r.x = sectionOf(r.end);
+  if (sim.stopped())
+    r.failure = sim.stopReason();
+  else if (r.steps_done < steps)
+    r.failure = EventType::kStepTimeout;
+  r.ok = r.steps_done == steps && !sim.stopped();
+  return r;
+}
+
+StepMapResult GaitSystem::map(const Section& x, int steps, Leg stance) {
+  if (!x.allFinite()) {
+    StepMapResult r;
+    r.failure = EventType::kFallForward;
+    return r;
+  }
+  return run(stateFromSection(x, stance), steps < 0 ? map_steps_ : steps);
+}
+
+bool GaitSystem::jacobianCentral(const Section& x, double h, SectionJacobian* jacobian, int steps) {
+  for (int j = 0; j < 4; ++j) {
+    Section xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    const StepMapResult p = map(xp, steps);
+    if (!p.ok) return false;
+    const StepMapResult m = map(xm, steps);
+    if (!m.ok) return false;
+    jacobian->col(j) = (p.x - m.x) / (2.0 * h);
+  }
+  return true;
+}
+
+const char* stabilityName(Stability s) {
+  switch (s) {
+    case Stability::kStable:
+      return "stable";
+    case Stability::kFlip:
+      return "flip (period doubling)";
+    case Stability::kFold:
+      return "fold (multiplier through +1)";
+    case Stability::kNeimarkSacker:
+      return "Neimark-Sacker (complex pair)";
+  }
+  return "unknown";
+}
+
+std::vector<std::complex<double>> multipliersOf(const SectionJacobian& jacobian) {
+  Eigen::EigenSolver<SectionJacobian> solver(jacobian, false);
+  std::vector<std::complex<double>> out;
+  for (int i = 0; i < 4; ++i) out.push_back(solver.eigenvalues()[i]);
+  std::sort(out.begin(), out.end(),
+            [](const std::complex<double>& a, const std::complex<double>& b) {
+              if (std::abs(a) != std::abs(b)) return std::abs(a) > std::abs(b);
+              return a.imag() > b.imag();
+            });
+  return out;
+}
+
+Stability classify(const std::vector<std::complex<double>>& multipliers, bool* stable) {
+  double largest = 0.0;
+  std::complex<double> dominant = 0.0;
+  for (const auto& m : multipliers)
+    if (std::abs(m) > largest) {
+      largest = std::abs(m);
+      dominant = m;
+    }
+  *stable = largest < 1.0;
+  if (*stable) return Stability::kStable;
+  if (std::abs(dominant.imag()) > 1e-7 * std::abs(dominant)) return Stability::kNeimarkSacker;
+  return dominant.real() < 0.0 ? Stability::kFlip : Stability::kFold;
+}
+
+void describeLimitCycle(GaitSystem& system, const LimitCycleOptions& options, LimitCycle* c) {
+  c->start = system.stateFromSection(c->fixed_point);
+  const StepMapResult r = system.map(c->fixed_point);
+  ++c->map_evaluations;
+  c->steps = r.steps;
+  double t = 0.0, length = 0.0, energy = 0.0, work = 0.0;
+  double clearance = std::numeric_limits<double>::infinity();
+  double stance_knee = -std::numeric_limits<double>::infinity();
+  double swing_knee = -std::numeric_limits<double>::infinity();
+  for (const StepRecord& s : r.steps) {
+    t += s.duration_s;
+    length += s.length_m;
+    energy += s.input_energy_paper_j;
+    work += s.work_mechanical_j;
+    if (std::isfinite(s.min_clearance_m)) clearance = std::min(clearance, s.min_clearance_m);
+    stance_knee = std::max(stance_knee, s.stance_knee_torque_max_nm);
+    swing_knee = std::max(swing_knee, s.swing_knee_torque_max_nm);
+  }
+  const double n = std::max<size_t>(1, r.steps.size());
+  c->period_s = t > 0.0 ? 2.0 * t / n : kNaN;
+  c->step_length_m = length / n;
+  c->velocity_mps = t > 0.0 ? length / t : kNaN;
+  c->power_paper_w = t > 0.0 ? energy / t : kNaN;
+  c->power_mechanical_w = t > 0.0 ? work / t : kNaN;
+  c->efficiency_paper = c->power_paper_w > 0.0 ? c->velocity_mps / c->power_paper_w : kNaN;
+  c->min_clearance_m = std::isfinite(clearance) ? clearance : kNaN;
+  c->stance_knee_torque_max_nm = stance_knee;
+  c->swing_knee_torque_max_nm = swing_knee;
+  if (options.multipliers) {
+    SectionJacobian j;
+    c->map_evaluations += 8;
+    if (system.jacobianCentral(c->fixed_point, options.fd_step, &j)) {
+      c->jacobian = j;
+      c->multipliers = multipliersOf(j);
+      c->has_multipliers = true;
+      c->stability = classify(c->multipliers, &c->stable);
+    }
+  }
+}
+
+LimitCycle solveLimitCycle(GaitSystem& system, const Section& seed, const LimitCycleOptions& o) {
+  LimitCycle c;
+  Section x = seed;
+  auto eval = [&](const Section& z, Section* f, EventType* why) {
+    const StepMapResult r = system.map(z);
+    ++c.map_evaluations;
+    if (!r.ok) {
+      if (why) *why = r.failure;
+      return false;
+    }
+    *f = r.x - z;
+    return f->allFinite();
+  };
+  Section f;
+  EventType why = EventType::kHeelStrike;
+  if (!eval(x, &f, &why)) {
+    c.failure = std::string("the step map fails at the seed: ") + eventName(why);
+    return c;
+  }
+  SectionJacobian a;
+  bool have_a = false, fresh = false;
+  for (c.iterations = 0; c.iterations <= o.max_iterations; ++c.iterations) {
+    const double r = f.lpNorm<Eigen::Infinity>();
+    c.residual = r;
+    if (r < o.tolerance) {
+      c.found = true;
+      c.fixed_point = x;
+      break;
+    }
+    if (c.iterations == o.max_iterations) {
+      c.failure = "Newton did not converge (residual " + std::to_string(r) + ")";
+      return c;
+    }
+    if (!have_a) {
+      SectionJacobian j;
+      c.map_evaluations += 8;
+      if (!system.jacobianCentral(x, o.fd_step, &j)) {
+        c.failure = "the step map fails next to the iterate (no Jacobian)";
+        return c;
+      }
+      a = j - SectionJacobian::Identity();
+      have_a = true;
+      fresh = true;
+    }
+    Section dx = -a.partialPivLu().solve(f);
+    if (!dx.allFinite()) {
+      c.failure = "singular Jacobian";
+      return c;
+    }
+    const double size = dx.lpNorm<Eigen::Infinity>();
+    if (size > 0.3) dx *= 0.3 / size;
+    bool accepted = false;
+    Section xn, fn;
+    double lambda = 1.0;
+    for (int ls = 0; ls < 8; ++ls, lambda *= 0.5) {
+      xn = x + lambda * dx;
+      if (eval(xn, &fn, nullptr) && fn.lpNorm<Eigen::Infinity>() < r) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      if (!fresh) {
+        have_a = false;  // a stale Broyden matrix: recompute and retry
+        continue;
+      }
+      c.failure = "Newton stalled (no decrease of the residual " + std::to_string(r) + ")";
+      return c;
+    }
+    if (o.broyden) {
+      const Section s = xn - x;
+      const Section y = fn - f;
+      a += ((y - a * s) * s.transpose()) / s.squaredNorm();
+      fresh = false;
+    } else
+      have_a = false;
+    x = xn;
+    f = fn;
+  }
+  describeLimitCycle(system, o, &c);
+  return c;
+}
+
+LimitCycle findLimitCycle(GaitSystem& system, const LimitCycleOptions& o) {
+  LimitCycle best;
+  best.failure = "no seed tried";
+  int evaluations = 0;
+  std::string failures;
+  for (double ratio : o.seed_omega_ratios) {
+    for (double length : o.seed_step_lengths) {
+      HybridState start;
+      try {
+        start = paperInitialState(system.model(), length, Leg::kInner, ratio);
+      } catch (const std::exception&) {
+        continue;
+      }
+      StepMapResult t = system.run(start, std::max(1, o.transient_steps));
+      ++evaluations;
+      if (t.ok && t.end.stance != Leg::kInner && system.mapSteps() == 2) {
+        t = system.run(t.end, 1);
+        ++evaluations;
+      }
+      if (!t.ok) {
+        if (failures.size() < 400)
+          failures += "seed " + std::to_string(length).substr(0, 4) + " m x " +
+                      std::to_string(ratio).substr(0, 4) + ": " + eventName(t.failure) +
+                      " in the transient; ";
+        if (!o.search) break;
+        continue;
+      }
+      LimitCycle c = solveLimitCycle(system, t.x, o);
+      evaluations += c.map_evaluations;
+      if (c.found) {
+        c.map_evaluations = evaluations;
+        return c;
+      }
+      if (failures.size() < 400)
+        failures += "seed " + std::to_string(length).substr(0, 4) + " m x " +
+                    std::to_string(ratio).substr(0, 4) + ": " + c.failure + "; ";
+      if (!o.search) break;
+    }
+    if (!o.search) break;
+  }
+  best.failure = failures.empty() ? "no usable seed" : failures;
+  best.map_evaluations = evaluations;
+  return best;
+}
+
+// ---------------------------------------------------------------- variational equations
+namespace {
+using Augmented = Dopri5<42>;
+using AugmentedState = Augmented::State;
+
+class VariationalFlow {
+ public:
+  VariationalFlow(GaitSystem& system) : system_(system), model_(system.model()) {}
+
+  Vector6 field(Leg stance, Phase phase, const Vector6& y) {
+    const Vector3 theta = y.head<3>();
+    const Vector3 omega = y.tail<3>();
+    const TorqueQuery query{0.0, phase, stance, theta, omega};
+    const double tau = system_.torque().hipTorqueNm(query);
+    Vector6 f;
+    f.head<3>() = omega;
+    f.tail<3>() = model_.accelerations(stance, phase, theta, omega, tau);
+    return f;
+  }
+
+  Matrix6 jacobian(Leg stance, Phase phase, const Vector6& y) {
+    Matrix6 a;
+    for (int j = 0; j < 6; ++j) {
+      const double h = 1e-6 * (1.0 + std::abs(y[j]));
+      Vector6 yp = y, ym = y;
+      yp[j] += h;
+      ym[j] -= h;
+      a.col(j) = (field(stance, phase, yp) - field(stance, phase, ym)) / (2.0 * h);
+    }
+    return a;
+  }
+
+  double kneeGuard(Leg stance, const Vector6& y) const {
+    return y[2] - y[1] + model_.parameters().leg(otherLeg(stance)).knee_offset_rad;
+  }
+  double tipHeight(Leg stance, const Vector6& y) const {
+    return model_.swingTipPosition(stance, Vector3(y.head<3>())).y();
+  }
+  Vector6 tipGradient(Leg stance, const Vector6& y) const {
+    Vector6 g = Vector6::Zero();
+    for (int j = 0; j < 3; ++j) {
+      Vector6 yp = y, ym = y;
+      yp[j] += 1e-7;
+      ym[j] -= 1e-7;
+      g[j] = (tipHeight(stance, yp) - tipHeight(stance, ym)) / 2e-7;
+    }
+    return g;
+  }
+
+  Vector6 kneeReset(Leg stance, const Vector6& y) const {
+    const double offset = model_.parameters().leg(otherLeg(stance)).knee_offset_rad;
+    const Vector3 theta(y[0], y[1], y[1] - offset);
+    Vector6 out;
+    out.head<3>() = theta;
+    out.tail<3>() = model_.kneeStrikeRates(stance, theta, Vector3(y.tail<3>()));
+    return out;
+  }
+  Vector6 heelReset(Leg stance, const Vector6& y) const {
+    const HeelStrikeResult r =
+        model_.heelStrike(stance, Vector3(y.head<3>()), Vector3(y.tail<3>()));
+    Vector6 out;
+    out.head<3>() = r.theta_rad;
+    out.tail<3>() = r.omega_radps;
+    return out;
+  }
+
+  template <typename Reset>
+  Matrix6 resetJacobian(Reset reset, const Vector6& y) const {
+    Matrix6 d;
+    for (int j = 0; j < 6; ++j) {
+      const double h = 1e-7 * (1.0 + std::abs(y[j]));
+      Vector6 yp = y, ym = y;
+      yp[j] += h;
+      ym[j] -= h;
+      d.col(j) = (reset(yp) - reset(ym)) / (2.0 * h);
+    }
+    return d;
+  }
+
+ private:
+  GaitSystem& system_;
+  const WalkerModel& model_;
+};
+
+Matrix6 saltation(const Matrix6& dr, const Vector6& f_minus, const Vector6& f_plus,
+                  const Vector6& grad) {
+  const double rate = grad.dot(f_minus);
+  return dr + ((f_plus - dr * f_minus) * grad.transpose()) / rate;
+}
+}  // namespace
+
+VariationalResult variationalJacobian(GaitSystem& system, const Section& x, int steps,
+                                      double tolerance) {
+  VariationalResult out;
+  if (steps < 0) steps = system.mapSteps();
+  VariationalFlow flow(system);
+  const WalkerModel& model = system.model();
+  const double max_step_duration = system.simulatorOptions().max_step_duration_s;
+  const HybridState start = system.stateFromSection(x, Leg::kInner);
+  Leg stance = start.stance;
+  Phase phase = Phase::kKneeFree;
+  Vector6 y;
+  y << start.theta_rad, start.omega_radps;
+  Matrix6 phi = Matrix6::Identity();
+  double t = 0.0;
+
+  auto rhs = [&](double, const AugmentedState& z, AugmentedState* dz) {
+    const Vector6 state = z.head<6>();
+    const Eigen::Map<const Matrix6> p(z.data() + 6);
+    dz->head<6>() = flow.field(stance, phase, state);
+    Eigen::Map<Matrix6> dp(dz->data() + 6);
+    dp = flow.jacobian(stance, phase, state) * p;
+  };
+  auto pack = [](const Vector6& state, const Matrix6& p) {
+    AugmentedState z;
+    z.head<6>() = state;
+    Eigen::Map<Matrix6>(z.data() + 6) = p;
+    return z;
+  };
+  Dopri5Options io;
+  io.relative_tolerance = tolerance;
+  io.absolute_tolerance = tolerance;
+  io.max_step_s = system.simulatorOptions().integrator.max_step_s;
+  Augmented integrator(io);
+
+  for (int step = 0; step < steps; ++step) {
+    const double step_start = t;
+    // Phase 1: until the knee strikes (armed once the knee has flexed).
+    phase = Phase::kKneeFree;
+    if (flow.kneeGuard(stance, y) <= 1e-9 && y[5] - y[4] < 0.0) {
+      out.failure =
+          "the knee closes at once after heel strike (not handled by the variational method)";
+      return out;
+    }
+    bool knee_armed = flow.kneeGuard(stance, y) > 1e-9;
+    bool tip_armed = flow.tipHeight(stance, y) > 1e-9;
+    integrator.reset(rhs, t, pack(y, phi));
+    double t_event = -1.0;
+    AugmentedState z;
+    while (t_event < 0.0) {
+      const double t0 = integrator.time();
+      const Vector6 y0 = integrator.state().head<6>();
+      const double g0 = flow.kneeGuard(stance, y0), h0 = flow.tipHeight(stance, y0);
+      const auto& dense = integrator.step(rhs, step_start + max_step_duration);
+      const double t1 = integrator.time();
+      const Vector6 y1 = integrator.state().head<6>();
+      const double g1 = flow.kneeGuard(stance, y1), h1 = flow.tipHeight(stance, y1);
+      double t_knee = std::numeric_limits<double>::infinity();
+      double t_scuff = std::numeric_limits<double>::infinity();
+      if (knee_armed && g0 > 0.0 && g1 <= 0.0)
+        t_knee = findCrossing(
+            [&](double s) { return flow.kneeGuard(stance, Vector6(dense(s).head<6>())); }, t0, g0,
+            t1, g1);
+      if (tip_armed && h0 > 0.0 && h1 <= 0.0)
+        t_scuff = findCrossing(
+            [&](double s) { return flow.tipHeight(stance, Vector6(dense(s).head<6>())); }, t0, h0,
+            t1, h1);
+      if (t_scuff < t_knee) {
+        out.failure = "the swing foot scuffs in phase 1";
+        return out;
+      }
+      if (std::isfinite(t_knee)) {
+        t_event = t_knee;
+        z = t_knee >= t1 ? integrator.state() : dense(t_knee);
+        break;
+      }
+      knee_armed = knee_armed || g1 > 1e-9;
+      tip_armed = tip_armed || h1 > 1e-9;
+      if (t1 >= step_start + max_step_duration) {
+        out.failure = "step timeout in phase 1";
+        return out;
+      }
+    }
+    {
+      const Vector6 ym = z.head<6>();
+      const Matrix6 pm = Eigen::Map<const Matrix6>(z.data() + 6);
+      const Leg s = stance;
+      const Matrix6 dr =
+          flow.resetJacobian([&](const Vector6& v) { return flow.kneeReset(s, v); }, ym);
+      const Vector6 yp = flow.kneeReset(stance, ym);
+      Vector6 grad = Vector6::Zero();
+      grad[1] = -1.0;
+      grad[2] = 1.0;
+      const Vector6 f_minus = flow.field(stance, Phase::kKneeFree, ym);
+      const Vector6 f_plus = flow.field(stance, Phase::kKneeLocked, yp);
+      phi = saltation(dr, f_minus, f_plus, grad) * pm;
+      y = yp;
+      t = t_event;
+      out.knee_strike_times_s.push_back(t_event - step_start);
+      if (flow.tipHeight(stance, y) <= 0.0) {
+        out.failure = "the straight swing leg is below the floor at knee strike";
+        return out;
+      }
+    }
+    // Phase 2: until the swing foot reaches the floor.
+    phase = Phase::kKneeLocked;
+    integrator.reset(rhs, t, pack(y, phi));
+    t_event = -1.0;
+    while (t_event < 0.0) {
+      const double t0 = integrator.time();
+      const Vector6 y0 = integrator.state().head<6>();
+      const double h0 = flow.tipHeight(stance, y0);
+      const auto& dense = integrator.step(rhs, step_start + max_step_duration);
+      const double t1 = integrator.time();
+      const Vector6 y1 = integrator.state().head<6>();
+      const double h1 = flow.tipHeight(stance, y1);
+      if (h0 > 0.0 && h1 <= 0.0) {
+        t_event = findCrossing(
+            [&](double s) { return flow.tipHeight(stance, Vector6(dense(s).head<6>())); }, t0, h0,
+            t1, h1);
+        z = t_event >= t1 ? integrator.state() : dense(t_event);
+        break;
+      }
+      if (t1 >= step_start + max_step_duration) {
+        out.failure = "step timeout in phase 2";
+        return out;
+      }
+    }
+    {
+      const Vector6 ym = z.head<6>();
+      const Matrix6 pm = Eigen::Map<const Matrix6>(z.data() + 6);
+      if (!(model.swingTipPosition(stance, Vector3(ym.head<3>())).x() < 0.0)) {
+        out.failure = "the swing foot lands behind the stance foot";
+        return out;
+      }
+      const Leg s = stance;
+      const Matrix6 dr =
+          flow.resetJacobian([&](const Vector6& v) { return flow.heelReset(s, v); }, ym);
+      const Vector6 yp = flow.heelReset(stance, ym);
+      const Vector6 grad = flow.tipGradient(stance, ym);
+      const Vector6 f_minus = flow.field(stance, Phase::kKneeLocked, ym);
+      const Vector6 f_plus = flow.field(otherLeg(stance), Phase::kKneeFree, yp);
+      phi = saltation(dr, f_minus, f_plus, grad) * pm;
+      y = yp;
+      t = t_event;
+      stance = otherLeg(stance);
+      out.heel_strike_times_s.push_back(t_event - step_start);
+    }
+  }
+  out.monodromy = phi;
+  // Project on the section along the flow: the perturbed orbit reaches its heel strike a little
+  // earlier or later; the swing-tip height of the new swing leg (zero on the section) measures
+  // how far along the flow the nominal end has moved.
+  const Vector6 f_end = flow.field(stance, Phase::kKneeFree, y);
+  const Vector6 sigma = flow.tipGradient(stance, y);
+  const double rate = sigma.dot(f_end);
+  if (!(rate > 0.0)) {
+    out.failure = "the flow does not leave the section after the last heel strike";
+    return out;
+  }
+  const Matrix6 projection = Matrix6::Identity() - (f_end * sigma.transpose()) / rate;
+  Eigen::Matrix<double, 6, 4> embed;
+  for (int j = 0; j < 4; ++j) {
+    const double h = 1e-7;
+    Section xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    const HybridState sp = system.stateFromSection(xp), sm = system.stateFromSection(xm);
+    Vector6 vp, vm;
+    vp << sp.theta_rad, sp.omega_radps;
+    vm << sm.theta_rad, sm.omega_radps;
+    embed.col(j) = (vp - vm) / (2.0 * h);
+  }
+  Eigen::Matrix<double, 4, 6> pick = Eigen::Matrix<double, 4, 6>::Zero();
+  pick(0, 0) = pick(1, 3) = pick(2, 4) = pick(3, 5) = 1.0;
+  out.jacobian = pick * projection * phi * embed;
+  out.x_end = Section(y[0], y[3], y[4], y[5]);
+  out.ok = true;
+  return out;
+}
+
+}  // namespace analysis
+}  // namespace walker_sim

@@ -1,0 +1,177 @@
+#include "walker_sim/analysis/model_options.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "walker_sim/urdf_loader.h"
+
+#ifndef WALKER_DESCRIPTION_SOURCE_DIR
+#define WALKER_DESCRIPTION_SOURCE_DIR ""
+#endif
+#ifndef WALKER_DESCRIPTION_INSTALL_DIR
+#define WALKER_DESCRIPTION_INSTALL_DIR ""
+#endif
+
+namespace walker_sim {
+namespace analysis {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+bool exists(const std::string& path) {
+  std::ifstream f(path);
+  return f.good();
+}
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+}  // namespace
+
+std::string findDescriptionUrdf(const std::string& file_name) {
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("WALKER_DESCRIPTION_DIR")) dirs.push_back(env);
+  dirs.push_back(WALKER_DESCRIPTION_SOURCE_DIR);
+  dirs.push_back(WALKER_DESCRIPTION_INSTALL_DIR);
+  for (const std::string& dir : dirs) {
+    if (dir.empty()) continue;
+    const std::string path = dir + "/urdf/" + file_name;
+    if (exists(path)) return path;
+  }
+  return "";
+}
+
+GaitModel buildModel(const ModelSpec& spec) {
+  GaitModel m;
+  bool robot_like = false;
+  if (!spec.urdf_path.empty()) {
+    require(exists(spec.urdf_path), "--urdf: cannot read '" + spec.urdf_path + "'");
+    try {
+      m.parameters = loadWalkerFromUrdfFile(spec.urdf_path);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("--urdf " + spec.urdf_path + ": " + e.what());
+    }
+    m.name = spec.urdf_path;
+    robot_like = true;
+  } else if (spec.model == "uniform") {
+    m.parameters = WalkerParameters::paperUniform();
+    m.name = "uniform (Table 1, gamma3 = 0.15)";
+  } else if (spec.model == "robot") {
+    const std::string path = findDescriptionUrdf("walker.urdf");
+    require(
+        !path.empty(),
+        "--model robot: walker_description/urdf/walker.urdf not found; set WALKER_DESCRIPTION_DIR "
+        "to the walker_description folder or pass --urdf PATH");
+    m.parameters = loadWalkerFromUrdfFile(path);
+    m.name = "robot (Table 2 after improvement, " + path + ")";
+    robot_like = true;
+  } else
+    throw std::invalid_argument("--model: expected 'uniform' or 'robot', got '" + spec.model + "'");
+
+  WalkerParameters& p = m.parameters;
+  if (!std::isnan(spec.gamma_nms)) {
+    require(std::isfinite(spec.gamma_nms) && spec.gamma_nms >= 0.0,
+            "--gamma: the knee damping must be >= 0 N m s/rad");
+    for (auto& leg : p.legs) leg.knee_damping_nms = spec.gamma_nms;
+  }
+  if (!std::isnan(spec.slope_deg)) {
+    require(std::isfinite(spec.slope_deg) && std::abs(spec.slope_deg) <= 15.0,
+            "--slope-deg: the slope must be in [-15, 15] deg");
+    p.slope_rad = spec.slope_deg * kDeg;
+  }
+  if (!std::isnan(spec.restitution)) {
+    require(std::isfinite(spec.restitution) && spec.restitution > 0.0 && spec.restitution <= 1.0,
+            "--restitution: the heel-strike velocity factor must be in (0, 1] (the paper's robot: "
+            "0.94)");
+    p.heel_strike_velocity_factor = spec.restitution;
+  }
+  if (!std::isnan(spec.knee_offset_deg)) {
+    require(std::isfinite(spec.knee_offset_deg) && std::abs(spec.knee_offset_deg) <= 20.0,
+            "--knee-offset-deg: the knee stopper offset must be in [-20, 20] deg");
+    for (auto& leg : p.legs) leg.knee_offset_rad = spec.knee_offset_deg * kDeg;
+  }
+  if (!std::isnan(spec.leg_length_m)) {
+    if (spec.mass_scaling != "constant" && spec.mass_scaling != "square")
+      throw std::invalid_argument("--mass-scaling: expected 'constant' or 'square', got '" +
+                                  spec.mass_scaling + "'");
+    require(std::isfinite(spec.leg_length_m) && spec.leg_length_m > 0.05 && spec.leg_length_m < 5.0,
+            "--leg-length: must be in (0.05, 5) m");
+    setLegLength(&p, spec.leg_length_m,
+                 spec.mass_scaling == "square" ? MassScaling::kSquare : MassScaling::kConstant);
+  }
+  if (!std::isnan(spec.shank_length_ratio)) {
+    require(spec.shank_length_ratio > 0.0 && spec.shank_length_ratio < 1.0,
+            "--shank-length-ratio: must be in (0, 1)");
+    setShankLengthRatio(&p, spec.shank_length_ratio);
+  }
+  if (!std::isnan(spec.shank_mass_ratio)) {
+    require(spec.shank_mass_ratio > 0.0 && spec.shank_mass_ratio < 1.0,
+            "--shank-mass-ratio: must be in (0, 1)");
+    setShankMassRatio(&p, spec.shank_mass_ratio);
+  }
+  const double k = std::isnan(spec.k) ? (robot_like ? 3.0 : 6.0) : spec.k;
+  require(std::isfinite(k) && std::abs(k) <= 200.0,
+          "--k: the gain must be a number in [-200, 200] N m/rad");
+  m.control.gain_nm_per_rad = k;
+  require(spec.max_torque_nm > 0.0 && std::isfinite(spec.max_torque_nm),
+          "--max-torque must be > 0 N m");
+  m.control.max_torque_nm = spec.max_torque_nm;
+  if (spec.theta3.empty())
+    m.control.theta3_source = robot_like ? walker_control::Theta3Source::kEstimate
+                                         : walker_control::Theta3Source::kGroundTruth;
+  else if (spec.theta3 == "true")
+    m.control.theta3_source = walker_control::Theta3Source::kGroundTruth;
+  else if (spec.theta3 == "estimate")
+    m.control.theta3_source = walker_control::Theta3Source::kEstimate;
+  else
+    throw std::invalid_argument("--theta3: expected 'true' or 'estimate', got '" + spec.theta3 +
+                                "'");
+  const std::string error = validate(p);
+  if (!error.empty()) throw std::invalid_argument("model parameters: " + error);
+  return m;
+}
+
+namespace {
+void rebuild(LegParameters* leg, double thigh_length, double shank_length, double thigh_mass,
+             double shank_mass) {
+  leg->thigh = uniformBar(thigh_mass, thigh_length);
+  leg->shank = uniformBar(shank_mass, shank_length);
+}
+}  // namespace
+
+void setLegLength(WalkerParameters* p, double leg_length_m, MassScaling scaling) {
+  require(std::isfinite(leg_length_m) && leg_length_m > 0.05 && leg_length_m < 5.0,
+          "leg length must be in (0.05, 5) m");
+  for (auto& leg : p->legs) {
+    double m2 = 2.0, m3 = 2.0;
+    if (scaling == MassScaling::kSquare) {
+      const double r = leg_length_m / 0.8;
+      m2 = m3 = 2.0 * r * r;
+    }
+    rebuild(&leg, 0.5 * leg_length_m, 0.5 * leg_length_m, m2, m3);
+  }
+}
+
+void setShankLengthRatio(WalkerParameters* p, double ratio) {
+  require(std::isfinite(ratio) && ratio > 0.0 && ratio < 1.0,
+          "shank length ratio must be in (0, 1)");
+  for (auto& leg : p->legs) {
+    const double l = leg.length_m();
+    rebuild(&leg, (1.0 - ratio) * l, ratio * l, leg.thigh.mass_kg, leg.shank.mass_kg);
+  }
+}
+
+void setShankMassRatio(WalkerParameters* p, double ratio) {
+  require(std::isfinite(ratio) && ratio > 0.0 && ratio < 1.0, "shank mass ratio must be in (0, 1)");
+  for (auto& leg : p->legs) {
+    const double m = leg.mass_kg();
+    rebuild(&leg, leg.thigh.length_m, leg.shank.length_m, (1.0 - ratio) * m, ratio * m);
+  }
+}
+
+}  // namespace analysis
+}  // namespace walker_sim

@@ -1,0 +1,541 @@
+#include "walker_sim/analysis/report.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace walker_sim {
+namespace analysis {
+Value Value::numbers(const std::vector<double>& xs) {
+  Value v = array();
+  for (double x : xs) v.push(x);
+  return v;
+}
+
+bool Value::asBool() const {
+  if (type_ != Type::kBool) throw JsonError("value is not a bool");
+  return bool_;
+}
+
+double Value::asNumber() const {
+  if (type_ == Type::kNull) return std::nan("");
+  if (type_ != Type::kNumber) throw JsonError("value is not a number");
+  return number_;
+}
+
+const std::string& Value::asString() const {
+  if (type_ != Type::kString) throw JsonError("value is not a string");
+  return string_;
+}
+
+const Value::Array& Value::asArray() const {
+  if (type_ != Type::kArray) throw JsonError("value is not an array");
+  return array_;
+}
+
+const Value::Object& Value::asObject() const {
+  if (type_ != Type::kObject) throw JsonError("value is not an object");
+  return object_;
+}
+
+Value& Value::set(const std::string& key, Value v) {
+  if (type_ == Type::kNull) type_ = Type::kObject;
+  if (type_ != Type::kObject) throw JsonError("set on a value that is not an object");
+  for (auto& kv : object_)
+    if (kv.first == key) {
+      kv.second = std::move(v);
+      return kv.second;
+    }
+  object_.emplace_back(key, std::move(v));
+  return object_.back().second;
+}
+
+bool Value::has(const std::string& key) const {
+  if (type_ != Type::kObject) return false;
+  for (const auto& kv : object_)
+    if (kv.first == key) return true;
+  return false;
+}
+
+const Value& Value::operator[](const std::string& key) const {
+  for (const auto& kv : asObject())
+    if (kv.first == key) return kv.second;
+  throw JsonError("no key '" + key + "'");
+}
+
+Value& Value::push(Value v) {
+  if (type_ == Type::kNull) type_ = Type::kArray;
+  if (type_ != Type::kArray) throw JsonError("push on a value that is not an array");
+  array_.push_back(std::move(v));
+  return array_.back();
+}
+
+const Value& Value::operator[](size_t i) const {
+  const Array& a = asArray();
+  if (i >= a.size()) throw JsonError("index out of range");
+  return a[i];
+}
+
+size_t Value::size() const {
+  if (type_ == Type::kArray) return array_.size();
+  if (type_ == Type::kObject) return object_.size();
+  return 0;
+}
+
+void Table::add(std::vector<Value> row) {
+  if (row.size() != columns.size())
+    throw std::logic_error("table '" + name + "': row has " + std::to_string(row.size()) +
+                           " cells for " + std::to_string(columns.size()) + " columns");
+  rows.push_back(std::move(row));
+}
+
+Table& Report::table(const std::string& name) {
+  for (Table& t : tables)
+    if (t.name == name) return t;
+  throw std::logic_error("report has no table '" + name + "'");
+}
+
+std::string formatNumber(double x, int significant) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  if (x == std::floor(x) && std::abs(x) < 1e15) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof(buffer), "%.0f", x);
+    return buffer;
+  }
+  char buffer[40];
+  std::snprintf(buffer, sizeof(buffer), "%.*g", significant, x);
+  return buffer;
+}
+
+namespace {
+void escape(std::ostream& out, const std::string& s) {
+  out << '"';
+  for (char c : s) {
+    switch (c) {
+      case '"':
+        out << "\\\"";
+        break;
+      case '\\':
+        out << "\\\\";
+        break;
+      case '\n':
+        out << "\\n";
+        break;
+      case '\t':
+        out << "\\t";
+        break;
+      case '\r':
+        out << "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof(buffer), "\\u%04x", c);
+          out << buffer;
+        } else
+          out << c;
+    }
+  }
+  out << '"';
+}
+
+void writeJson(std::ostream& out, const Value& v, int indent, int depth) {
+  auto newline = [&](int d) {
+    if (indent < 0) return;
+    out << '\n' << std::string(static_cast<size_t>(indent * d), ' ');
+  };
+  switch (v.type()) {
+    case Value::Type::kNull:
+      out << "null";
+      break;
+    case Value::Type::kBool:
+      out << (v.asBool() ? "true" : "false");
+      break;
+    case Value::Type::kNumber: {
+      const double x = v.asNumber();
+      if (std::isfinite(x))
+        out << formatNumber(x, 12);
+      else
+        out << "null";
+      break;
+    }
+    case Value::Type::kString:
+      escape(out, v.asString());
+      break;
+    case Value::Type::kArray: {
+      out << '[';
+      bool first = true;
+      for (const Value& e : v.asArray()) {
+        if (!first) out << ',';
+        first = false;
+        if (e.isArray() || e.isObject()) newline(depth + 1);
+        writeJson(out, e, indent, depth + 1);
+      }
+      out << ']';
+      break;
+    }
+    case Value::Type::kObject: {
+      out << '{';
+      bool first = true;
+      for (const auto& kv : v.asObject()) {
+        if (!first) out << ',';
+        first = false;
+        newline(depth + 1);
+        escape(out, kv.first);
+        out << (indent < 0 ? ":" : ": ");
+        writeJson(out, kv.second, indent, depth + 1);
+      }
+      if (!first) newline(depth);
+      out << '}';
+      break;
+    }
+  }
+}
+
+std::string cellText(const Value& v) {
+  switch (v.type()) {
+    case Value::Type::kNull:
+      return "";
+    case Value::Type::kBool:
+      return v.asBool() ? "true" : "false";
+    case Value::Type::kNumber:
+      return formatNumber(v.asNumber(), 8);
+    case Value::Type::kString:
+      return v.asString();
+    default:
+      return toJson(v);
+  }
+}
+
+std::string csvCell(const Value& v) {
+  std::string s;
+  if (v.isNumber())
+    s = formatNumber(v.asNumber(), 12);
+  else
+    s = cellText(v);
+  if (s.find_first_of(",\"\n") != std::string::npos) {
+    std::string quoted = "\"";
+    for (char c : s) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return quoted + "\"";
+  }
+  return s;
+}
+
+void flatten(const std::string& prefix, const Value& v, std::vector<std::string>* keys,
+             std::vector<Value>* values) {
+  if (v.isObject()) {
+    for (const auto& kv : v.asObject())
+      flatten(prefix.empty() ? kv.first : prefix + "." + kv.first, kv.second, keys, values);
+    return;
+  }
+  if (v.isArray()) {
+    for (size_t i = 0; i < v.size(); ++i)
+      flatten(prefix + "." + std::to_string(i), v[i], keys, values);
+    return;
+  }
+  keys->push_back(prefix);
+  values->push_back(v);
+}
+
+void writeSummaryText(std::ostream& out, const Value& v, int depth) {
+  size_t width = 0;
+  for (const auto& kv : v.asObject()) width = std::max(width, kv.first.size());
+  for (const auto& kv : v.asObject()) {
+    out << std::string(static_cast<size_t>(2 * depth), ' ') << kv.first
+        << std::string(width - kv.first.size() + 2, ' ');
+    if (kv.second.isObject()) {
+      out << '\n';
+      writeSummaryText(out, kv.second, depth + 1);
+      continue;
+    }
+    if (kv.second.isArray()) {
+      bool simple = true;
+      for (const Value& e : kv.second.asArray()) simple = simple && !e.isArray() && !e.isObject();
+      if (simple) {
+        out << '[';
+        for (size_t i = 0; i < kv.second.size(); ++i)
+          out << (i ? ", " : "") << cellText(kv.second[i]);
+        out << "]\n";
+      } else
+        out << toJson(kv.second) << '\n';
+      continue;
+    }
+    out << cellText(kv.second) << '\n';
+  }
+}
+}  // namespace
+
+std::string toJson(const Value& value, int indent) {
+  std::ostringstream out;
+  writeJson(out, value, indent, 0);
+  return out.str();
+}
+
+std::string renderJson(const Report& report) {
+  Value all = report.summary;
+  for (const Table& t : report.tables) {
+    Value rows = Value::array();
+    for (const auto& row : t.rows) {
+      Value o = Value::object();
+      for (size_t c = 0; c < t.columns.size(); ++c) o.set(t.columns[c], row[c]);
+      rows.push(std::move(o));
+    }
+    all.set(t.name, std::move(rows));
+  }
+  return toJson(all, 2) + "\n";
+}
+
+std::string renderCsv(const Report& report, bool header) {
+  std::ostringstream out;
+  if (!report.csv_table.empty()) {
+    for (const Table& t : report.tables) {
+      if (t.name != report.csv_table) continue;
+      if (header)
+        for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
+      if (header) out << '\n';
+      for (const auto& row : t.rows) {
+        for (size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << csvCell(row[c]);
+        out << '\n';
+      }
+      return out.str();
+    }
+    throw std::logic_error("report has no table '" + report.csv_table + "'");
+  }
+  std::vector<std::string> keys;
+  std::vector<Value> values;
+  flatten("", report.summary, &keys, &values);
+  if (header) {
+    for (size_t i = 0; i < keys.size(); ++i) out << (i ? "," : "") << keys[i];
+    out << '\n';
+  }
+  for (size_t i = 0; i < values.size(); ++i) out << (i ? "," : "") << csvCell(values[i]);
+  out << '\n';
+  return out.str();
+}
+
+std::string renderText(const Report& report) {
+  std::ostringstream out;
+  if (!report.title.empty())
+    out << report.title << "\n" << std::string(report.title.size(), '=') << "\n";
+  writeSummaryText(out, report.summary, 0);
+  for (const Table& t : report.tables) {
+    out << "\n" << t.name << " (" << t.rows.size() << " rows)\n";
+    if (t.bulk) {
+      out << "  (print it with --csv, or with everything else with --json)\n";
+      continue;
+    }
+    std::vector<size_t> width(t.columns.size());
+    std::vector<std::vector<std::string>> cells;
+    for (size_t c = 0; c < t.columns.size(); ++c) width[c] = t.columns[c].size();
+    for (const auto& row : t.rows) {
+      std::vector<std::string> line;
+      for (size_t c = 0; c < row.size(); ++c) {
+        line.push_back(cellText(row[c]));
+        width[c] = std::max(width[c], line.back().size());
+      }
+      cells.push_back(std::move(line));
+    }
+    for (size_t c = 0; c < t.columns.size(); ++c)
+      out << (c ? "  " : "") << std::string(width[c] - t.columns[c].size(), ' ') << t.columns[c];
+    out << '\n';
+    for (const auto& line : cells) {
+      for (size_t c = 0; c < line.size(); ++c)
+        out << (c ? "  " : "") << std::string(width[c] - line[c].size(), ' ') << line[c];
+      out << '\n';
+    }
+  }
+  return out.str();
+}
+
+std::string render(const Report& report, Format format, bool csv_header) {
+  switch (format) {
+    case Format::kJson:
+      return renderJson(report);
+    case Format::kCsv:
+      return renderCsv(report, csv_header);
+    case Format::kText:
+      break;
+  }
+  return renderText(report);
+}
+
+// ---- parser
+namespace {
+class Parser {
+ public:
+  explicit Parser(const std::string& text) : s_(text) {}
+
+  Value document() {
+    Value v = value();
+    space();
+    if (i_ != s_.size()) fail("trailing characters");
+    return v;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) {
+    throw JsonError("JSON: " + what + " at offset " + std::to_string(i_));
+  }
+  void space() {
+    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r'))
+      ++i_;
+  }
+  bool literal(const char* word) {
+    const std::string w(word);
+    if (s_.compare(i_, w.size(), w) == 0) {
+      i_ += w.size();
+      return true;
+    }
+    return false;
+  }
+  Value value() {
+    space();
+    if (i_ >= s_.size()) fail("unexpected end");
+    const char c = s_[i_];
+    if (c == '{') return object();
+    if (c == '[') return array();
+    if (c == '"') return Value(string());
+    if (literal("true")) return Value(true);
+    if (literal("false")) return Value(false);
+    if (literal("null")) return Value();
+    return number();
+  }
+  Value object() {
+    Value v = Value::object();
+    ++i_;
+    space();
+    if (i_ < s_.size() && s_[i_] == '}') {
+      ++i_;
+      return v;
+    }
+    for (;;) {
+      space();
+      if (i_ >= s_.size() || s_[i_] != '"') fail("expected a key");
+      const std::string key = string();
+      space();
+      if (i_ >= s_.size() || s_[i_] != ':') fail("expected ':'");
+      ++i_;
+      v.set(key, value());
+      space();
+      if (i_ < s_.size() && s_[i_] == ',') {
+        ++i_;
+        continue;
+      }
+      if (i_ < s_.size() && s_[i_] == '}') {
+        ++i_;
+        return v;
+      }
+      fail("expected ',' or '}'");
+    }
+  }
+  Value array() {
+    Value v = Value::array();
+    ++i_;
+    space();
+    if (i_ < s_.size() && s_[i_] == ']') {
+      ++i_;
+      return v;
+    }
+    for (;;) {
+      v.push(value());
+      space();
+      if (i_ < s_.size() && s_[i_] == ',') {
+        ++i_;
+        continue;
+      }
+      if (i_ < s_.size() && s_[i_] == ']') {
+        ++i_;
+        return v;
+      }
+      fail("expected ',' or ']'");
+    }
+  }
+  std::string string() {
+    ++i_;
+    std::string out;
+    while (i_ < s_.size() && s_[i_] != '"') {
+      char c = s_[i_++];
+      if (static_cast<unsigned char>(c) < 0x20) fail("control character in string");
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
+      if (i_ >= s_.size()) fail("bad escape");
+      c = s_[i_++];
+      switch (c) {
+        case '"':
+          out += '"';
+          break;
+        case '\\':
+          out += '\\';
+          break;
+        case '/':
+          out += '/';
+          break;
+        case 'b':
+          out += '\b';
+          break;
+        case 'f':
+          out += '\f';
+          break;
+        case 'n':
+          out += '\n';
+          break;
+        case 'r':
+          out += '\r';
+          break;
+        case 't':
+          out += '\t';
+          break;
+        case 'u': {
+          if (i_ + 4 > s_.size()) fail("bad \\u escape");
+          const unsigned code =
+              static_cast<unsigned>(std::strtoul(s_.substr(i_, 4).c_str(), nullptr, 16));
+          i_ += 4;
+          if (code < 0x80)
+            out += static_cast<char>(code);
+          else if (code < 0x800) {
+            out += static_cast<char>(0xC0 | (code >> 6));
+            out += static_cast<char>(0x80 | (code & 0x3F));
+          } else {
+            out += static_cast<char>(0xE0 | (code >> 12));
+            out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+            out += static_cast<char>(0x80 | (code & 0x3F));
+          }
+          break;
+        }
+        default:
+          fail("bad escape");
+      }
+    }
+    if (i_ >= s_.size()) fail("unterminated string");
+    ++i_;
+    return out;
+  }
+  Value number() {
+    const size_t start = i_;
+    if (i_ < s_.size() && (s_[i_] == '-' || s_[i_] == '+')) ++i_;
+    while (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' ||
+                              s_[i_] == 'e' || s_[i_] == 'E' || s_[i_] == '-' || s_[i_] == '+'))
+      ++i_;
+    if (i_ == start) fail("unexpected character");
+    const std::string token = s_.substr(start, i_ - start);
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size()) fail("bad number '" + token + "'");
+    return Value(x);
+  }
+
+  const std::string& s_;
+  size_t i_ = 0;
+};
+}  // namespace
+
+Value parseJson(const std::string& text) { return Parser(text).document(); }
+
+}  // namespace analysis
+}  // namespace walker_sim

@@ -1,0 +1,4 @@
+// walker_analysis: the gait-analysis tool (rosrun walker_sim walker_analysis --help).
+#include "walker_sim/analysis/commands.h"
+
+int main(int argc, char** argv) { return walker_sim::analysis::walkerAnalysisMain(argc, argv); }
