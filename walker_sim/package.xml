@@ -20,8 +20,16 @@
   <depend>std_srvs</depend>
   <depend>tf2_ros</depend>
   <depend>diagnostic_updater</depend>
+  <depend>pluginlib</depend>
+  <depend>rosbag</depend>
+  <depend>roslaunch</depend>
+  <depend>walker_launch</depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>orocos_kdl</test_depend>
   <test_depend>walker_description</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

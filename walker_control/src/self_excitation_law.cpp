@@ -4,12 +4,10 @@
 #include <cmath>
 #include <sstream>
 
-namespace walker_control
-{
+namespace walker_control {
 SelfExcitationLaw::SelfExcitationLaw(const SelfExcitationConfig& config) : config_(config) {}
 
-std::string SelfExcitationLaw::validate(const SelfExcitationConfig& config)
-{
+std::string SelfExcitationLaw::validate(const SelfExcitationConfig& config) {
   std::ostringstream error;
   if (!std::isfinite(config.gain_nm_per_rad))
     error << "gain_nm_per_rad must be finite, got " << config.gain_nm_per_rad;
@@ -18,35 +16,29 @@ std::string SelfExcitationLaw::validate(const SelfExcitationConfig& config)
   return error.str();
 }
 
-double SelfExcitationLaw::swingThighTorque(double theta3_rad) const
-{
+double SelfExcitationLaw::swingThighTorque(double theta3_rad) const {
   const double t2 = -config_.gain_nm_per_rad * theta3_rad;
   return std::clamp(t2, -config_.max_torque_nm, config_.max_torque_nm);
 }
 
-double SelfExcitationLaw::estimateTheta3(const JointAngles& joints, SwingLeg swing)
-{
+double SelfExcitationLaw::estimateTheta3(const JointAngles& joints, SwingLeg swing) {
   const bool inner_swings = swing == SwingLeg::kInner;
   const double alpha = inner_swings ? joints.hip_rad : -joints.hip_rad;
   const double beta = inner_swings ? joints.inner_knee_rad : joints.outer_knee_rad;
   return 0.5 * alpha + beta;
 }
 
-double SelfExcitationLaw::hipMotorTorqueFromSwingTorque(double t2_nm, SwingLeg swing)
-{
+double SelfExcitationLaw::hipMotorTorqueFromSwingTorque(double t2_nm, SwingLeg swing) {
   return swing == SwingLeg::kInner ? t2_nm : -t2_nm;
 }
 
-double SelfExcitationLaw::swingTorqueFromHipMotorTorque(double hip_torque_nm, SwingLeg swing)
-{
+double SelfExcitationLaw::swingTorqueFromHipMotorTorque(double hip_torque_nm, SwingLeg swing) {
   return swing == SwingLeg::kInner ? hip_torque_nm : -hip_torque_nm;
 }
 
 double SelfExcitationLaw::hipMotorTorque(const JointAngles& joints, SwingLeg swing,
-                                         bool swing_knee_free, double true_theta3_rad) const
-{
-  if (!swing_knee_free)
-    return 0.0;
+                                         bool swing_knee_free, double true_theta3_rad) const {
+  if (!swing_knee_free) return 0.0;
   const double theta3 = config_.theta3_source == Theta3Source::kGroundTruth
                             ? true_theta3_rad
                             : estimateTheta3(joints, swing);
@@ -54,39 +46,31 @@ double SelfExcitationLaw::hipMotorTorque(const JointAngles& joints, SwingLeg swi
 }
 
 GaitPhaseEstimator::GaitPhaseEstimator(const PhaseEstimatorConfig& config, SwingLeg initial_swing)
-  : config_(config), swing_(initial_swing)
-{
-}
+    : config_(config), swing_(initial_swing) {}
 
-void GaitPhaseEstimator::reset(SwingLeg swing)
-{
+void GaitPhaseEstimator::reset(SwingLeg swing) {
   swing_ = swing;
   knee_free_ = false;
 }
 
-bool GaitPhaseEstimator::update(const JointAngles& joints)
-{
+bool GaitPhaseEstimator::update(const JointAngles& joints) {
   const double inner_flex = joints.inner_knee_rad - config_.inner_stopper_rad;
   const double outer_flex = joints.outer_knee_rad - config_.outer_stopper_rad;
   const double swing_flex = swing_ == SwingLeg::kInner ? inner_flex : outer_flex;
   const double other_flex = swing_ == SwingLeg::kInner ? outer_flex : inner_flex;
-  if (knee_free_)
-  {
-    if (swing_flex < config_.locked_below_rad)
-    {
+  if (knee_free_) {
+    if (swing_flex < config_.locked_below_rad) {
       knee_free_ = false;
       return true;
     }
     return false;
   }
-  if (other_flex > config_.free_above_rad)
-  {
+  if (other_flex > config_.free_above_rad) {
     swing_ = swing_ == SwingLeg::kInner ? SwingLeg::kOuter : SwingLeg::kInner;
     knee_free_ = true;
     return true;
   }
-  if (swing_flex > config_.free_above_rad)
-  {
+  if (swing_flex > config_.free_above_rad) {
     knee_free_ = true;
     return true;
   }

@@ -13,10 +13,8 @@ using walker_control::ControllerOptions;
 using walker_control::HipCommand;
 using walker_control::JointStateError;
 
-namespace
-{
-sensor_msgs::JointState state(double hip, double inner, double outer, double t = 1.0)
-{
+namespace {
+sensor_msgs::JointState state(double hip, double inner, double outer, double t = 1.0) {
   sensor_msgs::JointState m;
   m.header.stamp = ros::Time(t);
   m.name = {"hip", "inner_knee", "outer_knee"};
@@ -26,8 +24,8 @@ sensor_msgs::JointState state(double hip, double inner, double outer, double t =
   return m;
 }
 
-ControllerOptions options(walker_control::Theta3Source source = walker_control::Theta3Source::kEstimate)
-{
+ControllerOptions options(
+    walker_control::Theta3Source source = walker_control::Theta3Source::kEstimate) {
   ControllerOptions o;
   o.law.gain_nm_per_rad = 6.0;
   o.law.max_torque_nm = 20.0;
@@ -36,8 +34,7 @@ ControllerOptions options(walker_control::Theta3Source source = walker_control::
 }
 }  // namespace
 
-TEST(ControllerLogic, AnswersWithTheStateStampAndTheLaw)
-{
+TEST(ControllerLogic, AnswersWithTheStateStampAndTheLaw) {
   ControllerLogic logic(options());
   HipCommand c;
   std::string why;
@@ -53,8 +50,7 @@ TEST(ControllerLogic, AnswersWithTheStateStampAndTheLaw)
   EXPECT_TRUE(why.empty());
 }
 
-TEST(ControllerLogic, LockedKneeMeansZeroTorque)
-{
+TEST(ControllerLogic, LockedKneeMeansZeroTorque) {
   ControllerLogic logic(options());
   HipCommand c;
   std::string why;
@@ -63,8 +59,7 @@ TEST(ControllerLogic, LockedKneeMeansZeroTorque)
   EXPECT_EQ(c.torque_nm, 0.0);
 }
 
-TEST(ControllerLogic, RejectsAndCountsMalformedStates)
-{
+TEST(ControllerLogic, RejectsAndCountsMalformedStates) {
   ControllerLogic logic(options());
   HipCommand c;
   std::string why;
@@ -101,8 +96,31 @@ TEST(ControllerLogic, RejectsAndCountsMalformedStates)
   EXPECT_TRUE(logic.onJointState(state(0.1, 0.0, 0.2), &c, &why)) << why;
 }
 
-TEST(ControllerLogic, ExtraJointsAndAnyOrderAreFine)
-{
+TEST(ControllerLogic, MalformedAfterGoodNeverReadsStaleIndices) {
+  // A good message fills the name cache; an empty one and partial ones must not use it.
+  ControllerLogic logic(options());
+  HipCommand c;
+  std::string why;
+  ASSERT_TRUE(logic.onJointState(state(0.1, 0.0, 0.2), &c, &why));
+  sensor_msgs::JointState partial = state(0.1, 0.0, 0.2);
+  partial.name.pop_back();
+  partial.position.pop_back();
+  partial.velocity.pop_back();
+  partial.effort.pop_back();
+  EXPECT_FALSE(logic.onJointState(partial, &c, &why));
+  sensor_msgs::JointState empty;
+  EXPECT_FALSE(logic.onJointState(empty, &c, &why));
+  EXPECT_FALSE(logic.onJointState(empty, &c, &why));
+  sensor_msgs::JointState single;
+  single.name = {"hip"};
+  single.position = {0.1};
+  EXPECT_FALSE(logic.onJointState(single, &c, &why));
+  EXPECT_EQ(logic.counters().rejectedTotal(), 4u);
+  why.clear();
+  EXPECT_TRUE(logic.onJointState(state(0.1, 0.0, 0.2), &c, &why)) << why;
+}
+
+TEST(ControllerLogic, ExtraJointsAndAnyOrderAreFine) {
   ControllerLogic logic(options());
   HipCommand c;
   std::string why;
@@ -114,8 +132,7 @@ TEST(ControllerLogic, ExtraJointsAndAnyOrderAreFine)
   EXPECT_NEAR(c.torque_nm, 2.1, 1e-12);
 }
 
-TEST(ControllerLogic, GroundTruthPairsByStampInEitherOrder)
-{
+TEST(ControllerLogic, GroundTruthPairsByStampInEitherOrder) {
   ControllerLogic logic(options(walker_control::Theta3Source::kGroundTruth));
   HipCommand c;
   std::string why;
@@ -141,8 +158,7 @@ TEST(ControllerLogic, GroundTruthPairsByStampInEitherOrder)
   EXPECT_EQ(logic.counters().commands, 2u);
 }
 
-TEST(ControllerLogic, GainAndSaturationChangeLive)
-{
+TEST(ControllerLogic, GainAndSaturationChangeLive) {
   ControllerLogic logic(options());
   HipCommand c;
   std::string why;
@@ -154,9 +170,9 @@ TEST(ControllerLogic, GainAndSaturationChangeLive)
   EXPECT_NEAR(c.torque_nm, 1.0, 1e-12);
 }
 
-TEST(KneeStoppers, FromTheUrdfLowerLimits)
-{
-  const std::string urdf = R"(<robot name="w"><link name="base_link"/><link name="a"/><link name="b"/><link name="c"/>
+TEST(KneeStoppers, FromTheUrdfLowerLimits) {
+  const std::string urdf =
+      R"(<robot name="w"><link name="base_link"/><link name="a"/><link name="b"/><link name="c"/>
     <joint name="hip" type="revolute"><parent link="base_link"/><child link="a"/><axis xyz="0 1 0"/>
       <limit lower="-1.5" upper="1.5" effort="10" velocity="10"/></joint>
     <joint name="inner_knee" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/>
@@ -169,5 +185,11 @@ TEST(KneeStoppers, FromTheUrdfLowerLimits)
   EXPECT_DOUBLE_EQ(outer, 0.0);
   std::string bad = urdf;
   bad.replace(bad.find("outer_knee"), 10, "outer_kne3");
-  EXPECT_NE(walker_control::kneeStoppersFromUrdf(bad, &inner, &outer).find("outer_knee"), std::string::npos);
+  EXPECT_NE(walker_control::kneeStoppersFromUrdf(bad, &inner, &outer).find("outer_knee"),
+            std::string::npos);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }

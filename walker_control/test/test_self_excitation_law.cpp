@@ -5,12 +5,9 @@
 #include <cmath>
 #include <limits>
 
-namespace walker_control
-{
-namespace
-{
-SelfExcitationLaw lawWith(double k, double max_torque, Theta3Source source)
-{
+namespace walker_control {
+namespace {
+SelfExcitationLaw lawWith(double k, double max_torque, Theta3Source source) {
   SelfExcitationConfig config;
   config.gain_nm_per_rad = k;
   config.max_torque_nm = max_torque;
@@ -19,31 +16,27 @@ SelfExcitationLaw lawWith(double k, double max_torque, Theta3Source source)
 }
 }  // namespace
 
-TEST(SelfExcitationLaw, TorqueIsMinusKTimesTheta3)
-{
+TEST(SelfExcitationLaw, TorqueIsMinusKTimesTheta3) {
   const SelfExcitationLaw law = lawWith(6.0, 100.0, Theta3Source::kGroundTruth);
   EXPECT_DOUBLE_EQ(law.swingThighTorque(0.1), -0.6);
   EXPECT_DOUBLE_EQ(law.swingThighTorque(-0.2), 1.2);
   EXPECT_DOUBLE_EQ(law.swingThighTorque(0.0), 0.0);
 }
 
-TEST(SelfExcitationLaw, SaturatesAtMaxTorque)
-{
+TEST(SelfExcitationLaw, SaturatesAtMaxTorque) {
   const SelfExcitationLaw law = lawWith(6.0, 0.5, Theta3Source::kGroundTruth);
   EXPECT_DOUBLE_EQ(law.swingThighTorque(1.0), -0.5);
   EXPECT_DOUBLE_EQ(law.swingThighTorque(-1.0), 0.5);
 }
 
-TEST(SelfExcitationLaw, ZeroWhileTheSwingKneeIsLocked)
-{
+TEST(SelfExcitationLaw, ZeroWhileTheSwingKneeIsLocked) {
   const SelfExcitationLaw law = lawWith(6.0, 10.0, Theta3Source::kGroundTruth);
   JointAngles joints;
   EXPECT_DOUBLE_EQ(law.hipMotorTorque(joints, SwingLeg::kInner, false, 0.3), 0.0);
   EXPECT_DOUBLE_EQ(law.hipMotorTorque(joints, SwingLeg::kInner, true, 0.3), -1.8);
 }
 
-TEST(SelfExcitationLaw, MapsT2OntoTheHipMotorForEitherSwingLeg)
-{
+TEST(SelfExcitationLaw, MapsT2OntoTheHipMotorForEitherSwingLeg) {
   // The motor drives the inner leg: T2 on the inner leg is +torque, on the outer pair -torque.
   EXPECT_DOUBLE_EQ(SelfExcitationLaw::hipMotorTorqueFromSwingTorque(1.5, SwingLeg::kInner), 1.5);
   EXPECT_DOUBLE_EQ(SelfExcitationLaw::hipMotorTorqueFromSwingTorque(1.5, SwingLeg::kOuter), -1.5);
@@ -53,8 +46,7 @@ TEST(SelfExcitationLaw, MapsT2OntoTheHipMotorForEitherSwingLeg)
                      0.7);
 }
 
-TEST(Eq10, ExactWhenTheThighsAreSymmetricAboutTheVertical)
-{
+TEST(Eq10, ExactWhenTheThighsAreSymmetricAboutTheVertical) {
   // Stance thigh at -a, swing thigh at +a, swing shank at +a + beta: theta3 = a + beta.
   const double a = 0.2, beta = 0.35;
   JointAngles inner_swings;
@@ -67,8 +59,7 @@ TEST(Eq10, ExactWhenTheThighsAreSymmetricAboutTheVertical)
   EXPECT_NEAR(SelfExcitationLaw::estimateTheta3(outer_swings, SwingLeg::kOuter), a + beta, 1e-15);
 }
 
-TEST(Eq10, ErrsByTheThighsAsymmetry)
-{
+TEST(Eq10, ErrsByTheThighsAsymmetry) {
   // Stance thigh at -0.1, swing thigh at +0.3: the estimate is (0.4)/2 + beta, not 0.3 + beta.
   JointAngles joints;
   joints.hip_rad = 0.4;
@@ -78,8 +69,7 @@ TEST(Eq10, ErrsByTheThighsAsymmetry)
   EXPECT_NEAR(law.hipMotorTorque(joints, SwingLeg::kInner, true, 0.5), -2.0, 1e-15);
 }
 
-TEST(SelfExcitationLaw, ValidateNamesTheBadField)
-{
+TEST(SelfExcitationLaw, ValidateNamesTheBadField) {
   SelfExcitationConfig config;
   config.max_torque_nm = 0.0;
   EXPECT_NE(SelfExcitationLaw::validate(config).find("max_torque_nm"), std::string::npos);
@@ -89,8 +79,7 @@ TEST(SelfExcitationLaw, ValidateNamesTheBadField)
   EXPECT_TRUE(SelfExcitationLaw::validate(SelfExcitationConfig()).empty());
 }
 
-TEST(GaitPhaseEstimator, FreesAndLocksTheSwingKneeWithHysteresis)
-{
+TEST(GaitPhaseEstimator, FreesAndLocksTheSwingKneeWithHysteresis) {
   GaitPhaseEstimator estimator(PhaseEstimatorConfig(), SwingLeg::kInner);
   JointAngles joints;
   joints.inner_knee_rad = 0.01;  // below free_above
@@ -108,8 +97,7 @@ TEST(GaitPhaseEstimator, FreesAndLocksTheSwingKneeWithHysteresis)
   EXPECT_EQ(estimator.swingLeg(), SwingLeg::kInner);
 }
 
-TEST(GaitPhaseEstimator, TheOtherKneeFlexingMeansTheLegsSwapped)
-{
+TEST(GaitPhaseEstimator, TheOtherKneeFlexingMeansTheLegsSwapped) {
   PhaseEstimatorConfig config;
   config.inner_stopper_rad = -0.035;
   config.outer_stopper_rad = -0.035;

@@ -3,12 +3,10 @@
 #include <cmath>
 #include <sstream>
 
-namespace walker_sim
-{
+namespace walker_sim {
 const char* legName(Leg leg) { return leg == Leg::kInner ? "inner" : "outer"; }
 
-SegmentParameters uniformBar(double mass_kg, double length_m)
-{
+SegmentParameters uniformBar(double mass_kg, double length_m) {
   SegmentParameters bar;
   bar.mass_kg = mass_kg;
   bar.length_m = length_m;
@@ -17,11 +15,9 @@ SegmentParameters uniformBar(double mass_kg, double length_m)
   return bar;
 }
 
-WalkerParameters WalkerParameters::paperUniform()
-{
+WalkerParameters WalkerParameters::paperUniform() {
   WalkerParameters p;
-  for (auto& leg : p.legs)
-  {
+  for (auto& leg : p.legs) {
     leg.thigh = uniformBar(2.0, 0.4);
     leg.shank = uniformBar(2.0, 0.4);
     leg.knee_damping_nms = 0.15;
@@ -30,14 +26,11 @@ WalkerParameters WalkerParameters::paperUniform()
   return p;
 }
 
-namespace
-{
+namespace {
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
-void checkSegment(const SegmentParameters& s, const std::string& name, std::ostringstream& error)
-{
-  if (!error.str().empty())
-    return;
+void checkSegment(const SegmentParameters& s, const std::string& name, std::ostringstream& error) {
+  if (!error.str().empty()) return;
   if (!positive(s.mass_kg))
     error << name << ".mass_kg must be > 0, got " << s.mass_kg;
   else if (!positive(s.length_m))
@@ -49,26 +42,21 @@ void checkSegment(const SegmentParameters& s, const std::string& name, std::ostr
 }
 }  // namespace
 
-std::string validate(const WalkerParameters& p)
-{
+std::string validate(const WalkerParameters& p) {
   std::ostringstream error;
-  for (Leg leg : {Leg::kInner, Leg::kOuter})
-  {
+  for (Leg leg : {Leg::kInner, Leg::kOuter}) {
     const LegParameters& l = p.leg(leg);
     const std::string name = std::string(legName(leg)) + "_leg";
     checkSegment(l.thigh, name + ".thigh", error);
     checkSegment(l.shank, name + ".shank", error);
-    if (!error.str().empty())
-      break;
+    if (!error.str().empty()) break;
     if (!std::isfinite(l.knee_offset_rad) || std::abs(l.knee_offset_rad) > 0.5)
       error << name << ".knee_offset_rad must be in [-0.5, 0.5], got " << l.knee_offset_rad;
     else if (!std::isfinite(l.knee_damping_nms) || l.knee_damping_nms < 0.0)
       error << name << ".knee_damping_nms must be >= 0, got " << l.knee_damping_nms;
-    if (!error.str().empty())
-      break;
+    if (!error.str().empty()) break;
   }
-  if (!error.str().empty())
-    return error.str();
+  if (!error.str().empty()) return error.str();
   if (!std::isfinite(p.hip_damping_nms) || p.hip_damping_nms < 0.0)
     error << "hip_damping_nms must be >= 0, got " << p.hip_damping_nms;
   else if (!std::isfinite(p.slope_rad) || std::abs(p.slope_rad) > 0.3)

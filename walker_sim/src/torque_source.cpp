@@ -1,26 +1,21 @@
 #include "walker_sim/torque_source.h"
 
-namespace walker_sim
-{
-namespace
-{
+namespace walker_sim {
+namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-walker_control::JointAngles jointAngles(const WalkerModel& model, Leg stance, const Vector3& theta)
-{
+walker_control::JointAngles jointAngles(const WalkerModel& model, Leg stance,
+                                        const Vector3& theta) {
   const double stance_thigh = theta[0] - kPi;
   const double stance_knee = -model.parameters().leg(stance).knee_offset_rad;
   const double swing_knee = theta[2] - theta[1];
   walker_control::JointAngles joints;
-  if (stance == Leg::kInner)
-  {
+  if (stance == Leg::kInner) {
     joints.hip_rad = stance_thigh - theta[1];
     joints.inner_knee_rad = stance_knee;
     joints.outer_knee_rad = swing_knee;
-  }
-  else
-  {
+  } else {
     joints.hip_rad = theta[1] - stance_thigh;
     joints.inner_knee_rad = swing_knee;
     joints.outer_knee_rad = stance_knee;
@@ -28,25 +23,20 @@ walker_control::JointAngles jointAngles(const WalkerModel& model, Leg stance, co
   return joints;
 }
 
-walker_control::JointAngles jointRates(Leg stance, const Vector3& omega)
-{
+walker_control::JointAngles jointRates(Leg stance, const Vector3& omega) {
   walker_control::JointAngles rates;
   const double swing_knee = omega[2] - omega[1];
-  if (stance == Leg::kInner)
-  {
+  if (stance == Leg::kInner) {
     rates.hip_rad = omega[0] - omega[1];
     rates.outer_knee_rad = swing_knee;
-  }
-  else
-  {
+  } else {
     rates.hip_rad = omega[1] - omega[0];
     rates.inner_knee_rad = swing_knee;
   }
   return rates;
 }
 
-double SelfExcitationTorque::hipTorqueNm(const TorqueQuery& query)
-{
+double SelfExcitationTorque::hipTorqueNm(const TorqueQuery& query) {
   return law_.hipMotorTorque(jointAngles(model_, query.stance, query.theta_rad),
                              swingLegOf(query.stance), query.phase == Phase::kKneeFree,
                              model_.trueTheta3(query.theta_rad));

@@ -8,16 +8,13 @@
 #include <fstream>
 #include <sstream>
 
-namespace walker_sim
-{
-namespace
-{
+namespace walker_sim {
+namespace {
 constexpr double kOffAxisTolerance_m = 1e-6;
 
 Eigen::Vector3d toEigen(const urdf::Vector3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
 
-urdf::LinkConstSharedPtr requireLink(const urdf::ModelInterface& model, const std::string& name)
-{
+urdf::LinkConstSharedPtr requireLink(const urdf::ModelInterface& model, const std::string& name) {
   urdf::LinkConstSharedPtr link = model.getLink(name);
   if (!link)
     throw UrdfError("URDF has no link '" + name + "' (the walker's tree: docs/conventions.md)");
@@ -25,14 +22,14 @@ urdf::LinkConstSharedPtr requireLink(const urdf::ModelInterface& model, const st
 }
 
 urdf::JointConstSharedPtr requireJoint(const urdf::ModelInterface& model, const std::string& name,
-                                       const std::string& parent, const std::string& child)
-{
+                                       const std::string& parent, const std::string& child) {
   urdf::JointConstSharedPtr joint = model.getJoint(name);
   if (!joint)
     throw UrdfError("URDF has no joint '" + name + "' (the walker's tree: docs/conventions.md)");
   if (joint->parent_link_name != parent || joint->child_link_name != child)
-    throw UrdfError("joint '" + name + "' must join '" + parent + "' to '" + child + "', it joins '" +
-                    joint->parent_link_name + "' to '" + joint->child_link_name + "'");
+    throw UrdfError("joint '" + name + "' must join '" + parent + "' to '" + child +
+                    "', it joins '" + joint->parent_link_name + "' to '" + joint->child_link_name +
+                    "'");
   if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::CONTINUOUS)
     throw UrdfError("joint '" + name + "' must be revolute");
   const Eigen::Vector3d axis = toEigen(joint->axis).normalized();
@@ -43,52 +40,48 @@ urdf::JointConstSharedPtr requireJoint(const urdf::ModelInterface& model, const 
 
 // The distal point of a segment: the origin of its child joint (knee) or of its foot link.
 Eigen::Vector3d distalPoint(const urdf::ModelInterface& model, const std::string& link_name,
-                            const std::string& child_joint)
-{
+                            const std::string& child_joint) {
   if (!child_joint.empty())
     return toEigen(model.getJoint(child_joint)->parent_to_joint_origin_transform.position);
   urdf::LinkConstSharedPtr link = requireLink(model, link_name);
   for (const auto& joint : link->child_joints)
     if (joint->type == urdf::Joint::FIXED)
       return toEigen(joint->parent_to_joint_origin_transform.position);
-  throw UrdfError("link '" + link_name + "' has no fixed child (its foot): the shank's length is unknown");
+  throw UrdfError("link '" + link_name +
+                  "' has no fixed child (its foot): the shank's length is unknown");
 }
 
-struct Segment
-{
+struct Segment {
   SegmentParameters parameters;
   Eigen::Vector3d axis;
 };
 
 Segment readSegment(const urdf::ModelInterface& model, const std::string& link_name,
-                    const std::string& child_joint)
-{
+                    const std::string& child_joint) {
   urdf::LinkConstSharedPtr link = requireLink(model, link_name);
   const auto& inertial = link->inertial;
-  if (!inertial)
-    throw UrdfError("link '" + link_name + "' has no <inertial>");
+  if (!inertial) throw UrdfError("link '" + link_name + "' has no <inertial>");
   std::ostringstream bad;
   if (!(inertial->mass > 0.0) || !std::isfinite(inertial->mass))
     bad << "mass must be > 0, got " << inertial->mass;
   Eigen::Matrix3d inertia;
-  inertia << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy, inertial->iyz,
-      inertial->ixz, inertial->iyz, inertial->izz;
-  if (bad.str().empty())
-  {
+  inertia << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy,
+      inertial->iyz, inertial->ixz, inertial->iyz, inertial->izz;
+  if (bad.str().empty()) {
     if (!inertia.allFinite())
       bad << "inertia has non-finite entries";
-    else
-    {
-      const Eigen::Vector3d principal = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
+    else {
+      const Eigen::Vector3d principal =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
       if (!(principal.minCoeff() > 0.0))
-        bad << "inertia is not positive definite (smallest principal moment " << principal.minCoeff() << ")";
+        bad << "inertia is not positive definite (smallest principal moment "
+            << principal.minCoeff() << ")";
       else if (principal[0] + principal[1] < principal[2] * (1.0 - 1e-12))
         bad << "inertia violates the triangle inequality (" << principal[0] << " + " << principal[1]
             << " < " << principal[2] << ")";
     }
   }
-  if (!bad.str().empty())
-    throw UrdfError("link '" + link_name + "': " + bad.str());
+  if (!bad.str().empty()) throw UrdfError("link '" + link_name + "': " + bad.str());
 
   const Eigen::Vector3d distal = distalPoint(model, link_name, child_joint);
   Segment s;
@@ -103,20 +96,23 @@ Segment readSegment(const urdf::ModelInterface& model, const std::string& link_n
   const Eigen::Vector3d com_planar(com.x(), 0.0, com.z());
   s.parameters.com_m = com_planar.dot(s.axis);
   if ((com_planar - s.parameters.com_m * s.axis).norm() > kOffAxisTolerance_m)
-    throw UrdfError("link '" + link_name + "': centre of mass is off the leg axis in the sagittal plane");
+    throw UrdfError("link '" + link_name +
+                    "': centre of mass is off the leg axis in the sagittal plane");
   s.parameters.mass_kg = inertial->mass;
   s.parameters.inertia_kgm2 = inertia_link(1, 1);
   return s;
 }
 
-SegmentParameters sumPair(const Segment& a, const Segment& b, const std::string& what)
-{
+SegmentParameters sumPair(const Segment& a, const Segment& b, const std::string& what) {
   if (std::abs(a.parameters.length_m - b.parameters.length_m) > 1e-9)
-    throw UrdfError("the two outer " + what + "s differ in length; the outer pair must move as one");
+    throw UrdfError("the two outer " + what +
+                    "s differ in length; the outer pair must move as one");
   SegmentParameters sum;
   sum.length_m = a.parameters.length_m;
   sum.mass_kg = a.parameters.mass_kg + b.parameters.mass_kg;
-  sum.com_m = (a.parameters.mass_kg * a.parameters.com_m + b.parameters.mass_kg * b.parameters.com_m) / sum.mass_kg;
+  sum.com_m =
+      (a.parameters.mass_kg * a.parameters.com_m + b.parameters.mass_kg * b.parameters.com_m) /
+      sum.mass_kg;
   const double da = a.parameters.com_m - sum.com_m;
   const double db = b.parameters.com_m - sum.com_m;
   sum.inertia_kgm2 = a.parameters.inertia_kgm2 + b.parameters.inertia_kgm2 +
@@ -124,10 +120,10 @@ SegmentParameters sumPair(const Segment& a, const Segment& b, const std::string&
   return sum;
 }
 
-void readKnee(const urdf::JointConstSharedPtr& knee, LegParameters* leg)
-{
+void readKnee(const urdf::JointConstSharedPtr& knee, LegParameters* leg) {
   if (!knee->limits)
-    throw UrdfError("joint '" + knee->name + "' has no <limit>: its lower limit is the knee stopper");
+    throw UrdfError("joint '" + knee->name +
+                    "' has no <limit>: its lower limit is the knee stopper");
   leg->knee_offset_rad = -knee->limits->lower;
   leg->knee_damping_nms = knee->dynamics ? knee->dynamics->damping : 0.0;
   if (leg->knee_damping_nms < 0.0)
@@ -135,24 +131,23 @@ void readKnee(const urdf::JointConstSharedPtr& knee, LegParameters* leg)
 }
 }  // namespace
 
-WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml)
-{
+WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml) {
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
-  if (!model)
-    throw UrdfError("robot description is not a valid URDF (urdfdom could not parse it)");
+  if (!model) throw UrdfError("robot description is not a valid URDF (urdfdom could not parse it)");
   const urdf::ModelInterface& m = *model;
 
   const urdf::JointConstSharedPtr hip = requireJoint(m, "hip", "base_link", "inner_thigh");
-  const urdf::JointConstSharedPtr inner_knee = requireJoint(m, "inner_knee", "inner_thigh", "inner_shank");
+  const urdf::JointConstSharedPtr inner_knee =
+      requireJoint(m, "inner_knee", "inner_thigh", "inner_shank");
   const urdf::JointConstSharedPtr outer_knee =
       requireJoint(m, "outer_knee", "outer_left_thigh", "outer_left_shank");
   requireJoint(m, "outer_knee_right", "outer_right_thigh", "outer_right_shank");
-  for (const char* thigh : {"outer_left_thigh", "outer_right_thigh"})
-  {
+  for (const char* thigh : {"outer_left_thigh", "outer_right_thigh"}) {
     urdf::LinkConstSharedPtr link = requireLink(m, thigh);
     if (!link->parent_joint || link->parent_joint->parent_link_name != "base_link" ||
         link->parent_joint->type != urdf::Joint::FIXED)
-      throw UrdfError(std::string("link '") + thigh + "' must hang from 'base_link' by a fixed joint");
+      throw UrdfError(std::string("link '") + thigh +
+                      "' must hang from 'base_link' by a fixed joint");
   }
 
   WalkerParameters p;
@@ -164,22 +159,19 @@ WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml)
   LegParameters& outer = p.leg(Leg::kOuter);
   outer.thigh = sumPair(readSegment(m, "outer_left_thigh", "outer_knee"),
                         readSegment(m, "outer_right_thigh", "outer_knee_right"), "thigh");
-  outer.shank = sumPair(readSegment(m, "outer_left_shank", ""), readSegment(m, "outer_right_shank", ""),
-                        "shank");
+  outer.shank = sumPair(readSegment(m, "outer_left_shank", ""),
+                        readSegment(m, "outer_right_shank", ""), "shank");
   readKnee(outer_knee, &outer);
   p.hip_damping_nms = hip->dynamics ? hip->dynamics->damping : 0.0;
 
   const std::string error = validate(p);
-  if (!error.empty())
-    throw UrdfError("URDF gives invalid walker parameters: " + error);
+  if (!error.empty()) throw UrdfError("URDF gives invalid walker parameters: " + error);
   return p;
 }
 
-WalkerParameters loadWalkerFromUrdfFile(const std::string& path)
-{
+WalkerParameters loadWalkerFromUrdfFile(const std::string& path) {
   std::ifstream file(path);
-  if (!file)
-    throw UrdfError("cannot open URDF file '" + path + "'");
+  if (!file) throw UrdfError("cannot open URDF file '" + path + "'");
   std::stringstream text;
   text << file.rdbuf();
   return loadWalkerFromUrdfString(text.str());

@@ -5,27 +5,22 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace walker_sim
-{
-namespace
-{
+namespace walker_sim {
+namespace {
 constexpr double kPi = 3.14159265358979323846;
 Vector2 direction(double phi) { return Vector2(std::sin(phi), -std::cos(phi)); }
 Vector2 directionRate(double phi) { return Vector2(std::cos(phi), std::sin(phi)); }
 }  // namespace
 
-Vector2 chainPoint(const Vector4& d, const Vector4& phi)
-{
+Vector2 chainPoint(const Vector4& d, const Vector4& phi) {
   Vector2 p = Vector2::Zero();
-  for (int k = 0; k < 4; ++k)
-    p += d[k] * direction(phi[k]);
+  for (int k = 0; k < 4; ++k) p += d[k] * direction(phi[k]);
   return p;
 }
 
 // The equations reduced to the phase-1 coordinates: the symmetric mass matrix m, the right-hand
 // side r = Q - h - dV/dtheta, and the free-body rows 0 and 3 (the shanks') for the knee torques.
-struct WalkerModel::Terms
-{
+struct WalkerModel::Terms {
   double m00, m01, m02, m11, m12, m22;
   double r0, r1, r2;
   double row0[4], row3[4];  // M_phi(0, :) and M_phi(3, :)
@@ -33,14 +28,13 @@ struct WalkerModel::Terms
 };
 
 WalkerModel::WalkerModel(const WalkerParameters& parameters)
-  : parameters_(parameters), sin_slope_(std::sin(parameters.slope_rad)), cos_slope_(std::cos(parameters.slope_rad))
-{
+    : parameters_(parameters),
+      sin_slope_(std::sin(parameters.slope_rad)),
+      cos_slope_(std::cos(parameters.slope_rad)) {
   const std::string error = validate(parameters_);
-  if (!error.empty())
-    throw std::invalid_argument("walker parameters: " + error);
+  if (!error.empty()) throw std::invalid_argument("walker parameters: " + error);
 
-  for (Leg stance : {Leg::kInner, Leg::kOuter})
-  {
+  for (Leg stance : {Leg::kInner, Leg::kOuter}) {
     const LegParameters& s = parameters_.leg(stance);
     const LegParameters& w = parameters_.leg(otherLeg(stance));
     Chain& c = chains_[index(stance)];
@@ -73,53 +67,44 @@ WalkerModel::WalkerModel(const WalkerParameters& parameters)
     // phi0 - phi1 = -phi_off: the locked stance knee's constant coupling.
     c.stance_knee_coupling_cos = c.inertia_matrix(0, 1) * std::cos(s.knee_offset_rad);
     c.stance_knee_coupling_sin = c.inertia_matrix(0, 1) * std::sin(-s.knee_offset_rad);
-    c.stance_leg_inertia = c.inertia_matrix(0, 0) + c.inertia[0] + 2.0 * c.stance_knee_coupling_cos +
-                           c.inertia_matrix(1, 1) + c.inertia[1];
+    c.stance_leg_inertia = c.inertia_matrix(0, 0) + c.inertia[0] +
+                           2.0 * c.stance_knee_coupling_cos + c.inertia_matrix(1, 1) + c.inertia[1];
   }
 }
 
-Vector4 WalkerModel::bodyAngles(Leg stance, const Vector3& theta) const
-{
+Vector4 WalkerModel::bodyAngles(Leg stance, const Vector3& theta) const {
   const double thigh = theta[0] - kPi;
   return Vector4(thigh - chain(stance).stance_offset_rad, thigh, theta[1], theta[2]);
 }
 
-namespace
-{
+namespace {
 Vector4 bodyRates(const Vector3& omega) { return Vector4(omega[0], omega[0], omega[1], omega[2]); }
 }  // namespace
 
-double WalkerModel::swingTorque(Leg stance, double hip_torque_nm)
-{
+double WalkerModel::swingTorque(Leg stance, double hip_torque_nm) {
   // The motor drives the inner leg: T2 = +tau when the inner leg swings.
   return stance == Leg::kOuter ? hip_torque_nm : -hip_torque_nm;
 }
 
-double WalkerModel::hipMotorTorque(Leg stance, double swing_torque_nm)
-{
+double WalkerModel::hipMotorTorque(Leg stance, double swing_torque_nm) {
   return swingTorque(stance, swing_torque_nm);
 }
 
-void SinCosCache::evaluate(const Vector3& theta, double s[3], double c[3])
-{
+void SinCosCache::evaluate(const Vector3& theta, double s[3], double c[3]) {
   bool near = valid_;
   for (int i = 0; i < 3 && near; ++i)
     near = std::abs(theta[i] - reference_[i]) <= kMaxIncrement_rad;
-  if (!near)
-  {
-    for (int i = 0; i < 3; ++i)
-      ::sincos(theta[i], &sin_[i], &cos_[i]);
+  if (!near) {
+    for (int i = 0; i < 3; ++i) ::sincos(theta[i], &sin_[i], &cos_[i]);
     reference_ = theta;
     valid_ = true;
-    for (int i = 0; i < 3; ++i)
-    {
+    for (int i = 0; i < 3; ++i) {
       s[i] = sin_[i];
       c[i] = cos_[i];
     }
     return;
   }
-  for (int i = 0; i < 3; ++i)
-  {
+  for (int i = 0; i < 3; ++i) {
     const double d = theta[i] - reference_[i];
     const double d2 = d * d;
     // Taylor series to d^9 and d^10: the remainder is below 1e-21 for |d| <= 0.05.
@@ -133,15 +118,14 @@ void SinCosCache::evaluate(const Vector3& theta, double s[3], double c[3])
   }
 }
 
-WalkerModel::Trig WalkerModel::trig(const Chain& c, const Vector3& theta, SinCosCache* cache) const
-{
+WalkerModel::Trig WalkerModel::trig(const Chain& c, const Vector3& theta,
+                                    SinCosCache* cache) const {
   Trig t;
   double sines[3], cosines[3];
   if (cache)
     cache->evaluate(theta, sines, cosines);
   else
-    for (int i = 0; i < 3; ++i)
-      ::sincos(theta[i], &sines[i], &cosines[i]);
+    for (int i = 0; i < 3; ++i) ::sincos(theta[i], &sines[i], &cosines[i]);
   // phi1 = theta1 - pi; phi0 = phi1 - stance offset, by a fixed rotation.
   t.s[1] = -sines[0];
   t.c[1] = -cosines[0];
@@ -155,8 +139,7 @@ WalkerModel::Trig WalkerModel::trig(const Chain& c, const Vector3& theta, SinCos
 }
 
 void WalkerModel::evaluate(const Chain& c, const Trig& trig, const Vector4& rate,
-                           double swing_torque, Terms* t) const
-{
+                           double swing_torque, Terms* t) const {
   const double* s = trig.s;
   const double* co = trig.c;
   const Matrix4& d = c.inertia_matrix;
@@ -179,7 +162,8 @@ void WalkerModel::evaluate(const Chain& c, const Trig& trig, const Vector4& rate
 
   // Centripetal terms h_k = sum_l D_kl sin(phi_k - phi_l) phi_l'^2; phi0' = phi1'.
   const double h0 = c.stance_knee_coupling_sin * r_stance + d(0, 2) * s02 * r2 + d(0, 3) * s03 * r3;
-  const double h1 = -c.stance_knee_coupling_sin * r_stance + d(1, 2) * s12 * r2 + d(1, 3) * s13 * r3;
+  const double h1 =
+      -c.stance_knee_coupling_sin * r_stance + d(1, 2) * s12 * r2 + d(1, 3) * s13 * r3;
   const double h2 = -(d(0, 2) * s02 + d(1, 2) * s12) * r_stance + d(2, 3) * s23 * r3;
   const double h3 = -(d(0, 3) * s03 + d(1, 3) * s13) * r_stance - d(2, 3) * s23 * r2;
   const double g = parameters_.gravity_mps2;
@@ -206,10 +190,8 @@ void WalkerModel::evaluate(const Chain& c, const Trig& trig, const Vector4& rate
   t->row3[3] = t->m22;
 }
 
-Vector3 WalkerModel::solve(const Terms& t, Phase phase) const
-{
-  if (phase == Phase::kKneeFree)
-  {
+Vector3 WalkerModel::solve(const Terms& t, Phase phase) const {
+  if (phase == Phase::kKneeFree) {
     // Symmetric 3x3 by its adjugate.
     const double a00 = t.m11 * t.m22 - t.m12 * t.m12;
     const double a01 = t.m02 * t.m12 - t.m01 * t.m22;
@@ -231,8 +213,7 @@ Vector3 WalkerModel::solve(const Terms& t, Phase phase) const
   return Vector3(a0, a1, a1);
 }
 
-Matrix3 WalkerModel::massMatrix(Leg stance, const Vector3& theta) const
-{
+Matrix3 WalkerModel::massMatrix(Leg stance, const Vector3& theta) const {
   Terms t;
   const Chain& c = chain(stance);
   evaluate(c, trig(c, theta), Vector4::Zero(), 0.0, &t);
@@ -241,26 +222,21 @@ Matrix3 WalkerModel::massMatrix(Leg stance, const Vector3& theta) const
   return m;
 }
 
-namespace
-{
-Vector3 toCoordinates(const Vector4& body)
-{
-  return Vector3(body[0] + body[1], body[2], body[3]);
-}
+namespace {
+Vector3 toCoordinates(const Vector4& body) { return Vector3(body[0] + body[1], body[2], body[3]); }
 }  // namespace
 
-Vector3 WalkerModel::gravityForces(Leg stance, const Vector3& theta) const
-{
+Vector3 WalkerModel::gravityForces(Leg stance, const Vector3& theta) const {
   const Chain& c = chain(stance);
   const Vector4 phi = bodyAngles(stance, theta);
   Vector4 dv;
   for (int k = 0; k < 4; ++k)
-    dv[k] = parameters_.gravity_mps2 * c.gravity_moment[k] * std::sin(phi[k] + parameters_.slope_rad);
+    dv[k] =
+        parameters_.gravity_mps2 * c.gravity_moment[k] * std::sin(phi[k] + parameters_.slope_rad);
   return toCoordinates(dv);
 }
 
-Vector3 WalkerModel::velocityForces(Leg stance, const Vector3& theta, const Vector3& omega) const
-{
+Vector3 WalkerModel::velocityForces(Leg stance, const Vector3& theta, const Vector3& omega) const {
   const Chain& c = chain(stance);
   const Vector4 phi = bodyAngles(stance, theta);
   const Vector4 rate = bodyRates(omega);
@@ -272,18 +248,15 @@ Vector3 WalkerModel::velocityForces(Leg stance, const Vector3& theta, const Vect
 }
 
 Vector3 WalkerModel::accelerations(Leg stance, Phase phase, const Vector3& theta,
-                                   const Vector3& omega, double hip_torque_nm) const
-{
+                                   const Vector3& omega, double hip_torque_nm) const {
   return accelerations(stance, phase, theta, omega, hip_torque_nm, nullptr);
 }
 
-double WalkerModel::kineticEnergy(Leg stance, const Vector3& theta, const Vector3& omega) const
-{
+double WalkerModel::kineticEnergy(Leg stance, const Vector3& theta, const Vector3& omega) const {
   return 0.5 * omega.dot(massMatrix(stance, theta) * omega);
 }
 
-double WalkerModel::potentialEnergy(Leg stance, const Vector3& theta) const
-{
+double WalkerModel::potentialEnergy(Leg stance, const Vector3& theta) const {
   const Chain& c = chain(stance);
   const Vector4 phi = bodyAngles(stance, theta);
   double v = 0.0;
@@ -292,48 +265,39 @@ double WalkerModel::potentialEnergy(Leg stance, const Vector3& theta) const
   return v;
 }
 
-double WalkerModel::footPotentialEnergy(double stance_foot_m) const
-{
+double WalkerModel::footPotentialEnergy(double stance_foot_m) const {
   // The foot at paper-x = -stance_foot_m on a floor that descends toward -x.
   return -totalMass() * parameters_.gravity_mps2 * std::sin(parameters_.slope_rad) * stance_foot_m;
 }
 
 double WalkerModel::totalMass() const { return chain(Leg::kInner).mass.sum(); }
 
-Vector2 WalkerModel::hipPosition(Leg stance, const Vector3& theta) const
-{
+Vector2 WalkerModel::hipPosition(Leg stance, const Vector3& theta) const {
   return chainPoint(chain(stance).d_hip, bodyAngles(stance, theta));
 }
 
-Vector2 WalkerModel::stanceKneePosition(Leg stance, const Vector3& theta) const
-{
+Vector2 WalkerModel::stanceKneePosition(Leg stance, const Vector3& theta) const {
   return chainPoint(chain(stance).d_stance_knee, bodyAngles(stance, theta));
 }
 
-Vector2 WalkerModel::swingKneePosition(Leg stance, const Vector3& theta) const
-{
+Vector2 WalkerModel::swingKneePosition(Leg stance, const Vector3& theta) const {
   return chainPoint(chain(stance).d_swing_knee, bodyAngles(stance, theta));
 }
 
-Vector2 WalkerModel::swingTipPosition(Leg stance, const Vector3& theta) const
-{
+Vector2 WalkerModel::swingTipPosition(Leg stance, const Vector3& theta) const {
   return chainPoint(chain(stance).d_tip, bodyAngles(stance, theta));
 }
 
-namespace
-{
-Vector2 chainVelocity(const Vector4& d, const Vector4& phi, const Vector4& rate)
-{
+namespace {
+Vector2 chainVelocity(const Vector4& d, const Vector4& phi, const Vector4& rate) {
   Vector2 v = Vector2::Zero();
-  for (int k = 0; k < 4; ++k)
-    v += d[k] * rate[k] * directionRate(phi[k]);
+  for (int k = 0; k < 4; ++k) v += d[k] * rate[k] * directionRate(phi[k]);
   return v;
 }
 }  // namespace
 
 WalkerModel::EventKinematics WalkerModel::eventKinematics(Leg stance, const Vector3& theta,
-                                                          const Vector3& omega) const
-{
+                                                          const Vector3& omega) const {
   const Trig t = trig(chain(stance), theta);
   EventKinematics k;
   eventKinematics(stance, omega, &t, &k);
@@ -341,8 +305,7 @@ WalkerModel::EventKinematics WalkerModel::eventKinematics(Leg stance, const Vect
 }
 
 void WalkerModel::eventKinematics(Leg stance, const Vector3& omega, const void* trig_values,
-                                  EventKinematics* out) const
-{
+                                  EventKinematics* out) const {
   const Chain& c = chain(stance);
   const Trig& t = *static_cast<const Trig*>(trig_values);
   const Vector4 rate = bodyRates(omega);
@@ -350,51 +313,43 @@ void WalkerModel::eventKinematics(Leg stance, const Vector3& omega, const void* 
   k.tip.setZero();
   k.tip_velocity.setZero();
   k.hip.setZero();
-  for (int b = 0; b < 4; ++b)
-  {
+  for (int b = 0; b < 4; ++b) {
     k.tip += c.d_tip[b] * Vector2(t.s[b], -t.c[b]);
     k.tip_velocity += c.d_tip[b] * rate[b] * Vector2(t.c[b], t.s[b]);
     k.hip += c.d_hip[b] * Vector2(t.s[b], -t.c[b]);
   }
 }
 
-Vector2 WalkerModel::swingTipVelocity(Leg stance, const Vector3& theta, const Vector3& omega) const
-{
+Vector2 WalkerModel::swingTipVelocity(Leg stance, const Vector3& theta,
+                                      const Vector3& omega) const {
   return chainVelocity(chain(stance).d_tip, bodyAngles(stance, theta), bodyRates(omega));
 }
 
-Vector2 WalkerModel::hipVelocity(Leg stance, const Vector3& theta, const Vector3& omega) const
-{
+Vector2 WalkerModel::hipVelocity(Leg stance, const Vector3& theta, const Vector3& omega) const {
   return chainVelocity(chain(stance).d_hip, bodyAngles(stance, theta), bodyRates(omega));
 }
 
 void WalkerModel::bodyCentres(Leg stance, const Vector3& theta, const Vector3& omega,
                               Eigen::Matrix<double, 2, 4>* position,
-                              Eigen::Matrix<double, 2, 4>* velocity) const
-{
+                              Eigen::Matrix<double, 2, 4>* velocity) const {
   const Chain& c = chain(stance);
   const Vector4 phi = bodyAngles(stance, theta);
   const Vector4 rate = bodyRates(omega);
-  for (int b = 0; b < 4; ++b)
-  {
+  for (int b = 0; b < 4; ++b) {
     const Vector4 d = c.d_com.row(b).transpose();
-    if (position)
-      position->col(b) = chainPoint(d, phi);
-    if (velocity)
-      velocity->col(b) = chainVelocity(d, phi, rate);
+    if (position) position->col(b) = chainPoint(d, phi);
+    if (velocity) velocity->col(b) = chainVelocity(d, phi, rate);
   }
 }
 
 double WalkerModel::angularMomentumAbout(Leg stance, const Vector3& theta, const Vector3& omega,
-                                         const Vector2& point) const
-{
+                                         const Vector2& point) const {
   const Chain& c = chain(stance);
   Eigen::Matrix<double, 2, 4> r, v;
   bodyCentres(stance, theta, omega, &r, &v);
   const Vector4 rate = bodyRates(omega);
   double h = 0.0;
-  for (int b = 0; b < 4; ++b)
-  {
+  for (int b = 0; b < 4; ++b) {
     const Vector2 arm = r.col(b) - point;
     h += c.mass[b] * (arm.x() * v(1, b) - arm.y() * v(0, b)) + c.inertia[b] * rate[b];
   }
@@ -402,31 +357,26 @@ double WalkerModel::angularMomentumAbout(Leg stance, const Vector3& theta, const
 }
 
 KneeTorques WalkerModel::kneeTorques(Leg stance, Phase phase, const Vector3& theta,
-                                     const Vector3& omega, double hip_torque_nm) const
-{
+                                     const Vector3& omega, double hip_torque_nm) const {
   KneeTorques torques;
   accelerations(stance, phase, theta, omega, hip_torque_nm, &torques);
   return torques;
 }
 
-Vector3 WalkerModel::accelerations(Leg stance, Phase phase, const Vector3& theta, const Vector3& omega,
-                                   double hip_torque_nm, KneeTorques* knees,
-                                   EventKinematics* kinematics, SinCosCache* cache) const
-{
+Vector3 WalkerModel::accelerations(Leg stance, Phase phase, const Vector3& theta,
+                                   const Vector3& omega, double hip_torque_nm, KneeTorques* knees,
+                                   EventKinematics* kinematics, SinCosCache* cache) const {
   Terms t;
   const Chain& c = chain(stance);
   const Trig tr = trig(c, theta, cache);
   evaluate(c, tr, bodyRates(omega), swingTorque(stance, hip_torque_nm), &t);
-  if (kinematics)
-    eventKinematics(stance, omega, &tr, kinematics);
+  if (kinematics) eventKinematics(stance, omega, &tr, kinematics);
   const Vector3 a = solve(t, phase);
-  if (knees)
-  {
+  if (knees) {
     // Residual of the free four-body equations: the torque the stopper applies to each shank.
     const double accel[4] = {a[0], a[0], a[1], a[2]};
     double row0 = -t.body_rhs0, row3 = -t.body_rhs3;
-    for (int k = 0; k < 4; ++k)
-    {
+    for (int k = 0; k < 4; ++k) {
       row0 += t.row0[k] * accel[k];
       row3 += t.row3[k] * accel[k];
     }
@@ -436,8 +386,7 @@ Vector3 WalkerModel::accelerations(Leg stance, Phase phase, const Vector3& theta
   return a;
 }
 
-Vector3 WalkerModel::kneeStrikeRates(Leg stance, const Vector3& theta, const Vector3& omega) const
-{
+Vector3 WalkerModel::kneeStrikeRates(Leg stance, const Vector3& theta, const Vector3& omega) const {
   const Matrix3 m = massMatrix(stance, theta);
   Eigen::Matrix<double, 3, 2> lock;
   lock << 1, 0, 0, 1, 0, 1;
@@ -447,8 +396,8 @@ Vector3 WalkerModel::kneeStrikeRates(Leg stance, const Vector3& theta, const Vec
   return Vector3(after[0], after[1], after[1]);
 }
 
-HeelStrikeResult WalkerModel::heelStrike(Leg stance, const Vector3& theta, const Vector3& omega) const
-{
+HeelStrikeResult WalkerModel::heelStrike(Leg stance, const Vector3& theta,
+                                         const Vector3& omega) const {
   const Chain& before = chain(stance);
   const Leg new_stance = otherLeg(stance);
   const Chain& after = chain(new_stance);
@@ -461,19 +410,16 @@ HeelStrikeResult WalkerModel::heelStrike(Leg stance, const Vector3& theta, const
   // The new body order reverses the old: new body b is old body 3 - b.
   Vector4 new_phi, new_rate;
   Eigen::Matrix<double, 2, 4> new_velocity;
-  for (int b = 0; b < 4; ++b)
-  {
+  for (int b = 0; b < 4; ++b) {
     new_phi[b] = phi[3 - b];
     new_rate[b] = rate[3 - b];
     new_velocity.col(b) = centre_velocity.col(3 - b);
   }
   // p_k = dT/dphi_k' about the new contact point, at the pre-impact velocities.
   Vector4 momentum;
-  for (int k = 0; k < 4; ++k)
-  {
+  for (int k = 0; k < 4; ++k) {
     Vector2 weighted = Vector2::Zero();
-    for (int b = 0; b < 4; ++b)
-      weighted += after.mass[b] * after.d_com(b, k) * new_velocity.col(b);
+    for (int b = 0; b < 4; ++b) weighted += after.mass[b] * after.d_com(b, k) * new_velocity.col(b);
     momentum[k] = after.inertia[k] * new_rate[k] + directionRate(new_phi[k]).dot(weighted);
   }
   HeelStrikeResult result;

@@ -4,18 +4,15 @@
 
 #include "test_support.h"
 
-namespace walker_sim::test
-{
-namespace
-{
-struct Drift
-{
+namespace walker_sim::test {
+namespace {
+struct Drift {
   double max_relative = 0.0;
   int samples = 0;
 };
 
-Drift energyDrift(const WalkerModel& model, IntegratorKind kind, const HybridState& start, double tolerance)
-{
+Drift energyDrift(const WalkerModel& model, IntegratorKind kind, const HybridState& start,
+                  double tolerance) {
   SimulatorOptions options;
   options.events = false;
   options.integrator.kind = kind;
@@ -25,15 +22,15 @@ Drift energyDrift(const WalkerModel& model, IntegratorKind kind, const HybridSta
   const double e0 = totalEnergy(model, start);
   Drift drift;
   sim.onSample(0.01, [&](const HybridState& s, const SampleExtras&) {
-    drift.max_relative = std::max(drift.max_relative, std::abs(totalEnergy(model, s) - e0) / std::abs(e0));
+    drift.max_relative =
+        std::max(drift.max_relative, std::abs(totalEnergy(model, s) - e0) / std::abs(e0));
     ++drift.samples;
   });
   sim.advanceTo(1.0);
   return drift;
 }
 
-HybridState phase1Start()
-{
+HybridState phase1Start() {
   HybridState s;
   s.phase = Phase::kKneeFree;
   s.theta_rad = Vector3(kPi - 0.15, 0.35, 0.9);
@@ -41,20 +38,19 @@ HybridState phase1Start()
   return s;
 }
 
-HybridState phase2Start(const WalkerModel& model)
-{
+HybridState phase2Start(const WalkerModel& model) {
   HybridState s;
   s.phase = Phase::kKneeLocked;
-  s.theta_rad = Vector3(kPi - 0.1, -0.3, -0.3 - model.parameters().leg(Leg::kOuter).knee_offset_rad);
+  s.theta_rad =
+      Vector3(kPi - 0.1, -0.3, -0.3 - model.parameters().leg(Leg::kOuter).knee_offset_rad);
   s.omega_radps = Vector3(1.0, 2.0, 2.0);
   return s;
 }
 }  // namespace
 
-TEST(Energy, ConservedInPhase1WithoutTorqueOrDamping)
-{
-  for (const WalkerParameters& p : {conservative(uniformParameters()), conservative(robotParameters())})
-  {
+TEST(Energy, ConservedInPhase1WithoutTorqueOrDamping) {
+  for (const WalkerParameters& p :
+       {conservative(uniformParameters()), conservative(robotParameters())}) {
     const WalkerModel model(p);
     const Drift adaptive = energyDrift(model, IntegratorKind::kAdaptive, phase1Start(), 1e-12);
     EXPECT_EQ(adaptive.samples, 101);
@@ -64,26 +60,26 @@ TEST(Energy, ConservedInPhase1WithoutTorqueOrDamping)
   }
 }
 
-TEST(Energy, ConservedInPhase2WithoutTorqueOrDamping)
-{
-  for (const WalkerParameters& p : {conservative(uniformParameters()), conservative(robotParameters())})
-  {
+TEST(Energy, ConservedInPhase2WithoutTorqueOrDamping) {
+  for (const WalkerParameters& p :
+       {conservative(uniformParameters()), conservative(robotParameters())}) {
     const WalkerModel model(p);
-    EXPECT_LT(energyDrift(model, IntegratorKind::kAdaptive, phase2Start(model), 1e-12).max_relative, 1e-9);
-    EXPECT_LT(energyDrift(model, IntegratorKind::kFixedStep, phase2Start(model), 1e-10).max_relative, 1e-9);
+    EXPECT_LT(energyDrift(model, IntegratorKind::kAdaptive, phase2Start(model), 1e-12).max_relative,
+              1e-9);
+    EXPECT_LT(
+        energyDrift(model, IntegratorKind::kFixedStep, phase2Start(model), 1e-10).max_relative,
+        1e-9);
   }
 }
 
-TEST(Energy, ConservedOnASlope)
-{
+TEST(Energy, ConservedOnASlope) {
   WalkerParameters p = conservative(uniformParameters());
   p.slope_rad = 0.05;
   const WalkerModel model(p);
   EXPECT_LT(energyDrift(model, IntegratorKind::kAdaptive, phase1Start(), 1e-12).max_relative, 1e-9);
 }
 
-TEST(Energy, DampingOnlyRemovesEnergy)
-{
+TEST(Energy, DampingOnlyRemovesEnergy) {
   WalkerParameters p = uniformParameters();
   p.hip_damping_nms = 0.2;
   const WalkerModel model(p);
@@ -95,8 +91,7 @@ TEST(Energy, DampingOnlyRemovesEnergy)
   int increases = 0;
   sim.onSample(0.01, [&](const HybridState& s, const SampleExtras&) {
     const double e = totalEnergy(model, s);
-    if (e > previous + 1e-12)
-      ++increases;
+    if (e > previous + 1e-12) ++increases;
     previous = e;
   });
   sim.advanceTo(1.0);
@@ -104,8 +99,7 @@ TEST(Energy, DampingOnlyRemovesEnergy)
   EXPECT_LT(previous, totalEnergy(model, phase1Start()) - 1e-3);
 }
 
-TEST(Energy, MechanicalWorkBalancesEnergyWithTorque)
-{
+TEST(Energy, MechanicalWorkBalancesEnergyWithTorque) {
   // With torque, the energy gained equals the motor's work T2*(theta2' - theta1') when there is
   // no damping: checks the power bookkeeping of StepRecord and SampleExtras.
   const WalkerModel model(conservative(uniformParameters()));
@@ -119,8 +113,7 @@ TEST(Energy, MechanicalWorkBalancesEnergyWithTorque)
   double work = 0.0, last_t = 0.0, last_p = 0.0;
   bool first = true;
   sim.onSample(1e-4, [&](const HybridState& s, const SampleExtras& x) {
-    if (!first)
-      work += 0.5 * (x.input_power_mechanical_w + last_p) * (s.time_s - last_t);
+    if (!first) work += 0.5 * (x.input_power_mechanical_w + last_p) * (s.time_s - last_t);
     first = false;
     last_t = s.time_s;
     last_p = x.input_power_mechanical_w;
@@ -131,8 +124,7 @@ TEST(Energy, MechanicalWorkBalancesEnergyWithTorque)
   EXPECT_NEAR(work, gained, 1e-6);
 }
 
-TEST(Symmetry, MirroredStartGivesMirroredMotion)
-{
+TEST(Symmetry, MirroredStartGivesMirroredMotion) {
   // Reflection about the vertical: theta1 -> 2*pi - theta1, theta2,3 -> -theta2,3; the law is odd
   // in theta3, so the reflected motion is a motion. The stopper is not mirror symmetric, so this
   // uses the continuous dynamics only.
@@ -160,8 +152,7 @@ TEST(Symmetry, MirroredStartGivesMirroredMotion)
   EXPECT_NEAR((eb.omega_radps + ea.omega_radps).norm(), 0.0, 1e-8);
 }
 
-TEST(Symmetry, EqualLegsWalkTheSameWithEitherLegInStance)
-{
+TEST(Symmetry, EqualLegsWalkTheSameWithEitherLegInStance) {
   const WalkerModel model(WalkerParameters::paperUniform());
   SelfExcitationTorque law(model, lawConfig(6.0));
   auto steps = [&](Leg stance) {
@@ -177,16 +168,14 @@ TEST(Symmetry, EqualLegsWalkTheSameWithEitherLegInStance)
   const auto outer = steps(Leg::kOuter);
   ASSERT_EQ(inner.size(), 6u);
   ASSERT_EQ(outer.size(), 6u);
-  for (size_t i = 0; i < inner.size(); ++i)
-  {
+  for (size_t i = 0; i < inner.size(); ++i) {
     EXPECT_NE(inner[i].stance, outer[i].stance);
     EXPECT_NEAR(inner[i].duration_s, outer[i].duration_s, 1e-12);
     EXPECT_NEAR(inner[i].length_m, outer[i].length_m, 1e-12);
   }
 }
 
-TEST(TimeStep, AdaptiveAndFixedStepAgreeAfterTenSteps)
-{
+TEST(TimeStep, AdaptiveAndFixedStepAgreeAfterTenSteps) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
   auto run = [&](IntegratorKind kind) {
@@ -209,8 +198,7 @@ TEST(TimeStep, AdaptiveAndFixedStepAgreeAfterTenSteps)
     EXPECT_NEAR(adaptive.theta_rad[i], fixed.theta_rad[i], 1e-6) << "theta" << i + 1;
 }
 
-TEST(TimeStep, PaperSchemeDependsOnTheStepExactEventsDoNot)
-{
+TEST(TimeStep, PaperSchemeDependsOnTheStepExactEventsDoNot) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
   auto firstStep = [&](IntegratorKind kind, double dt) {
@@ -221,8 +209,7 @@ TEST(TimeStep, PaperSchemeDependsOnTheStepExactEventsDoNot)
     sim.setTorqueSource(&law);
     StepRecord first;
     sim.onStep([&](const StepRecord& r) {
-      if (r.step_index == 0)
-        first = r;
+      if (r.step_index == 0) first = r;
     });
     sim.reset(paperInitialState(model, 0.22));
     sim.advanceSteps(1);

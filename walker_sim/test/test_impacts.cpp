@@ -5,25 +5,20 @@
 
 #include "test_support.h"
 
-namespace walker_sim::test
-{
-namespace
-{
-struct PreImpact
-{
+namespace walker_sim::test {
+namespace {
+struct PreImpact {
   Leg stance;
   Vector3 theta;
   Vector3 omega;
 };
 
 // Random phase-2 states just before heel strike: swing leg ahead, its foot on the floor.
-std::vector<PreImpact> heelStrikeStates(const WalkerModel& model, int count)
-{
+std::vector<PreImpact> heelStrikeStates(const WalkerModel& model, int count) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> angle(0.08, 0.3), rate(-0.5, 2.5);
   std::vector<PreImpact> states;
-  for (int i = 0; i < count; ++i)
-  {
+  for (int i = 0; i < count; ++i) {
     const Leg stance = i % 2 ? Leg::kOuter : Leg::kInner;
     const double a = angle(rng);
     const double off = model.parameters().leg(otherLeg(stance)).knee_offset_rad;
@@ -35,34 +30,29 @@ std::vector<PreImpact> heelStrikeStates(const WalkerModel& model, int count)
 }
 }  // namespace
 
-TEST(HeelStrike, KeepsAngularMomentumAboutTheNewContactPoint)
-{
-  for (const WalkerParameters& p : {uniformParameters(), robotParameters()})
-  {
+TEST(HeelStrike, KeepsAngularMomentumAboutTheNewContactPoint) {
+  for (const WalkerParameters& p : {uniformParameters(), robotParameters()}) {
     const WalkerModel model(p);
-    for (const PreImpact& s : heelStrikeStates(model, 20))
-    {
+    for (const PreImpact& s : heelStrikeStates(model, 20)) {
       const Vector2 contact = model.swingTipPosition(s.stance, s.theta);
       ASSERT_NEAR(contact.y(), 0.0, 1e-12);
       ASSERT_LT(contact.x(), 0.0);
       const double before = model.angularMomentumAbout(s.stance, s.theta, s.omega, contact);
       const HeelStrikeResult r = model.heelStrike(s.stance, s.theta, s.omega);
-      const double after =
-          model.angularMomentumAbout(otherLeg(s.stance), r.theta_rad, r.omega_conserved_radps, Vector2::Zero());
+      const double after = model.angularMomentumAbout(otherLeg(s.stance), r.theta_rad,
+                                                      r.omega_conserved_radps, Vector2::Zero());
       EXPECT_NEAR(after, before, 1e-12 * std::abs(before));
       EXPECT_NEAR(r.step_vector_x_m, contact.x(), 1e-15);
     }
   }
 }
 
-TEST(HeelStrike, KeepsEveryGeneralizedMomentumOfTheNewCoordinates)
-{
+TEST(HeelStrike, KeepsEveryGeneralizedMomentumOfTheNewCoordinates) {
   // p_j = dT/dq_j' in the new coordinates (pinned at the new contact), evaluated with the
   // pre-impact velocity field: sum over bodies of m v_b . dv_b/dq_j' + I w_b dw_b/dq_j'. The
   // impulse acts at the new contact only, so all three are kept.
   const WalkerModel model(robotParameters());
-  for (const PreImpact& s : heelStrikeStates(model, 10))
-  {
+  for (const PreImpact& s : heelStrikeStates(model, 10)) {
     const HeelStrikeResult r = model.heelStrike(s.stance, s.theta, s.omega);
     const Leg new_stance = otherLeg(s.stance);
     const Vector3 p_after = model.massMatrix(new_stance, r.theta_rad) * r.omega_conserved_radps;
@@ -74,8 +64,7 @@ TEST(HeelStrike, KeepsEveryGeneralizedMomentumOfTheNewCoordinates)
     const double inertia[4] = {sl.shank.inertia_kgm2, sl.thigh.inertia_kgm2, wl.thigh.inertia_kgm2,
                                wl.shank.inertia_kgm2};
     const Vector4 rate_before(s.omega[0], s.omega[0], s.omega[1], s.omega[2]);
-    for (int j = 0; j < 3; ++j)
-    {
+    for (int j = 0; j < 3; ++j) {
       Vector3 unit = Vector3::Zero();
       unit[j] = 1.0;
       Eigen::Matrix<double, 2, 4> velocity_unit;
@@ -90,28 +79,24 @@ TEST(HeelStrike, KeepsEveryGeneralizedMomentumOfTheNewCoordinates)
   }
 }
 
-TEST(HeelStrike, LosesEnergyAndTheRearFootLifts)
-{
-  for (const WalkerParameters& p : {uniformParameters(), robotParameters()})
-  {
+TEST(HeelStrike, LosesEnergyAndTheRearFootLifts) {
+  for (const WalkerParameters& p : {uniformParameters(), robotParameters()}) {
     const WalkerModel model(p);
-    for (const PreImpact& s : heelStrikeStates(model, 20))
-    {
+    for (const PreImpact& s : heelStrikeStates(model, 20)) {
       const HeelStrikeResult r = model.heelStrike(s.stance, s.theta, s.omega);
       const double before = model.kineticEnergy(s.stance, s.theta, s.omega);
-      const double after = model.kineticEnergy(otherLeg(s.stance), r.theta_rad, r.omega_conserved_radps);
+      const double after =
+          model.kineticEnergy(otherLeg(s.stance), r.theta_rad, r.omega_conserved_radps);
       EXPECT_LE(after, before * (1.0 + 1e-14));
       // The configuration is continuous through the impact: the same bodies at the same angles.
       const Vector4 phi_before = model.bodyAngles(s.stance, s.theta);
       const Vector4 phi_after = model.bodyAngles(otherLeg(s.stance), r.theta_rad);
-      for (int b = 0; b < 4; ++b)
-        EXPECT_NEAR(phi_after[b], phi_before[3 - b], 1e-14);
+      for (int b = 0; b < 4; ++b) EXPECT_NEAR(phi_after[b], phi_before[3 - b], 1e-14);
     }
   }
 }
 
-TEST(HeelStrike, VelocityFactorScalesTheRates)
-{
+TEST(HeelStrike, VelocityFactorScalesTheRates) {
   WalkerParameters p = robotParameters();
   p.heel_strike_velocity_factor = 0.94;
   const WalkerModel model(p);
@@ -120,16 +105,13 @@ TEST(HeelStrike, VelocityFactorScalesTheRates)
   EXPECT_TRUE(r.omega_radps.isApprox(0.94 * r.omega_conserved_radps, 1e-15));
 }
 
-TEST(KneeStrike, KeepsTheLockedCoordinatesMomentaAndLosesEnergy)
-{
-  for (const WalkerParameters& p : {uniformParameters(), robotParameters()})
-  {
+TEST(KneeStrike, KeepsTheLockedCoordinatesMomentaAndLosesEnergy) {
+  for (const WalkerParameters& p : {uniformParameters(), robotParameters()}) {
     const WalkerModel model(p);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (Leg stance : {Leg::kInner, Leg::kOuter})
-      for (int i = 0; i < 10; ++i)
-      {
+      for (int i = 0; i < 10; ++i) {
         const double off = p.leg(otherLeg(stance)).knee_offset_rad;
         const Vector3 theta(kPi + 0.1 * u(rng), 0.3 * u(rng), 0.0);
         Vector3 th = theta;

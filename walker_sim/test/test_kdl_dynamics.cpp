@@ -11,13 +11,10 @@
 
 #include "test_support.h"
 
-namespace walker_sim::test
-{
-namespace
-{
+namespace walker_sim::test {
+namespace {
 KDL::RigidBodyInertia linkInertia(const urdf::ModelInterface& model, const std::string& name,
-                                  const KDL::Vector& frame_offset)
-{
+                                  const KDL::Vector& frame_offset) {
   const auto& in = model.getLink(name)->inertial;
   const KDL::Vector com(in->origin.position.x, in->origin.position.y, in->origin.position.z);
   const KDL::RotationalInertia about_com(in->ixx, in->iyy, in->izz, in->ixy, in->ixz, in->iyz);
@@ -25,36 +22,31 @@ KDL::RigidBodyInertia linkInertia(const urdf::ModelInterface& model, const std::
   return KDL::RigidBodyInertia(in->mass, com - frame_offset, about_com);
 }
 
-double jointZ(const urdf::ModelInterface& model, const std::string& joint)
-{
+double jointZ(const urdf::ModelInterface& model, const std::string& joint) {
   return model.getJoint(joint)->parent_to_joint_origin_transform.position.z;
 }
 
 // Links of one planar leg (the outer pair's two links summed by KDL).
-struct LegLinks
-{
+struct LegLinks {
   std::vector<std::string> thighs, shanks;
   std::string knee;
 };
 
 KDL::RigidBodyInertia sum(const urdf::ModelInterface& model, const std::vector<std::string>& links,
-                          const KDL::Vector& offset)
-{
+                          const KDL::Vector& offset) {
   KDL::RigidBodyInertia total = KDL::RigidBodyInertia::Zero();
-  for (const auto& l : links)
-    total = total + linkInertia(model, l, offset);
+  for (const auto& l : links) total = total + linkInertia(model, l, offset);
   return total;
 }
 
-KDL::Chain chainFromStanceFoot(const urdf::ModelInterface& model, const LegLinks& stance, const LegLinks& swing)
-{
+KDL::Chain chainFromStanceFoot(const urdf::ModelInterface& model, const LegLinks& stance,
+                               const LegLinks& swing) {
   const double stance_thigh = -jointZ(model, stance.knee);
   const double swing_thigh = -jointZ(model, swing.knee);
   // Shank length from the fixed foot joint of the first shank.
   auto shankLength = [&](const std::string& shank) {
     for (const auto& j : model.getLink(shank)->child_joints)
-      if (j->type == urdf::Joint::FIXED)
-        return -j->parent_to_joint_origin_transform.position.z;
+      if (j->type == urdf::Joint::FIXED) return -j->parent_to_joint_origin_transform.position.z;
     ADD_FAILURE() << shank << " has no foot";
     return 0.0;
   };
@@ -63,36 +55,38 @@ KDL::Chain chainFromStanceFoot(const urdf::ModelInterface& model, const LegLinks
   KDL::Chain chain;
   // A KDL segment's inertia is expressed in its tip frame.
   // Stance shank, reversed: joint at the foot, tip at its link frame (the knee), +l_shank up.
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY), KDL::Frame(KDL::Vector(0, 0, stance_shank)),
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY),
+                                KDL::Frame(KDL::Vector(0, 0, stance_shank)),
                                 sum(model, stance.shanks, KDL::Vector::Zero())));
   // Stance thigh, reversed: joint at the knee, tip at its link frame (the hip).
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY), KDL::Frame(KDL::Vector(0, 0, stance_thigh)),
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY),
+                                KDL::Frame(KDL::Vector(0, 0, stance_thigh)),
                                 sum(model, stance.thighs, KDL::Vector::Zero())));
   // Swing thigh: joint at the hip (its link frame), tip at the knee.
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY), KDL::Frame(KDL::Vector(0, 0, -swing_thigh)),
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY),
+                                KDL::Frame(KDL::Vector(0, 0, -swing_thigh)),
                                 sum(model, swing.thighs, KDL::Vector(0, 0, -swing_thigh))));
-  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY), KDL::Frame(KDL::Vector(0, 0, -swing_shank)),
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotY),
+                                KDL::Frame(KDL::Vector(0, 0, -swing_shank)),
                                 sum(model, swing.shanks, KDL::Vector(0, 0, -swing_shank))));
   return chain;
 }
 
-void compareWithKdl(const std::string& urdf_file)
-{
+void compareWithKdl(const std::string& urdf_file) {
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdfPath(urdf_file));
   ASSERT_TRUE(urdf);
   const LegLinks inner{{"inner_thigh"}, {"inner_shank"}, "inner_knee"};
-  const LegLinks outer{{"outer_left_thigh", "outer_right_thigh"}, {"outer_left_shank", "outer_right_shank"},
+  const LegLinks outer{{"outer_left_thigh", "outer_right_thigh"},
+                       {"outer_left_shank", "outer_right_shank"},
                        "outer_knee"};
   const WalkerModel model(loadWalkerFromUrdfFile(urdfPath(urdf_file)));
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (Leg stance : {Leg::kInner, Leg::kOuter})
-  {
-    const KDL::Chain chain =
-        stance == Leg::kInner ? chainFromStanceFoot(*urdf, inner, outer) : chainFromStanceFoot(*urdf, outer, inner);
+  for (Leg stance : {Leg::kInner, Leg::kOuter}) {
+    const KDL::Chain chain = stance == Leg::kInner ? chainFromStanceFoot(*urdf, inner, outer)
+                                                   : chainFromStanceFoot(*urdf, outer, inner);
     KDL::ChainDynParam dynamics(chain, KDL::Vector(0, 0, -model.parameters().gravity_mps2));
-    for (int trial = 0; trial < 20; ++trial)
-    {
+    for (int trial = 0; trial < 20; ++trial) {
       const Vector3 theta(kPi + 0.5 * u(rng), 1.0 * u(rng), 1.5 * u(rng));
       const Vector4 phi = model.bodyAngles(stance, theta);
       // KDL's joints are relative: q = (phi0, phi1 - phi0, phi2 - phi1, phi3 - phi2).
@@ -116,7 +110,9 @@ void compareWithKdl(const std::string& urdf_file)
       const Vector3 kdl_gravity = map.transpose() * g.data;
       const Matrix3 mass = model.massMatrix(stance, theta);
       const Vector3 gravity = model.gravityForces(stance, theta);
-      EXPECT_LT((mass - kdl_mass).norm(), 1e-12 * kdl_mass.norm()) << urdf_file << "\n" << mass << "\n\n" << kdl_mass;
+      EXPECT_LT((mass - kdl_mass).norm(), 1e-12 * kdl_mass.norm()) << urdf_file << "\n"
+                                                                   << mass << "\n\n"
+                                                                   << kdl_mass;
       EXPECT_LT((gravity - kdl_gravity).norm(), 1e-12 * (1.0 + kdl_gravity.norm()))
           << urdf_file << " " << gravity.transpose() << " vs " << kdl_gravity.transpose();
     }

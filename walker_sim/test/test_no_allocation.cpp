@@ -8,29 +8,24 @@
 
 #include "test_support.h"
 
-namespace
-{
+namespace {
 std::atomic<long> g_allocations{0};
 }
 
-void* operator new(std::size_t size)
-{
+void* operator new(std::size_t size) {
   ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1))
-    return p;
+  if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-namespace walker_sim::test
-{
-TEST(NoAllocation, InTheIntegrationLoop)
-{
+namespace walker_sim::test {
+TEST(NoAllocation, InTheIntegrationLoop) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
-  for (IntegratorKind kind : {IntegratorKind::kAdaptive, IntegratorKind::kFixedStep, IntegratorKind::kPaperFixedStep})
-  {
+  for (IntegratorKind kind :
+       {IntegratorKind::kAdaptive, IntegratorKind::kFixedStep, IntegratorKind::kPaperFixedStep}) {
     SimulatorOptions options;
     options.integrator.kind = kind;
     Simulator sim(model, options);

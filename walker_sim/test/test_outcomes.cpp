@@ -4,34 +4,27 @@
 
 #include "test_support.h"
 
-namespace walker_sim::test
-{
-namespace
-{
-struct Outcome
-{
+namespace walker_sim::test {
+namespace {
+struct Outcome {
   std::vector<GaitEventRecord> events;
   bool stopped = false;
   EventType reason = EventType::kHeelStrike;
   HybridState final_state;
 
-  int count(EventType type) const
-  {
-    return static_cast<int>(std::count_if(events.begin(), events.end(),
-                                           [type](const GaitEventRecord& e) { return e.type == type; }));
+  int count(EventType type) const {
+    return static_cast<int>(std::count_if(
+        events.begin(), events.end(), [type](const GaitEventRecord& e) { return e.type == type; }));
   }
-  const GaitEventRecord* first(EventType type) const
-  {
+  const GaitEventRecord* first(EventType type) const {
     for (const auto& e : events)
-      if (e.type == type)
-        return &e;
+      if (e.type == type) return &e;
     return nullptr;
   }
 };
 
-Outcome simulate(const WalkerModel& model, const HybridState& start, TorqueSource* source, double duration_s,
-             SimulatorOptions options = SimulatorOptions())
-{
+Outcome simulate(const WalkerModel& model, const HybridState& start, TorqueSource* source,
+                 double duration_s, SimulatorOptions options = SimulatorOptions()) {
   Simulator sim(model, options);
   sim.setTorqueSource(source);
   Outcome run;
@@ -44,8 +37,7 @@ Outcome simulate(const WalkerModel& model, const HybridState& start, TorqueSourc
   return run;
 }
 
-HybridState lockedKnee(double theta1, double theta2, const Vector3& omega)
-{
+HybridState lockedKnee(double theta1, double theta2, const Vector3& omega) {
   HybridState s;
   s.phase = Phase::kKneeLocked;
   s.theta_rad = Vector3(theta1, theta2, theta2);
@@ -54,8 +46,7 @@ HybridState lockedKnee(double theta1, double theta2, const Vector3& omega)
 }
 }  // namespace
 
-TEST(Outcomes, ScuffStopsTheWalker)
-{
+TEST(Outcomes, ScuffStopsTheWalker) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(3.0));
   const Outcome run = simulate(model, paperInitialState(model, 0.14), &law, 20.0);
@@ -69,8 +60,7 @@ TEST(Outcomes, ScuffStopsTheWalker)
   EXPECT_EQ(run.count(EventType::kScuff), 1);
 }
 
-TEST(Outcomes, ScuffDetectionCanBeSwitchedOff)
-{
+TEST(Outcomes, ScuffDetectionCanBeSwitchedOff) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(3.0));
   SimulatorOptions options;
@@ -80,10 +70,10 @@ TEST(Outcomes, ScuffDetectionCanBeSwitchedOff)
   EXPECT_GE(run.count(EventType::kHeelStrike), 2);
 }
 
-TEST(Outcomes, FallForward)
-{
+TEST(Outcomes, FallForward) {
   const WalkerModel model(uniformParameters());
-  const Outcome run = simulate(model, lockedKnee(kPi + 0.15, 0.6, Vector3(2.5, 6, 6)), nullptr, 5.0);
+  const Outcome run =
+      simulate(model, lockedKnee(kPi + 0.15, 0.6, Vector3(2.5, 6, 6)), nullptr, 5.0);
   ASSERT_TRUE(run.stopped);
   EXPECT_EQ(run.reason, EventType::kFallForward);
   const GaitEventRecord* fall = run.first(EventType::kFallForward);
@@ -91,21 +81,21 @@ TEST(Outcomes, FallForward)
   EXPECT_NEAR(model.hipPosition(fall->stance, fall->theta_rad).y(), 0.7 * 0.8, 1e-9);
 }
 
-TEST(Outcomes, FallBackward)
-{
+TEST(Outcomes, FallBackward) {
   const WalkerModel model(uniformParameters());
-  const Outcome run = simulate(model, lockedKnee(kPi - 0.15, -0.6, Vector3(-2.5, -6, -6)), nullptr, 5.0);
+  const Outcome run =
+      simulate(model, lockedKnee(kPi - 0.15, -0.6, Vector3(-2.5, -6, -6)), nullptr, 5.0);
   ASSERT_TRUE(run.stopped);
   EXPECT_EQ(run.reason, EventType::kFallBackward);
   EXPECT_EQ(run.count(EventType::kFallBackward), 1);
 }
 
-TEST(Outcomes, LiftingFootThatDoesNotLift)
-{
+TEST(Outcomes, LiftingFootThatDoesNotLift) {
   const WalkerModel model(uniformParameters());
   // The front foot lands while the straight swing leg still swings backward and the stance leg
   // has stopped: the impulse drives the rear foot into the floor.
-  const Outcome run = simulate(model, lockedKnee(kPi + 0.15, -0.16, Vector3(0.0, 2.0, 2.0)), nullptr, 1.0);
+  const Outcome run =
+      simulate(model, lockedKnee(kPi + 0.15, -0.16, Vector3(0.0, 2.0, 2.0)), nullptr, 1.0);
   ASSERT_TRUE(run.stopped);
   EXPECT_EQ(run.reason, EventType::kFootDidNotLift);
   EXPECT_EQ(run.count(EventType::kHeelStrike), 1);
@@ -115,8 +105,7 @@ TEST(Outcomes, LiftingFootThatDoesNotLift)
   EXPECT_NEAR(model.swingTipPosition(e->stance, e->theta_rad).y(), 0.0, 1e-10);
 }
 
-TEST(Outcomes, StepTimeout)
-{
+TEST(Outcomes, StepTimeout) {
   const WalkerModel model(uniformParameters());
   SimulatorOptions options;
   options.max_step_duration_s = 0.1;
@@ -127,22 +116,19 @@ TEST(Outcomes, StepTimeout)
   EXPECT_NEAR(run.final_state.time_s, 0.1, 1e-12);
 }
 
-TEST(Outcomes, StanceKneeUnloadsBrieflyAfterHeelStrikeWithoutOffset)
-{
+TEST(Outcomes, StanceKneeUnloadsBrieflyAfterHeelStrikeWithoutOffset) {
   // Fig. 7: with phi_off = 0 the support knee's torque is positive for < 0.1 s after heel strike.
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
   const Outcome run = simulate(model, paperInitialState(model, 0.22), &law, 8.0);
   ASSERT_FALSE(run.stopped);
   int checked = 0;
-  for (size_t i = 0; i + 1 < run.events.size(); ++i)
-  {
+  for (size_t i = 0; i + 1 < run.events.size(); ++i) {
     const GaitEventRecord& e = run.events[i];
-    if (e.type != EventType::kStanceKneeUnload || e.step_index < 2)
-      continue;
-    const auto reload = std::find_if(run.events.begin() + i, run.events.end(), [](const GaitEventRecord& r) {
-      return r.type == EventType::kStanceKneeReload;
-    });
+    if (e.type != EventType::kStanceKneeUnload || e.step_index < 2) continue;
+    const auto reload = std::find_if(
+        run.events.begin() + i, run.events.end(),
+        [](const GaitEventRecord& r) { return r.type == EventType::kStanceKneeReload; });
     ASSERT_NE(reload, run.events.end());
     EXPECT_GT(reload->time_s - e.time_s, 0.0);
     EXPECT_LT(reload->time_s - e.time_s, 0.1);
@@ -151,14 +137,12 @@ TEST(Outcomes, StanceKneeUnloadsBrieflyAfterHeelStrikeWithoutOffset)
   EXPECT_GE(checked, 8);
 }
 
-TEST(Outcomes, KneeOffsetShiftsTheStanceKneeTorqueDown)
-{
+TEST(Outcomes, KneeOffsetShiftsTheStanceKneeTorqueDown) {
   // Fig. 7: on the gait of the offset-free model, the support knee's stopper torque computed with a
   // 2 degree offset is lower everywhere than without it.
   const WalkerModel model(uniformParameters());
   WalkerParameters p = uniformParameters();
-  for (auto& leg : p.legs)
-    leg.knee_offset_rad = 2.0 * kPi / 180.0;
+  for (auto& leg : p.legs) leg.knee_offset_rad = 2.0 * kPi / 180.0;
   const WalkerModel offset(p);
   SelfExcitationTorque law(model, lawConfig(6.0));
   Simulator sim(model);
@@ -169,7 +153,9 @@ TEST(Outcomes, KneeOffsetShiftsTheStanceKneeTorqueDown)
   int samples = 0;
   sim.onSample(0.002, [&](const HybridState& s, const SampleExtras& x) {
     // The same motion, with the stance shank 2 degrees past the thigh.
-    const double with = offset.kneeTorques(s.stance, s.phase, s.theta_rad, s.omega_radps, x.hip_torque_nm).stance_nm;
+    const double with =
+        offset.kneeTorques(s.stance, s.phase, s.theta_rad, s.omega_radps, x.hip_torque_nm)
+            .stance_nm;
     EXPECT_LT(with, x.knee_torques.stance_nm);
     max_without = std::max(max_without, x.knee_torques.stance_nm);
     max_with = std::max(max_with, with);
@@ -181,39 +167,40 @@ TEST(Outcomes, KneeOffsetShiftsTheStanceKneeTorqueDown)
   EXPECT_LT(max_with, 0.0);     // loaded over the whole step with it
   RecordProperty("max_stance_knee_torque_offset0_nm", std::to_string(max_without));
   RecordProperty("max_stance_knee_torque_offset2deg_nm", std::to_string(max_with));
-  std::printf("max stance knee torque: %.4f N m without offset, %.4f N m with 2 deg\n", max_without, max_with);
+  std::printf("max stance knee torque: %.4f N m without offset, %.4f N m with 2 deg\n", max_without,
+              max_with);
 }
 
-TEST(Outcomes, SwingKneeUnloadsUnderAHipTorqueInPhase2)
-{
+TEST(Outcomes, SwingKneeUnloadsUnderAHipTorqueInPhase2) {
   const WalkerModel model(uniformParameters());
   HeldTorque torque;
   torque.set(8.0);  // inner stance: T2 = -8 N m pulls the locked swing leg's thigh forward
-  const Outcome run = simulate(model, lockedKnee(kPi - 0.1, -0.25, Vector3(0.8, 1.0, 1.0)), &torque, 0.2);
+  const Outcome run =
+      simulate(model, lockedKnee(kPi - 0.1, -0.25, Vector3(0.8, 1.0, 1.0)), &torque, 0.2);
   ASSERT_GE(run.count(EventType::kSwingKneeUnload), 1);
   const GaitEventRecord* e = run.first(EventType::kSwingKneeUnload);
-  EXPECT_GT(model.kneeTorques(e->stance, Phase::kKneeLocked, e->theta_rad, e->omega_before_radps, 8.0).swing_nm, 0.0);
+  EXPECT_GT(
+      model.kneeTorques(e->stance, Phase::kKneeLocked, e->theta_rad, e->omega_before_radps, 8.0)
+          .swing_nm,
+      0.0);
   torque.set(0.0);
-  const Outcome quiet = simulate(model, lockedKnee(kPi - 0.1, -0.25, Vector3(0.8, 1.0, 1.0)), &torque, 0.1);
+  const Outcome quiet =
+      simulate(model, lockedKnee(kPi - 0.1, -0.25, Vector3(0.8, 1.0, 1.0)), &torque, 0.1);
   EXPECT_EQ(quiet.count(EventType::kSwingKneeUnload), 0);
 }
 
-TEST(Events, AreLocatedOnTheirSurfaces)
-{
+TEST(Events, AreLocatedOnTheirSurfaces) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
   SimulatorOptions options;
   const Outcome run = simulate(model, paperInitialState(model, 0.22), &law, 3.0, options);
   int knee = 0, heel = 0;
-  for (const auto& e : run.events)
-  {
-    if (e.type == EventType::kHeelStrike)
-    {
+  for (const auto& e : run.events) {
+    if (e.type == EventType::kHeelStrike) {
       EXPECT_NEAR(model.swingTipPosition(e.stance, e.theta_rad).y(), 0.0, 1e-10);
       ++heel;
     }
-    if (e.type == EventType::kKneeStrike)
-    {
+    if (e.type == EventType::kKneeStrike) {
       EXPECT_NEAR(e.omega_after_radps[1], e.omega_after_radps[2], 1e-15);
       EXPECT_NEAR(e.theta_rad[2] - e.theta_rad[1], 0.0, 1e-10);  // the knee angle at the event
       ++knee;

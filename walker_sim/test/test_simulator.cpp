@@ -3,10 +3,8 @@
 
 #include "test_support.h"
 
-namespace walker_sim::test
-{
-TEST(Simulator, UniformModelWalksAtK6)
-{
+namespace walker_sim::test {
+TEST(Simulator, UniformModelWalksAtK6) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
   Simulator sim(model);
@@ -37,14 +35,14 @@ TEST(Simulator, UniformModelWalksAtK6)
   EXPECT_NEAR(b.end_state.stance_foot_m - b.start_state.stance_foot_m, b.length_m, 1e-12);
 }
 
-TEST(Simulator, SamplesArriveAtTheirPeriodAcrossEvents)
-{
+TEST(Simulator, SamplesArriveAtTheirPeriodAcrossEvents) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
   Simulator sim(model);
   sim.setTorqueSource(&law);
   std::vector<double> times;
-  sim.onSample(0.001, [&](const HybridState& s, const SampleExtras&) { times.push_back(s.time_s); });
+  sim.onSample(0.001,
+               [&](const HybridState& s, const SampleExtras&) { times.push_back(s.time_s); });
   sim.reset(paperInitialState(model, 0.22));
   sim.advanceTo(2.0);
   ASSERT_EQ(times.size(), 2001u);
@@ -52,8 +50,7 @@ TEST(Simulator, SamplesArriveAtTheirPeriodAcrossEvents)
     EXPECT_NEAR(times[i], 0.001 * static_cast<double>(i), 1e-9);
 }
 
-TEST(Simulator, AdvanceToIsResumable)
-{
+TEST(Simulator, AdvanceToIsResumable) {
   const WalkerModel model(uniformParameters());
   SelfExcitationTorque law(model, lawConfig(6.0));
   SimulatorOptions options;
@@ -64,14 +61,12 @@ TEST(Simulator, AdvanceToIsResumable)
   whole.reset(paperInitialState(model, 0.22));
   pieces.reset(paperInitialState(model, 0.22));
   whole.advanceTo(3.0);
-  for (int i = 1; i <= 3000; ++i)
-    pieces.advanceTo(0.001 * i);
+  for (int i = 1; i <= 3000; ++i) pieces.advanceTo(0.001 * i);
   EXPECT_EQ(whole.state().step_index, pieces.state().step_index);
   EXPECT_NEAR((whole.state().theta_rad - pieces.state().theta_rad).norm(), 0.0, 1e-9);
 }
 
-TEST(Simulator, RejectsBadResetsAndOptions)
-{
+TEST(Simulator, RejectsBadResetsAndOptions) {
   const WalkerModel model(uniformParameters());
   Simulator sim(model);
   HybridState s = paperInitialState(model, 0.2);
@@ -85,24 +80,18 @@ TEST(Simulator, RejectsBadResetsAndOptions)
   EXPECT_THROW(Simulator(model, bad), std::invalid_argument);
   WalkerParameters p = uniformParameters();
   p.leg(Leg::kOuter).shank.mass_kg = -1.0;
-  try
-  {
+  try {
     WalkerModel m(p);
     FAIL() << "negative mass accepted";
-  }
-  catch (const std::invalid_argument& e)
-  {
+  } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("outer_leg.shank.mass_kg"), std::string::npos) << e.what();
   }
 }
 
-TEST(Simulator, PaperInitialStatePutsTheSwingFootOnTheFloor)
-{
-  for (const WalkerParameters& p : {uniformParameters(), robotParameters()})
-  {
+TEST(Simulator, PaperInitialStatePutsTheSwingFootOnTheFloor) {
+  for (const WalkerParameters& p : {uniformParameters(), robotParameters()}) {
     const WalkerModel model(p);
-    for (Leg stance : {Leg::kInner, Leg::kOuter})
-    {
+    for (Leg stance : {Leg::kInner, Leg::kOuter}) {
       const HybridState s = paperInitialState(model, 0.18, stance);
       EXPECT_NEAR(model.swingTipPosition(stance, s.theta_rad).y(), 0.0, 1e-12);
       EXPECT_NEAR(model.swingTipPosition(stance, s.theta_rad).x(), 0.18, 1e-9);

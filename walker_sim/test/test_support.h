@@ -8,31 +8,32 @@
 #include <random>
 #include <string>
 
-namespace walker_sim::test
-{
+namespace walker_sim::test {
 constexpr double kPi = 3.14159265358979323846;
 
-inline std::string urdfPath(const std::string& name) { return std::string(WALKER_URDF_DIR) + "/" + name; }
+inline std::string urdfPath(const std::string& name) {
+  return std::string(WALKER_URDF_DIR) + "/" + name;
+}
 
-inline WalkerParameters robotParameters() { return loadWalkerFromUrdfFile(urdfPath("walker.urdf")); }
-inline WalkerParameters uniformParameters() { return loadWalkerFromUrdfFile(urdfPath("walker_uniform.urdf")); }
+inline WalkerParameters robotParameters() {
+  return loadWalkerFromUrdfFile(urdfPath("walker.urdf"));
+}
+inline WalkerParameters uniformParameters() {
+  return loadWalkerFromUrdfFile(urdfPath("walker_uniform.urdf"));
+}
 
-inline WalkerParameters conservative(WalkerParameters p)
-{
-  for (auto& leg : p.legs)
-    leg.knee_damping_nms = 0.0;
+inline WalkerParameters conservative(WalkerParameters p) {
+  for (auto& leg : p.legs) leg.knee_damping_nms = 0.0;
   p.hip_damping_nms = 0.0;
   return p;
 }
 
-inline double totalEnergy(const WalkerModel& model, const HybridState& s)
-{
+inline double totalEnergy(const WalkerModel& model, const HybridState& s) {
   return model.kineticEnergy(s.stance, s.theta_rad, s.omega_radps) +
          model.potentialEnergy(s.stance, s.theta_rad) + model.footPotentialEnergy(s.stance_foot_m);
 }
 
-inline walker_control::SelfExcitationConfig lawConfig(double k)
-{
+inline walker_control::SelfExcitationConfig lawConfig(double k) {
   walker_control::SelfExcitationConfig config;
   config.gain_nm_per_rad = k;
   config.theta3_source = walker_control::Theta3Source::kGroundTruth;
@@ -40,13 +41,10 @@ inline walker_control::SelfExcitationConfig lawConfig(double k)
 }
 
 // Moves theta2 (and theta3 with it, keeping the knee) until the swing foot touches the floor.
-inline Vector3 footOnFloor(const WalkerModel& model, Leg stance, Vector3 theta)
-{
-  for (int i = 0; i < 50; ++i)
-  {
+inline Vector3 footOnFloor(const WalkerModel& model, Leg stance, Vector3 theta) {
+  for (int i = 0; i < 50; ++i) {
     const double h = model.swingTipPosition(stance, theta).y();
-    if (std::abs(h) < 1e-15)
-      break;
+    if (std::abs(h) < 1e-15) break;
     Vector3 shifted = theta;
     shifted[1] += 1e-7;
     shifted[2] += 1e-7;

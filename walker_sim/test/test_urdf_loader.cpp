@@ -8,12 +8,9 @@
 
 #include "test_support.h"
 
-namespace walker_sim::test
-{
-namespace
-{
-std::string readFile(const std::string& path)
-{
+namespace walker_sim::test {
+namespace {
+std::string readFile(const std::string& path) {
   std::ifstream f(path);
   std::stringstream s;
   s << f.rdbuf();
@@ -21,8 +18,8 @@ std::string readFile(const std::string& path)
 }
 
 // The first occurrence of `from` after `anchor` replaced by `to`.
-std::string edit(std::string xml, const std::string& anchor, const std::string& from, const std::string& to)
-{
+std::string edit(std::string xml, const std::string& anchor, const std::string& from,
+                 const std::string& to) {
   const size_t at = xml.find(anchor);
   EXPECT_NE(at, std::string::npos) << anchor;
   const size_t pos = xml.find(from, at);
@@ -30,22 +27,17 @@ std::string edit(std::string xml, const std::string& anchor, const std::string& 
   return xml.replace(pos, from.size(), to);
 }
 
-std::string refusal(const std::string& xml)
-{
-  try
-  {
+std::string refusal(const std::string& xml) {
+  try {
     loadWalkerFromUrdfString(xml);
-  }
-  catch (const UrdfError& e)
-  {
+  } catch (const UrdfError& e) {
     return e.what();
   }
   return "";
 }
 }  // namespace
 
-TEST(UrdfLoader, RobotMatchesTable2AfterImprovement)
-{
+TEST(UrdfLoader, RobotMatchesTable2AfterImprovement) {
   const WalkerParameters p = robotParameters();
   const LegParameters& inner = p.leg(Leg::kInner);
   const LegParameters& outer = p.leg(Leg::kOuter);
@@ -61,8 +53,7 @@ TEST(UrdfLoader, RobotMatchesTable2AfterImprovement)
   EXPECT_NEAR(outer.shank.mass_kg, 1.29, 1e-12);
   EXPECT_NEAR(outer.shank.com_m, 0.195, 1e-12);
   EXPECT_NEAR(outer.shank.inertia_kgm2, 0.0266, 1e-12);
-  for (const LegParameters* leg : {&inner, &outer})
-  {
+  for (const LegParameters* leg : {&inner, &outer}) {
     EXPECT_NEAR(leg->thigh.length_m, 0.40, 1e-12);
     EXPECT_NEAR(leg->shank.length_m, 0.40, 1e-12);
     EXPECT_NEAR(leg->knee_offset_rad, 2.0 * kPi / 180.0, 1e-9);
@@ -70,19 +61,18 @@ TEST(UrdfLoader, RobotMatchesTable2AfterImprovement)
     // Table 2's "thigh and shank" rows: the leg as one body, centre 0.200 m below the hip.
     const double m = leg->mass_kg();
     const double c = (leg->thigh.mass_kg * leg->thigh.com_m +
-                      leg->shank.mass_kg * (leg->thigh.length_m + leg->shank.com_m)) / m;
+                      leg->shank.mass_kg * (leg->thigh.length_m + leg->shank.com_m)) /
+                     m;
     EXPECT_NEAR(c, 0.200, 5e-4);
   }
   EXPECT_NEAR(inner.mass_kg(), 5.08, 1e-12);
   EXPECT_NEAR(outer.mass_kg(), 5.55, 1e-12);
 }
 
-TEST(UrdfLoader, UniformMatchesTable1)
-{
+TEST(UrdfLoader, UniformMatchesTable1) {
   const WalkerParameters p = uniformParameters();
   for (Leg leg : {Leg::kInner, Leg::kOuter})
-    for (const SegmentParameters* s : {&p.leg(leg).thigh, &p.leg(leg).shank})
-    {
+    for (const SegmentParameters* s : {&p.leg(leg).thigh, &p.leg(leg).shank}) {
       EXPECT_NEAR(s->mass_kg, 2.0, 1e-12);
       EXPECT_NEAR(s->length_m, 0.4, 1e-12);
       EXPECT_NEAR(s->com_m, 0.2, 1e-12);
@@ -91,31 +81,36 @@ TEST(UrdfLoader, UniformMatchesTable1)
   EXPECT_NEAR(p.leg(Leg::kInner).knee_offset_rad, 0.0, 1e-15);
   // Identical to the built-in Table 1 model.
   const WalkerParameters table1 = WalkerParameters::paperUniform();
-  EXPECT_NEAR(p.leg(Leg::kOuter).thigh.inertia_kgm2, table1.leg(Leg::kOuter).thigh.inertia_kgm2, 1e-9);
+  EXPECT_NEAR(p.leg(Leg::kOuter).thigh.inertia_kgm2, table1.leg(Leg::kOuter).thigh.inertia_kgm2,
+              1e-9);
 }
 
-TEST(UrdfLoader, RefusesAMissingLinkOrJoint)
-{
+TEST(UrdfLoader, RefusesAMissingLinkOrJoint) {
   const std::string xml = readFile(urdfPath("walker_uniform.urdf"));
-  const std::string no_joint = std::regex_replace(xml, std::regex("name=\"inner_knee\""), "name=\"renamed_knee\"");
+  const std::string no_joint =
+      std::regex_replace(xml, std::regex("name=\"inner_knee\""), "name=\"renamed_knee\"");
   EXPECT_NE(refusal(no_joint).find("'inner_knee'"), std::string::npos) << refusal(no_joint);
-  const std::string no_link = std::regex_replace(xml, std::regex("\"outer_right_shank\""), "\"other_shank\"");
+  const std::string no_link =
+      std::regex_replace(xml, std::regex("\"outer_right_shank\""), "\"other_shank\"");
   EXPECT_NE(refusal(no_link).find("outer_right_shank"), std::string::npos) << refusal(no_link);
 }
 
-TEST(UrdfLoader, RefusesNonPhysicalInertials)
-{
+TEST(UrdfLoader, RefusesNonPhysicalInertials) {
   const std::string xml = readFile(urdfPath("walker.urdf"));
   const std::string anchor = "<link name=\"inner_shank\">";
   const std::string negative_mass = edit(xml, anchor, "<mass value=\"1.2", "<mass value=\"-1.2");
-  EXPECT_NE(refusal(negative_mass).find("link 'inner_shank'"), std::string::npos) << refusal(negative_mass);
+  EXPECT_NE(refusal(negative_mass).find("link 'inner_shank'"), std::string::npos)
+      << refusal(negative_mass);
   EXPECT_NE(refusal(negative_mass).find("mass"), std::string::npos);
   const std::string not_definite = edit(xml, anchor, "iyy=\"", "iyy=\"-");
-  EXPECT_NE(refusal(not_definite).find("link 'inner_shank'"), std::string::npos) << refusal(not_definite);
-  EXPECT_NE(refusal(not_definite).find("positive definite"), std::string::npos) << refusal(not_definite);
+  EXPECT_NE(refusal(not_definite).find("link 'inner_shank'"), std::string::npos)
+      << refusal(not_definite);
+  EXPECT_NE(refusal(not_definite).find("positive definite"), std::string::npos)
+      << refusal(not_definite);
   const std::string triangle = edit(xml, anchor, "izz=\"", "izz=\"9");
   EXPECT_NE(refusal(triangle).find("triangle inequality"), std::string::npos) << refusal(triangle);
-  EXPECT_EQ(refusal("<robot"), "robot description is not a valid URDF (urdfdom could not parse it)");
+  EXPECT_EQ(refusal("<robot"),
+            "robot description is not a valid URDF (urdfdom could not parse it)");
 }
 
 }  // namespace walker_sim::test

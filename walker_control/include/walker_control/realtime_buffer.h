@@ -6,20 +6,17 @@
 
 #include <mutex>
 
-namespace walker_control
-{
+namespace walker_control {
 template <typename T>
-class RealtimeBuffer
-{
-public:
+class RealtimeBuffer {
+ public:
   RealtimeBuffer() = default;
   explicit RealtimeBuffer(const T& initial) : non_rt_(initial), rt_(initial) {}
   RealtimeBuffer(const RealtimeBuffer&) = delete;
   RealtimeBuffer& operator=(const RealtimeBuffer&) = delete;
 
   // Non-realtime side: may block briefly.
-  void writeFromNonRT(const T& value)
-  {
+  void writeFromNonRT(const T& value) {
     std::lock_guard<std::mutex> lock(mutex_);
     non_rt_ = value;
     new_data_ = true;
@@ -27,12 +24,9 @@ public:
 
   // Realtime side: never blocks. Returns the newest value the writer published, or the value
   // returned last time when the writer holds the lock right now.
-  const T& readFromRT()
-  {
-    if (mutex_.try_lock())
-    {
-      if (new_data_)
-      {
+  const T& readFromRT() {
+    if (mutex_.try_lock()) {
+      if (new_data_) {
         rt_ = non_rt_;
         new_data_ = false;
       }
@@ -42,15 +36,14 @@ public:
   }
 
   // Both sides: reset to a value (e.g. at a restart of the loop).
-  void initRT(const T& value)
-  {
+  void initRT(const T& value) {
     std::lock_guard<std::mutex> lock(mutex_);
     non_rt_ = value;
     rt_ = value;
     new_data_ = false;
   }
 
-private:
+ private:
   std::mutex mutex_;
   T non_rt_{};
   T rt_{};

@@ -6,38 +6,32 @@
 #include <cstdint>
 #include <string>
 
-namespace walker_control
-{
-enum class SwingLeg : std::uint8_t
-{
+namespace walker_control {
+enum class SwingLeg : std::uint8_t {
   kInner = 0,
   kOuter = 1,
 };
 
-enum class Theta3Source : std::uint8_t
-{
+enum class Theta3Source : std::uint8_t {
   kGroundTruth = 0,  // the true absolute shank angle (simulation only)
   kEstimate = 1,     // eq. (10): alpha/2 + beta from the relative joint angles
 };
 
 // Relative joint angles, as the robot's encoders give them (URDF joint angles).
-struct JointAngles
-{
+struct JointAngles {
   double hip_rad = 0.0;         // inner thigh - outer thigh
   double inner_knee_rad = 0.0;  // inner shank - inner thigh
   double outer_knee_rad = 0.0;  // outer shank - outer thigh
 };
 
-struct SelfExcitationConfig
-{
+struct SelfExcitationConfig {
   double gain_nm_per_rad = 6.0;  // k
   double max_torque_nm = 20.0;   // |T2| limit (motor torque after the gear), > 0
   Theta3Source theta3_source = Theta3Source::kEstimate;
 };
 
-class SelfExcitationLaw
-{
-public:
+class SelfExcitationLaw {
+ public:
   explicit SelfExcitationLaw(const SelfExcitationConfig& config = SelfExcitationConfig());
 
   // Empty when valid, else a message naming the bad field and its allowed range.
@@ -61,7 +55,7 @@ public:
   double hipMotorTorque(const JointAngles& joints, SwingLeg swing, bool swing_knee_free,
                         double true_theta3_rad) const;
 
-private:
+ private:
   SelfExcitationConfig config_;
 };
 
@@ -71,17 +65,15 @@ private:
 //    again once it comes back within locked_below_rad of the stopper.
 //  - The swing leg changes at heel strike, which the knee angles show only indirectly: after the
 //    swing knee has locked, the next knee to flex beyond free_above_rad is the new swing leg.
-struct PhaseEstimatorConfig
-{
+struct PhaseEstimatorConfig {
   double inner_stopper_rad = 0.0;  // the knee joint's lower limit (-phi_off)
   double outer_stopper_rad = 0.0;
   double free_above_rad = 0.02;
   double locked_below_rad = 0.005;
 };
 
-class GaitPhaseEstimator
-{
-public:
+class GaitPhaseEstimator {
+ public:
   explicit GaitPhaseEstimator(const PhaseEstimatorConfig& config = PhaseEstimatorConfig(),
                               SwingLeg initial_swing = SwingLeg::kInner);
 
@@ -92,7 +84,7 @@ public:
   SwingLeg swingLeg() const { return swing_; }
   bool swingKneeFree() const { return knee_free_; }
 
-private:
+ private:
   PhaseEstimatorConfig config_;
   SwingLeg swing_;
   bool knee_free_ = false;

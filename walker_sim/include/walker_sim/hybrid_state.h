@@ -5,18 +5,15 @@
 
 #include "walker_sim/parameters.h"
 
-namespace walker_sim
-{
-enum class Phase : int
-{
+namespace walker_sim {
+enum class Phase : int {
   kKneeFree = 1,    // phase 1: swing knee free, 3 DOF, the self-excitation torque acts
   kKneeLocked = 2,  // phase 2: swing knee on its stopper, 2 DOF
 };
 
 using Vector3 = Eigen::Vector3d;
 
-struct HybridState
-{
+struct HybridState {
   double time_s = 0.0;
   Phase phase = Phase::kKneeFree;
   Leg stance = Leg::kInner;

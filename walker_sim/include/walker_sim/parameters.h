@@ -5,10 +5,8 @@
 #include <array>
 #include <string>
 
-namespace walker_sim
-{
-enum class Leg : int
-{
+namespace walker_sim {
+enum class Leg : int {
   kInner = 0,
   kOuter = 1,  // the outer pair, summed into one planar leg
 };
@@ -17,27 +15,24 @@ inline Leg otherLeg(Leg leg) { return leg == Leg::kInner ? Leg::kOuter : Leg::kI
 inline int index(Leg leg) { return static_cast<int>(leg); }
 const char* legName(Leg leg);
 
-struct SegmentParameters
-{
+struct SegmentParameters {
   double mass_kg = 0.0;
   double length_m = 0.0;
-  double com_m = 0.0;           // centre of mass on the segment axis, from its proximal joint
-  double inertia_kgm2 = 0.0;    // pitch inertia about the centre of mass
+  double com_m = 0.0;         // centre of mass on the segment axis, from its proximal joint
+  double inertia_kgm2 = 0.0;  // pitch inertia about the centre of mass
 };
 
-struct LegParameters
-{
-  SegmentParameters thigh;   // proximal joint: the hip
-  SegmentParameters shank;   // proximal joint: the knee; its distal end is the point foot
-  double knee_offset_rad = 0.0;       // phi_off: the locked knee is this far past straight
-  double knee_damping_nms = 0.0;      // viscous, on the relative knee rate (gamma3)
+struct LegParameters {
+  SegmentParameters thigh;        // proximal joint: the hip
+  SegmentParameters shank;        // proximal joint: the knee; its distal end is the point foot
+  double knee_offset_rad = 0.0;   // phi_off: the locked knee is this far past straight
+  double knee_damping_nms = 0.0;  // viscous, on the relative knee rate (gamma3)
 
   double length_m() const { return thigh.length_m + shank.length_m; }
   double mass_kg() const { return thigh.mass_kg + shank.mass_kg; }
 };
 
-struct WalkerParameters
-{
+struct WalkerParameters {
   std::array<LegParameters, 2> legs;  // indexed by Leg
   double hip_damping_nms = 0.0;       // viscous, on the relative hip rate
   double slope_rad = 0.0;             // floor inclination; > 0 descends in the walking direction

@@ -10,27 +10,23 @@
 #include "walker_sim/torque_source.h"
 #include "walker_sim/walker_model.h"
 
-namespace walker_sim
-{
-enum class IntegratorKind
-{
+namespace walker_sim {
+enum class IntegratorKind {
   kAdaptive,        // Dormand-Prince 5(4), dense output, events by root finding on it
   kFixedStep,       // RK4 at a fixed step; events located exactly inside the step
   kPaperFixedStep,  // RK4 at a fixed step; events at grid points by the paper's thresholds
 };
 
-struct IntegratorOptions
-{
+struct IntegratorOptions {
   IntegratorKind kind = IntegratorKind::kAdaptive;
-  double tolerance = 1e-10;         // adaptive: relative and absolute error per step
-  double max_step_s = 0.02;         // adaptive
-  double fixed_step_s = 0.25e-3;    // fixed-step kinds
+  double tolerance = 1e-10;       // adaptive: relative and absolute error per step
+  double max_step_s = 0.02;       // adaptive
+  double fixed_step_s = 0.25e-3;  // fixed-step kinds
   double paper_heel_height_m = 0.4e-3;
   double paper_knee_angle_rad = 0.007;
 };
 
-struct SimulatorOptions
-{
+struct SimulatorOptions {
   IntegratorOptions integrator;
   double fall_hip_height_ratio = 0.7;  // fall: hip height below this share of the stance leg
   double max_step_duration_s = 5.0;    // a step that lasts longer is a stall
@@ -42,8 +38,7 @@ struct SimulatorOptions
 };
 
 // Values match walker_msgs/GaitEvent.
-enum class EventType : int
-{
+enum class EventType : int {
   kKneeStrike = 0,
   kHeelStrike = 1,
   kScuff = 2,
@@ -60,12 +55,11 @@ const char* eventName(EventType type);
 // Scuff, falls, a foot that does not lift and a stall stop the walker until reset.
 bool isFailure(EventType type);
 
-struct GaitEventRecord
-{
+struct GaitEventRecord {
   EventType type;
   double time_s;
-  Leg stance;       // before the event
-  int step_index;   // before the event
+  Leg stance;         // before the event
+  int step_index;     // before the event
   Vector3 theta_rad;  // at the event (knee strike: before the knee is set straight)
   Vector3 omega_before_radps;
   Vector3 omega_after_radps;  // impacts: after (heel strike: in the new coordinates)
@@ -74,19 +68,20 @@ struct GaitEventRecord
   double step_duration_s = 0.0;  // heel strike
 };
 
-struct StepRecord
-{
+struct StepRecord {
   int step_index = 0;
   Leg stance = Leg::kInner;
   double start_time_s = 0.0;
   double duration_s = 0.0;
   double length_m = 0.0;  // along the floor, between the two footprints
   double mean_velocity_mps = 0.0;
-  double input_energy_paper_j = 0.0;     // integral of |theta2' * T2|, eq. (9)
-  double work_mechanical_j = 0.0;        // integral of T2 * (theta2' - theta1')
+  double input_energy_paper_j = 0.0;  // integral of |theta2' * T2|, eq. (9)
+  double work_mechanical_j = 0.0;     // integral of T2 * (theta2' - theta1')
   double knee_strike_time_s = std::numeric_limits<double>::quiet_NaN();  // from step start
-  Vector3 knee_strike_omega_before_radps = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
-  Vector3 knee_strike_omega_after_radps = Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vector3 knee_strike_omega_before_radps =
+      Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vector3 knee_strike_omega_after_radps =
+      Vector3::Constant(std::numeric_limits<double>::quiet_NaN());
   double knee_strike_energy_lost_j = 0.0;
   double heel_strike_energy_lost_j = 0.0;
   Vector3 heel_strike_omega_before_radps = Vector3::Zero();
@@ -100,22 +95,21 @@ struct StepRecord
 };
 
 // What a state sample carries beyond the hybrid state.
-struct SampleExtras
-{
+struct SampleExtras {
   double hip_torque_nm = 0.0;
   double input_power_paper_w = 0.0;
   double input_power_mechanical_w = 0.0;
   KneeTorques knee_torques;
 };
 
-class Simulator
-{
-public:
+class Simulator {
+ public:
   using EventCallback = std::function<void(const GaitEventRecord&)>;
   using StepCallback = std::function<void(const StepRecord&)>;
   using SampleCallback = std::function<void(const HybridState&, const SampleExtras&)>;
 
-  explicit Simulator(const WalkerModel& model, const SimulatorOptions& options = SimulatorOptions());
+  explicit Simulator(const WalkerModel& model,
+                     const SimulatorOptions& options = SimulatorOptions());
 
   const WalkerModel& model() const { return model_; }
   const SimulatorOptions& options() const { return options_; }
@@ -150,9 +144,8 @@ public:
 
   using Vector8 = Eigen::Matrix<double, 8, 1>;
 
-private:
-  enum EventSlot
-  {
+ private:
+  enum EventSlot {
     kKneeSlot,
     kTipSlot,
     kTipRateSlot,
@@ -219,8 +212,8 @@ private:
   bool tip_armed_ = false;
   double step_h_ = 0.0;  // adaptive step size carried between calls
   bool have_derivative_ = false;
-  Vector8 derivative_;     // f at the current state (FSAL)
-  EventValues events_now_; // g at the current state
+  Vector8 derivative_;      // f at the current state (FSAL)
+  EventValues events_now_;  // g at the current state
   bool have_events_ = false;
   int heel_strikes_ = 0;
   SinCosCache trig_cache_;

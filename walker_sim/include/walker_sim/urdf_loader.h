@@ -9,11 +9,9 @@
 
 #include "walker_sim/parameters.h"
 
-namespace walker_sim
-{
-class UrdfError : public std::runtime_error
-{
-public:
+namespace walker_sim {
+class UrdfError : public std::runtime_error {
+ public:
   using std::runtime_error::runtime_error;
 };
 

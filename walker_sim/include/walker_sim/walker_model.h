@@ -13,8 +13,7 @@
 #include "walker_sim/hybrid_state.h"
 #include "walker_sim/parameters.h"
 
-namespace walker_sim
-{
+namespace walker_sim {
 using Vector2 = Eigen::Vector2d;
 using Vector4 = Eigen::Vector4d;
 using Matrix3 = Eigen::Matrix3d;
@@ -22,19 +21,17 @@ using Matrix4 = Eigen::Matrix4d;
 
 // Knee-stopper torques from inverse dynamics, in the sign of the paper's Fig. 7: negative while the
 // stopper is loaded (it holds the knee straight), positive where the knee would need to be pulled.
-struct KneeTorques
-{
+struct KneeTorques {
   double stance_nm = 0.0;
   double swing_nm = 0.0;  // phase 2 only; 0 in phase 1 (the knee is free)
 };
 
-struct HeelStrikeResult
-{
-  Vector3 theta_rad;        // new coordinates: the former swing leg stands
-  Vector3 omega_radps;      // after the impact (and the heel-strike velocity factor)
+struct HeelStrikeResult {
+  Vector3 theta_rad;              // new coordinates: the former swing leg stands
+  Vector3 omega_radps;            // after the impact (and the heel-strike velocity factor)
   Vector3 omega_conserved_radps;  // before the velocity factor: the momentum-conserving rates
-  double step_vector_x_m;   // new stance foot minus old, along the floor (paper's +x)
-  double step_vector_y_m;   // and normal to it (0 on a well-located event)
+  double step_vector_x_m;         // new stance foot minus old, along the floor (paper's +x)
+  double step_vector_y_m;         // and normal to it (0 on a well-located event)
   double lifting_foot_normal_velocity_mps;  // > 0: the foot that leaves the floor really lifts
 };
 
@@ -42,22 +39,20 @@ struct HeelStrikeResult
 // evaluated them: an integrator's stages differ from its step's start by small increments.
 // Accurate to a few ulp (the series is truncated far below double precision for |increment| <=
 // kMaxIncrement_rad); the reference moves whenever an angle strays further.
-class SinCosCache
-{
-public:
+class SinCosCache {
+ public:
   static constexpr double kMaxIncrement_rad = 0.05;
   void evaluate(const Vector3& theta, double s[3], double c[3]);
 
-private:
+ private:
   Vector3 reference_ = Vector3::Zero();
   double sin_[3] = {0.0, 0.0, 0.0};
   double cos_[3] = {1.0, 1.0, 1.0};
   bool valid_ = false;
 };
 
-class WalkerModel
-{
-public:
+class WalkerModel {
+ public:
   // Throws std::invalid_argument naming the bad parameter.
   explicit WalkerModel(const WalkerParameters& parameters);
 
@@ -93,7 +88,8 @@ public:
   Vector2 hipVelocity(Leg stance, const Vector3& theta, const Vector3& omega) const;
   // Centre of mass positions and velocities of the four bodies (for tests and analysis).
   void bodyCentres(Leg stance, const Vector3& theta, const Vector3& omega,
-                   Eigen::Matrix<double, 2, 4>* position, Eigen::Matrix<double, 2, 4>* velocity) const;
+                   Eigen::Matrix<double, 2, 4>* position,
+                   Eigen::Matrix<double, 2, 4>* velocity) const;
   // Angular momentum about a point in the floor frame relative to the stance foot, from the
   // bodies' Cartesian motion.
   double angularMomentumAbout(Leg stance, const Vector3& theta, const Vector3& omega,
@@ -119,20 +115,20 @@ public:
 
   // Swing-tip position and velocity and hip position from one set of sines and cosines (the
   // simulator's event functions).
-  struct EventKinematics
-  {
+  struct EventKinematics {
     Vector2 tip, tip_velocity, hip;
   };
   EventKinematics eventKinematics(Leg stance, const Vector3& theta, const Vector3& omega) const;
-  void eventKinematics(Leg stance, const Vector3& omega, const void* trig, EventKinematics* out) const;
+  void eventKinematics(Leg stance, const Vector3& omega, const void* trig,
+                       EventKinematics* out) const;
 
   // The absolute shank angle of the swing leg measured from the true vertical.
   double trueTheta3(const Vector3& theta) const { return theta[2] + parameters_.slope_rad; }
 
-private:
+ private:
   struct Chain  // the four bodies with one leg standing
   {
-    Matrix4 d_com;        // d_com(c, k): centre of body c = sum_k d_com(c,k) u(phi_k)
+    Matrix4 d_com;           // d_com(c, k): centre of body c = sum_k d_com(c,k) u(phi_k)
     Matrix4 inertia_matrix;  // D_kl
     Vector4 gravity_moment;  // G_k
     Vector4 inertia;         // I_k about each centre

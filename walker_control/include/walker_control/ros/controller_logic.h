@@ -15,43 +15,40 @@
 #include "walker_control/ros/joint_state_reader.h"
 #include "walker_control/self_excitation_law.h"
 
-namespace walker_control
-{
-struct ControllerOptions
-{
+namespace walker_control {
+struct ControllerOptions {
   SelfExcitationConfig law;
   PhaseEstimatorConfig phase;
 };
 
-struct ControllerCounters
-{
-  std::uint64_t joint_states = 0;     // accepted
-  std::uint64_t walker_states = 0;    // accepted (ground_truth only)
+struct ControllerCounters {
+  std::uint64_t joint_states = 0;   // accepted
+  std::uint64_t walker_states = 0;  // accepted (ground_truth only)
   std::uint64_t commands = 0;
   std::array<std::uint64_t, static_cast<int>(JointStateError::kCount)> rejected{};
   std::uint64_t rejected_walker_states = 0;  // non-finite ground truth
   std::uint64_t unpaired = 0;  // ground_truth: a JointState whose WalkerState never came
-  std::uint64_t rejectedTotal() const
-  {
+  std::uint64_t rejectedTotal() const {
     std::uint64_t n = rejected_walker_states;
-    for (auto r : rejected)
-      n += r;
+    for (auto r : rejected) n += r;
     return n;
   }
 };
 
-struct HipCommand
-{
-  ros::Time stamp;     // the stamp of the JointState answered
+struct HipCommand {
+  ros::Time stamp;  // the stamp of the JointState answered
   double torque_nm = 0.0;
   double theta3_rad = 0.0;  // what the law used
   SwingLeg swing = SwingLeg::kInner;
   bool knee_free = false;
 };
 
-class ControllerLogic
-{
-public:
+// Reads the knee stoppers (the lower limits of inner_knee and outer_knee) from a URDF string.
+// Returns an empty string, or why not (naming the joint).
+std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad, double* outer_rad);
+
+class ControllerLogic {
+ public:
   explicit ControllerLogic(const ControllerOptions& options);
 
   // Both return true when a command is due (filled in *command). On a rejected message they
@@ -68,8 +65,10 @@ public:
   // The stamp of the last accepted JointState (zero before the first).
   const ros::Time& lastStamp() const { return last_stamp_; }
   bool haveState() const { return have_state_; }
+  // The stamp of the last state answered (zero before the first answer).
+  const ros::Time& lastAnsweredStamp() const { return answered_stamp_; }
 
-private:
+ private:
   bool compute(double true_theta3_rad, HipCommand* command);
 
   ControllerOptions options_;
@@ -78,6 +77,7 @@ private:
   JointStateReader reader_;
   ControllerCounters counters_;
   ros::Time last_stamp_;
+  ros::Time answered_stamp_;
   bool have_state_ = false;
 
   // The latest accepted JointState, waiting for its WalkerState (ground_truth) or answered.

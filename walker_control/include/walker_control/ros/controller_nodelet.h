@@ -14,6 +14,8 @@
 //                       zero command (stamped with the last state's stamp) and a warning
 //   ~knee_free_above    rad, (0, 0.5], default 0.02: the phase estimator's hysteresis
 //   ~knee_locked_below  rad, [0, knee_free_above), default 0.005
+//   ~busy_poll          s (wall), [0, 0.01], default 0: after each state, poll for the next one
+//                       this long before sleeping (lockstep speed; costs a core while it polls)
 //   /robot_description  the URDF: the knee stoppers are the lower limits of inner_knee and
 //                       outer_knee (the parameter's name is ~robot_description_param)
 #pragma once
@@ -25,26 +27,24 @@
 #include <sensor_msgs/JointState.h>
 #include <walker_msgs/WalkerState.h>
 
+#include <ros/callback_queue.h>
+
+#include <atomic>
 #include <boost/thread/recursive_mutex.hpp>
 #include <memory>
 #include <mutex>
+#include <thread>
 
 #include "walker_control/ControllerConfig.h"
 #include "walker_control/ros/controller_logic.h"
 
-namespace walker_control
-{
-// Reads the knee stoppers (the lower limits of inner_knee and outer_knee) from a URDF string.
-// Returns an empty string, or why not (naming the joint).
-std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad, double* outer_rad);
-
-class ControllerNodelet : public nodelet::Nodelet
-{
-public:
+namespace walker_control {
+class ControllerNodelet : public nodelet::Nodelet {
+ public:
   ControllerNodelet() = default;
   ~ControllerNodelet() override;
 
-private:
+ private:
   void onInit() override;
   bool loadOptions(ControllerOptions* options, std::string* error);
   void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
@@ -53,6 +53,7 @@ private:
   void watchdog(const ros::SteadyTimerEvent& event);
   void publish(const HipCommand& command);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void serveStates();
 
   std::mutex mutex_;  // the logic, between the subscriber, reconfigure and watchdog callbacks
   std::unique_ptr<ControllerLogic> logic_;
@@ -62,6 +63,12 @@ private:
   std::uint64_t stale_count_ = 0;
   std::uint64_t last_rejected_ = 0;
 
+  // The state subscriptions have a queue and a thread of their own: one hand-over from the
+  // transport to the law, and no nodelet queue manager in between.
+  ros::CallbackQueue state_queue_;
+  std::thread state_thread_;
+  std::atomic<bool> running_{false};
+  double busy_poll_s_ = 0.0;
   ros::Subscriber joint_state_sub_;
   ros::Subscriber walker_state_sub_;
   ros::Publisher command_pub_;

@@ -10,44 +10,41 @@
 
 #include "walker_control/self_excitation_law.h"
 
-namespace walker_control
-{
+namespace walker_control {
 // URDF joint names (docs/conventions.md).
 constexpr const char* kHipJoint = "hip";
 constexpr const char* kInnerKneeJoint = "inner_knee";
 constexpr const char* kOuterKneeJoint = "outer_knee";
 
-enum class JointStateError : int
-{
+enum class JointStateError : int {
   kNone = 0,
-  kMissingJoint,   // hip, inner_knee or outer_knee not among the names
-  kSizeMismatch,   // position (or a non-empty velocity/effort) not as long as name
-  kNonFinite,      // NaN or infinity in a position or velocity of the three joints
+  kMissingJoint,  // hip, inner_knee or outer_knee not among the names
+  kSizeMismatch,  // position (or a non-empty velocity/effort) not as long as name
+  kNonFinite,     // NaN or infinity in a position or velocity of the three joints
   kCount
 };
 const char* jointStateErrorName(JointStateError error);
 
-struct JointStateReading
-{
+struct JointStateReading {
   JointAngles position;
   JointAngles velocity;  // zero when the message has no velocities
   bool has_velocity = false;
 };
 
-class JointStateReader
-{
-public:
+class JointStateReader {
+ public:
   // kNone and *reading filled, or the error and a one-line explanation in *detail.
   JointStateError read(const sensor_msgs::JointState& msg, JointStateReading* reading,
                        std::string* detail);
 
-private:
+ private:
   bool lookUp(const sensor_msgs::JointState& msg, std::string* detail);
 
   // Indices of hip, inner_knee, outer_knee in the last message's name array (cached: the
   // names rarely change between messages).
   std::array<int, 3> index_{{-1, -1, -1}};
   std::size_t cached_size_ = 0;
+  bool cache_valid_ = false;
 };
 
 }  // namespace walker_control

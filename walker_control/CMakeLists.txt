@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.10)
+project(walker_control)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# ROS components are for the controller node only; the law library uses none of them.
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_updater
+  dynamic_reconfigure
+  nodelet
+  pluginlib
+  roscpp
+  sensor_msgs
+  walker_msgs
+)
+find_package(urdfdom REQUIRED)
+
+generate_dynamic_reconfigure_options(cfg/Controller.cfg)
+
+# The node-side headers (include/walker_control/ros/) use these; the law's header uses none.
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES walker_control_law
+  CATKIN_DEPENDS dynamic_reconfigure nodelet roscpp sensor_msgs walker_msgs
+)
+
+# The ROS-free law: shared by the controller node, the simulator's tools and the tests.
+add_library(walker_control_law src/self_excitation_law.cpp)
+target_include_directories(walker_control_law PUBLIC include)
+target_compile_options(walker_control_law PRIVATE -Wall -Wextra)
+
+install(TARGETS walker_control_law
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# ---- The controller node: ControllerNodelet (plugin) and walker_control_node (its Loader).
+add_library(walker_control_nodelet
+  src/ros/controller_logic.cpp
+  src/ros/controller_nodelet.cpp
+  src/ros/joint_state_reader.cpp
+)
+target_include_directories(walker_control_nodelet PUBLIC include)
+target_include_directories(walker_control_nodelet PRIVATE ${catkin_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(walker_control_nodelet walker_control_law ${catkin_LIBRARIES} ${urdfdom_LIBRARIES})
+target_compile_options(walker_control_nodelet PRIVATE -Wall -Wextra)
+add_dependencies(walker_control_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+
+add_executable(walker_control_node src/ros/controller_node.cpp)
+target_include_directories(walker_control_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_control_node ${catkin_LIBRARIES})
+target_compile_options(walker_control_node PRIVATE -Wall -Wextra)
+
+install(TARGETS walker_control_node walker_control_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_self_excitation_law test/test_self_excitation_law.cpp test/gtest_main.cpp)
+  target_link_libraries(test_self_excitation_law walker_control_law)
+
+  # The controller node's logic without a master: message validation, pairing, the law.
+  catkin_add_gtest(test_controller_logic test/test_controller_logic.cpp)
+  target_include_directories(test_controller_logic PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_controller_logic walker_control_nodelet ${catkin_LIBRARIES})
+endif()

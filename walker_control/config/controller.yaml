@@ -1,0 +1,8 @@
+# walker_control defaults (loaded by walker_launch common.launch into the controller's private
+# namespace; launch arguments k:= and theta3_source:= override k and theta3_source).
+k: 6.0                   # N m/rad, the paper's standard gain (Section 4.1); live via dynamic_reconfigure
+max_torque: 20.0         # N m, saturation of the hip command
+theta3_source: estimate  # estimate: eq. (10) from the joint angles, as the robot must; ground_truth: walker/state
+state_timeout: 0.05      # s (wall): no joint state for this long -> zero command and a warning
+knee_free_above: 0.02    # rad above the stopper: the swing knee counts as free (hysteresis)
+knee_locked_below: 0.005 # rad above the stopper: the swing knee counts as locked again

@@ -1,0 +1,102 @@
+#include "walker_control/ros/controller_logic.h"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace walker_control {
+std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
+                                 double* outer_rad) {
+  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
+  if (!model) return "the URDF does not parse";
+  const char* names[2] = {kInnerKneeJoint, kOuterKneeJoint};
+  double* out[2] = {inner_rad, outer_rad};
+  for (int i = 0; i < 2; ++i) {
+    urdf::JointConstSharedPtr joint = model->getJoint(names[i]);
+    if (!joint) return std::string("the URDF has no joint '") + names[i] + "'";
+    if (!joint->limits)
+      return std::string("joint '") + names[i] +
+             "' has no <limit> (its lower limit is the knee stopper)";
+    if (!(joint->limits->lower <= 0.0 && joint->limits->lower > -0.5)) {
+      std::ostringstream s;
+      s << "joint '" << names[i] << "' has lower limit " << joint->limits->lower
+        << " rad; the knee stopper must be in (-0.5, 0] rad";
+      return s.str();
+    }
+    *out[i] = joint->limits->lower;
+  }
+  return "";
+}
+
+ControllerLogic::ControllerLogic(const ControllerOptions& options)
+    : options_(options), law_(options.law), estimator_(options.phase) {}
+
+void ControllerLogic::setMaxTorque(double max_torque_nm) {
+  SelfExcitationConfig config = law_.config();
+  config.max_torque_nm = max_torque_nm;
+  law_ = SelfExcitationLaw(config);
+}
+
+bool ControllerLogic::compute(double true_theta3_rad, HipCommand* command) {
+  const JointAngles& q = pending_reading_.position;
+  const SwingLeg swing = estimator_.swingLeg();
+  const bool free = estimator_.swingKneeFree();
+  command->stamp = last_stamp_;
+  command->swing = swing;
+  command->knee_free = free;
+  command->theta3_rad = law_.config().theta3_source == Theta3Source::kGroundTruth
+                            ? true_theta3_rad
+                            : SelfExcitationLaw::estimateTheta3(q, swing);
+  command->torque_nm = law_.hipMotorTorque(q, swing, free, true_theta3_rad);
+  pending_ = false;
+  answered_stamp_ = last_stamp_;
+  ++counters_.commands;
+  return true;
+}
+
+bool ControllerLogic::onJointState(const sensor_msgs::JointState& msg, HipCommand* command,
+                                   std::string* why) {
+  JointStateReading reading;
+  const JointStateError error = reader_.read(msg, &reading, why);
+  if (error != JointStateError::kNone) {
+    ++counters_.rejected[static_cast<int>(error)];
+    return false;
+  }
+  if (pending_ && law_.config().theta3_source == Theta3Source::kGroundTruth)
+    ++counters_.unpaired;  // the previous one never got its WalkerState
+  ++counters_.joint_states;
+  estimator_.update(reading.position);
+  pending_reading_ = reading;
+  pending_ = true;
+  last_stamp_ = msg.header.stamp;
+  have_state_ = true;
+  if (law_.config().theta3_source == Theta3Source::kEstimate) return compute(0.0, command);
+  if (have_truth_ && truth_stamp_ == last_stamp_) return compute(truth_theta3_rad_, command);
+  return false;
+}
+
+bool ControllerLogic::onWalkerState(const walker_msgs::WalkerState& msg, HipCommand* command,
+                                    std::string* why) {
+  // The true absolute shank angle, from the true vertical (the floor's normal tilts by the slope).
+  const double theta3 = msg.theta_rad[2] + msg.slope_rad;
+  if (!std::isfinite(theta3)) {
+    ++counters_.rejected_walker_states;
+    if (why) {
+      std::ostringstream s;
+      s << "WalkerState theta_rad[2] = " << msg.theta_rad[2] << ", slope_rad = " << msg.slope_rad;
+      *why = s.str();
+    }
+    return false;
+  }
+  ++counters_.walker_states;
+  truth_stamp_ = msg.header.stamp;
+  truth_theta3_rad_ = theta3;
+  have_truth_ = true;
+  if (law_.config().theta3_source == Theta3Source::kGroundTruth && pending_ &&
+      truth_stamp_ == last_stamp_)
+    return compute(theta3, command);
+  return false;
+}
+
+}  // namespace walker_control

@@ -1,0 +1,24 @@
+// walker_control_node: the ControllerNodelet in a process of its own (a nodelet::Loader), like
+// pointcloud_to_laserscan's node. Exits with 1 when the nodelet does not start (bad parameters).
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "walker_control");
+  nodelet::Loader loader(false);
+  const nodelet::M_string remappings(ros::names::getRemappings());
+  const nodelet::V_string my_argv(argv + 1, argv + argc);
+  bool loaded = false;
+  try {
+    loaded = loader.load(ros::this_node::getName(), "walker_control/ControllerNodelet", remappings,
+                         my_argv);
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s", e.what());
+  }
+  if (!loaded) {
+    ROS_FATAL("walker_control did not start (see the error above)");
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,232 @@
+#include "walker_control/ros/controller_nodelet.h"
+
+#include <walker_msgs/HipTorque.h>
+#include <pluginlib/class_list_macros.hpp>
+
+#include <boost/make_shared.hpp>
+#include <chrono>
+#include <sstream>
+#include <stdexcept>
+
+#include "walker_control/ros/param_checks.h"
+
+namespace walker_control {
+ControllerNodelet::~ControllerNodelet() {
+  running_ = false;
+  state_queue_.disable();  // wakes the state thread at once
+  if (state_thread_.joinable()) state_thread_.join();
+  watchdog_timer_.stop();
+  diagnostics_timer_.stop();
+}
+
+void ControllerNodelet::serveStates() {
+  using Clock = std::chrono::steady_clock;
+  while (running_) {
+    if (busy_poll_s_ > 0.0) {
+      // Poll for a while after each message: the next state of a lockstep loop comes within
+      // microseconds, and a sleeping thread takes tens of them to wake.
+      const auto until = Clock::now() + std::chrono::duration<double>(busy_poll_s_);
+      while (running_ && Clock::now() < until) {
+        if (!state_queue_.isEmpty()) break;
+      }
+      if (!state_queue_.isEmpty()) {
+        state_queue_.callAvailable(ros::WallDuration(0.0));
+        continue;
+      }
+    }
+    state_queue_.callAvailable(ros::WallDuration(0.05));
+  }
+}
+
+bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* error) {
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  ParamChecker p(pnh);
+  options->law.gain_nm_per_rad = p.number("k", 6.0, 0.0, 15.0, "N m/rad");
+  options->law.max_torque_nm = p.number("max_torque", 20.0, 0.0, 100.0, "N m", ParamChecker::kOpen);
+  const std::string source = p.choice("theta3_source", "estimate", {"estimate", "ground_truth"});
+  options->law.theta3_source =
+      source == "ground_truth" ? Theta3Source::kGroundTruth : Theta3Source::kEstimate;
+  state_timeout_s_ = p.number("state_timeout", 0.05, 0.0, 10.0, "s", ParamChecker::kOpen);
+  busy_poll_s_ = p.number("busy_poll", 0.0, 0.0, 0.01, "s");
+  options->phase.free_above_rad =
+      p.number("knee_free_above", 0.02, 0.0, 0.5, "rad", ParamChecker::kOpen);
+  options->phase.locked_below_rad = p.number("knee_locked_below", 0.005, 0.0, 0.5, "rad",
+                                             ParamChecker::kClosed, ParamChecker::kOpen);
+  if (p.ok() && !(options->phase.locked_below_rad < options->phase.free_above_rad))
+    p.fail("knee_locked_below", "must be below ~knee_free_above (" +
+                                    std::to_string(options->phase.free_above_rad) + " rad)");
+  const std::string description_param = p.text("robot_description_param", "robot_description");
+  std::string urdf;
+  if (!getNodeHandle().getParam(description_param, urdf))
+    p.fail(description_param.empty() ? "robot_description" : description_param,
+           "(the URDF, whose knee lower limits are the stoppers) is not set or not a string; "
+           "walker_launch common.launch loads it");
+  else {
+    // resolveName through the public handle, as the URDF lives there.
+    const std::string why = kneeStoppersFromUrdf(urdf, &options->phase.inner_stopper_rad,
+                                                 &options->phase.outer_stopper_rad);
+    if (!why.empty()) p.fail(description_param, "is not a usable walker URDF: " + why);
+  }
+  const std::string law_error = SelfExcitationLaw::validate(options->law);
+  if (p.ok() && !law_error.empty()) p.fail("k", law_error);
+  for (const auto& name : p.unknownParameters())
+    NODELET_WARN("unknown parameter %s (ignored; typo?)", name.c_str());
+  *error = p.errorText();
+  return p.ok();
+}
+
+void ControllerNodelet::onInit() {
+  ControllerOptions options;
+  std::string error;
+  if (!loadOptions(&options, &error)) {
+    NODELET_FATAL("walker_control: bad parameters, not starting:\n%s", error.c_str());
+    throw std::runtime_error("walker_control: " + error);
+  }
+  logic_ = std::make_unique<ControllerLogic>(options);
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+
+  command_pub_ = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 10);
+  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
+  ros::NodeHandle state_nh(nh);
+  state_nh.setCallbackQueue(&state_queue_);
+  // Every state gets an answer (lockstep waits for it): a queue long enough for bursts.
+  joint_state_sub_ =
+      state_nh.subscribe("joint_states", 100, &ControllerNodelet::jointStateCallback, this, hints);
+  if (options.law.theta3_source == Theta3Source::kGroundTruth)
+    walker_state_sub_ = state_nh.subscribe("walker/state", 100,
+                                           &ControllerNodelet::walkerStateCallback, this, hints);
+  running_ = true;
+  state_thread_ = std::thread(&ControllerNodelet::serveStates, this);
+
+  reconfigure_server_ =
+      std::make_unique<dynamic_reconfigure::Server<ControllerConfig>>(reconfigure_mutex_, pnh);
+  ControllerConfig initial;
+  initial.k = options.law.gain_nm_per_rad;
+  initial.max_torque = options.law.max_torque_nm;
+  reconfigure_server_->updateConfig(initial);
+  reconfigure_server_->setCallback(
+      [this](ControllerConfig& config, uint32_t level) { reconfigure(config, level); });
+
+  updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  updater_->setHardwareID("walker_control");
+  updater_->add("self-excitation controller", this, &ControllerNodelet::diagnose);
+  last_state_time_ = ros::SteadyTime::now();
+  watchdog_timer_ = nh.createSteadyTimer(ros::WallDuration(std::min(0.01, state_timeout_s_ / 2.0)),
+                                         &ControllerNodelet::watchdog, this);
+  diagnostics_timer_ = nh.createSteadyTimer(
+      ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->force_update(); });
+
+  NODELET_INFO(
+      "walker_control: k = %.3f N m/rad, max torque %.2f N m, theta3 from %s, knee stoppers "
+      "inner %.4f / outer %.4f rad, state timeout %.3f s",
+      options.law.gain_nm_per_rad, options.law.max_torque_nm,
+      options.law.theta3_source == Theta3Source::kGroundTruth ? "ground truth (walker/state)"
+                                                              : "eq. (10) estimate",
+      options.phase.inner_stopper_rad, options.phase.outer_stopper_rad, state_timeout_s_);
+}
+
+void ControllerNodelet::publish(const HipCommand& command) {
+  auto msg = boost::make_shared<walker_msgs::HipTorque>();
+  msg->header.stamp = command.stamp;
+  msg->torque_nm = command.torque_nm;
+  command_pub_.publish(msg);
+}
+
+void ControllerNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg) {
+  HipCommand command;
+  std::string why;
+  bool due;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    due = logic_->onJointState(*msg, &command, &why);
+    if (why.empty()) {
+      last_state_time_ = ros::SteadyTime::now();
+      if (stale_) NODELET_INFO("walker_control: joint states are back");
+      stale_ = false;
+    }
+  }
+  if (!why.empty())
+    NODELET_WARN_THROTTLE(1.0, "walker_control: rejected a JointState: %s (%llu rejected so far)",
+                          why.c_str(),
+                          static_cast<unsigned long long>(logic_->counters().rejectedTotal()));
+  if (due) publish(command);
+}
+
+void ControllerNodelet::walkerStateCallback(const walker_msgs::WalkerState::ConstPtr& msg) {
+  HipCommand command;
+  std::string why;
+  bool due;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    due = logic_->onWalkerState(*msg, &command, &why);
+  }
+  if (!why.empty())
+    NODELET_WARN_THROTTLE(1.0, "walker_control: rejected a WalkerState: %s", why.c_str());
+  if (due) publish(command);
+}
+
+void ControllerNodelet::reconfigure(ControllerConfig& config, uint32_t) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  logic_->setGain(config.k);
+  logic_->setMaxTorque(config.max_torque);
+  NODELET_INFO("walker_control: k = %.3f N m/rad, max torque %.2f N m", config.k,
+               config.max_torque);
+}
+
+void ControllerNodelet::watchdog(const ros::SteadyTimerEvent&) {
+  HipCommand zero;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stale_ || !logic_->haveState()) return;
+    const double age = (ros::SteadyTime::now() - last_state_time_).toSec();
+    if (age <= state_timeout_s_) return;
+    stale_ = true;
+    ++stale_count_;
+    // Stamped with the last state already answered: a lockstep simulator has that answer and
+    // ignores this one (so a stall never changes a deterministic run); a real-time simulator
+    // or the driver applies the zero at once.
+    zero.stamp = logic_->lastAnsweredStamp();
+    zero.torque_nm = 0.0;
+  }
+  NODELET_WARN("walker_control: no JointState for more than %.3f s: commanding zero torque",
+               state_timeout_s_);
+  publish(zero);
+}
+
+void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ControllerCounters& c = logic_->counters();
+  const std::uint64_t rejected = c.rejectedTotal();
+  if (stale_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "joint states stale: commanding zero torque");
+  else if (!logic_->haveState())
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for joint states");
+  else if (rejected > last_rejected_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "rejecting malformed inputs");
+  else
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+  last_rejected_ = rejected;
+  const SelfExcitationConfig& law = logic_->law().config();
+  status.add("k (N m/rad)", law.gain_nm_per_rad);
+  status.add("max torque (N m)", law.max_torque_nm);
+  status.add("theta3 source",
+             law.theta3_source == Theta3Source::kGroundTruth ? "ground_truth" : "estimate");
+  status.add("swing leg", logic_->phase().swingLeg() == SwingLeg::kInner ? "inner" : "outer");
+  status.add("swing knee", logic_->phase().swingKneeFree() ? "free" : "locked");
+  status.add("joint states accepted", c.joint_states);
+  status.add("walker states accepted", c.walker_states);
+  status.add("commands published", c.commands);
+  status.add("rejected total", rejected);
+  for (int e = 1; e < static_cast<int>(JointStateError::kCount); ++e)
+    status.add(std::string("rejected: ") + jointStateErrorName(static_cast<JointStateError>(e)),
+               c.rejected[e]);
+  status.add("rejected: walker state", c.rejected_walker_states);
+  status.add("unpaired joint states (ground truth)", c.unpaired);
+  status.add("stale episodes", stale_count_);
+}
+
+}  // namespace walker_control
+
+PLUGINLIB_EXPORT_CLASS(walker_control::ControllerNodelet, nodelet::Nodelet)

@@ -1,0 +1,218 @@
+cmake_minimum_required(VERSION 3.10)
+project(walker_driver)
+
+# scripts/fuzz_decoder.sh builds the fuzzer from this source tree: a developer tool, not installed.
+#catkin_lint: ignore uninstalled_script
+
+if(NOT CMAKE_CXX_STANDARD)
+  set(CMAKE_CXX_STANDARD 17)
+endif()
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# ROS components are for the nodes (src/ros/) only: the protocol and driver-core libraries use
+# none of them.
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
+  diagnostic_updater
+  geometry_msgs
+  roscpp
+  sensor_msgs
+  std_msgs
+  std_srvs
+  tf2_ros
+  walker_control
+  walker_msgs
+  walker_sim
+)
+find_package(benchmark QUIET)
+find_package(Threads REQUIRED)
+
+# No CATKIN_DEPENDS: the exported libraries (the protocol and the driver core) are ROS-free.
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_protocol ${PROJECT_NAME}_core
+)
+
+# walker_driver_protocol: the ROS-free link protocol (doc/protocol.md): COBS + CRC-16 framing,
+# encoder, decoder, unit conversions.
+set(WALKER_DRIVER_PROTOCOL_SOURCES
+  src/cobs.cpp
+  src/crc16.cpp
+  src/decoder.cpp
+  src/protocol.cpp
+  src/units.cpp
+)
+include_directories(include)
+add_library(${PROJECT_NAME}_protocol ${WALKER_DRIVER_PROTOCOL_SOURCES})
+target_compile_options(${PROJECT_NAME}_protocol PRIVATE -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
+
+# Google Benchmark: encode + decode of a StateFrame, ns per frame.
+if(benchmark_FOUND)
+  add_executable(${PROJECT_NAME}_protocol_bench bench/protocol_bench.cpp)
+  target_link_libraries(${PROJECT_NAME}_protocol_bench ${PROJECT_NAME}_protocol benchmark::benchmark)
+  install(TARGETS ${PROJECT_NAME}_protocol_bench
+    RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  )
+else()
+  message(STATUS "${PROJECT_NAME}: Google Benchmark not found, ${PROJECT_NAME}_protocol_bench not built")
+endif()
+
+# walker_driver_core: the host's safety state machine and conversions (DriverCore), the device
+# side of the protocol (DeviceLogic: the emulator's firmware), the serial port and the pty.
+add_library(${PROJECT_NAME}_core
+  src/device_logic.cpp
+  src/driver_core.cpp
+  src/serial_port.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core ${PROJECT_NAME}_protocol)
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+
+# walker_driver_emulation: the robot behind the emulated device (walker_sim's core + encoders).
+add_library(${PROJECT_NAME}_emulation src/emulated_robot.cpp)
+target_include_directories(${PROJECT_NAME}_emulation PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_emulation ${PROJECT_NAME}_core ${walker_sim_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_emulation PRIVATE -Wall -Wextra -Wshadow)
+
+# The nodes: thin roscpp wrappers.
+add_executable(${PROJECT_NAME}_node src/ros/driver_node.cpp)
+target_include_directories(${PROJECT_NAME}_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
+target_compile_options(${PROJECT_NAME}_node PRIVATE -Wall -Wextra)
+add_dependencies(${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
+
+add_executable(walker_emulator src/ros/emulator_node.cpp)
+target_include_directories(walker_emulator PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_emulator ${PROJECT_NAME}_emulation ${catkin_LIBRARIES} Threads::Threads)
+target_compile_options(walker_emulator PRIVATE -Wall -Wextra)
+add_dependencies(walker_emulator ${catkin_EXPORTED_TARGETS})
+
+# Section 5 on the core alone (no ROS): does the robot walk at k = 7 on 0.8 deg with the 0.94
+# heel-strike factor and the eq.-(10) estimate, and from which starts.
+add_executable(walker_section5_core tools/section5_core.cpp)
+target_include_directories(walker_section5_core PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_section5_core ${walker_sim_LIBRARIES})
+target_compile_definitions(walker_section5_core PRIVATE
+  WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
+
+# The latency and CPU figures at 1 kHz over a pty (a master of its own, the driver node, a fake
+# device and a controller stand-in): `make bench` runs it.
+add_executable(${PROJECT_NAME}_latency_bench bench/driver_latency_bench.cpp)
+target_include_directories(${PROJECT_NAME}_latency_bench PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_latency_bench ${PROJECT_NAME}_core ${catkin_LIBRARIES}
+  Threads::Threads)
+add_dependencies(${PROJECT_NAME}_latency_bench ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_node)
+
+install(TARGETS ${PROJECT_NAME}_latency_bench ${PROJECT_NAME}_node walker_emulator
+  walker_section5_core
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(PROGRAMS scripts/rt_exec
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_emulation ${PROJECT_NAME}_protocol
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+install(FILES doc/protocol.md
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/doc
+)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(${PROJECT_NAME}_protocol_test
+    test/gtest_main.cpp
+    test/test_crc_cobs.cpp
+    test/test_protocol.cpp
+  )
+  target_link_libraries(${PROJECT_NAME}_protocol_test ${PROJECT_NAME}_protocol)
+
+  catkin_add_gtest(${PROJECT_NAME}_protocol_doc_test test/gtest_main.cpp test/test_protocol_doc.cpp)
+  target_link_libraries(${PROJECT_NAME}_protocol_doc_test ${PROJECT_NAME}_protocol)
+  target_compile_definitions(${PROJECT_NAME}_protocol_doc_test PRIVATE
+    WALKER_DRIVER_PROTOCOL_MD="${PROJECT_SOURCE_DIR}/doc/protocol.md"
+  )
+
+  catkin_add_gtest(${PROJECT_NAME}_no_alloc_test test/gtest_main.cpp test/test_no_alloc.cpp)
+  target_link_libraries(${PROJECT_NAME}_no_alloc_test ${PROJECT_NAME}_protocol)
+
+  # DriverCore without ROS: one TEST per safety behaviour.
+  catkin_add_gtest(${PROJECT_NAME}_core_test test/gtest_main.cpp test/test_driver_core.cpp)
+  target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
+
+  # The device side (the emulator's firmware), the pty and the serial port.
+  catkin_add_gtest(${PROJECT_NAME}_device_test test/gtest_main.cpp test/test_device_logic.cpp
+    test/test_serial_pty.cpp)
+  target_link_libraries(${PROJECT_NAME}_device_test ${PROJECT_NAME}_core)
+
+  # Driver core + device + emulated robot in one process, no ROS: the whole chain.
+  catkin_add_gtest(${PROJECT_NAME}_emulation_test test/gtest_main.cpp test/test_emulation_chain.cpp)
+  target_include_directories(${PROJECT_NAME}_emulation_test PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_emulation_test ${PROJECT_NAME}_emulation)
+  target_compile_definitions(${PROJECT_NAME}_emulation_test PRIVATE
+    WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
+
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
+
+  # Hardware in the loop: emulator + driver + the unchanged controller (rostest, one .test per
+  # behaviour, each with its time limit).
+  find_package(rostest REQUIRED)
+  add_executable(${PROJECT_NAME}_hil_test test/hil/hil_test.cpp)
+  target_include_directories(${PROJECT_NAME}_hil_test PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_hil_test ${catkin_LIBRARIES} ${GTEST_LIBRARIES} Threads::Threads)
+  add_dependencies(${PROJECT_NAME}_hil_test ${catkin_EXPORTED_TARGETS})
+  add_dependencies(tests ${PROJECT_NAME}_hil_test)
+  foreach(t hil_walk hil_corrupt_bytes hil_controller_killed hil_disconnect hil_services
+      hil_bad_parameters hil_section5 hil_section5_k7)
+    add_rostest(test/hil/${t}.test DEPENDENCIES ${PROJECT_NAME}_node walker_emulator ${PROJECT_NAME}_hil_test)
+  endforeach()
+
+  # libFuzzer target for the decoder. It needs clang (-fsanitize=fuzzer,address,undefined), so it
+  # is built by scripts/fuzz_decoder.sh with clang++ directly, not by this project's compiler.
+  # A brief deterministic run is a test; the script alone runs it longer.
+  find_program(WALKER_DRIVER_CLANGXX NAMES clang++ clang++-16 clang++-15 clang++-14)
+  set(WALKER_DRIVER_HAVE_LIBFUZZER FALSE)
+  if(WALKER_DRIVER_CLANGXX)
+    set(_probe_dir ${PROJECT_BINARY_DIR}/libfuzzer_probe)
+    file(WRITE ${_probe_dir}/probe.cpp
+      "#include <cstddef>\n#include <cstdint>\n"
+      "extern \"C\" int LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }\n")
+    execute_process(
+      COMMAND ${WALKER_DRIVER_CLANGXX} -fsanitize=fuzzer,address,undefined
+              ${_probe_dir}/probe.cpp -o ${_probe_dir}/probe
+      RESULT_VARIABLE _probe_result
+      OUTPUT_QUIET ERROR_QUIET
+    )
+    if(_probe_result EQUAL 0)
+      set(WALKER_DRIVER_HAVE_LIBFUZZER TRUE)
+    endif()
+  endif()
+  if(WALKER_DRIVER_HAVE_LIBFUZZER)
+    message(STATUS "${PROJECT_NAME}: libFuzzer found (${WALKER_DRIVER_CLANGXX}), fuzz test enabled")
+    set(_fuzz_script ${PROJECT_SOURCE_DIR}/scripts/fuzz_decoder.sh)
+    set(_fuzz_dir ${PROJECT_BINARY_DIR}/fuzz_decoder)
+    add_custom_target(${PROJECT_NAME}_fuzz_decoder
+      COMMAND ${_fuzz_script} --build-only --dir ${_fuzz_dir} --cxx ${WALKER_DRIVER_CLANGXX}
+      COMMENT "Building the ${PROJECT_NAME} decoder fuzzer with ${WALKER_DRIVER_CLANGXX}"
+      VERBATIM
+    )
+    add_dependencies(tests ${PROJECT_NAME}_fuzz_decoder)
+    set(_fuzz_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-decoder.xml)
+    catkin_run_tests_target("fuzz" "decoder" "fuzz-decoder.xml"
+      COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus --dir ${_fuzz_dir} --cxx ${WALKER_DRIVER_CLANGXX} --junit ${_fuzz_result}"
+      DEPENDENCIES ${PROJECT_NAME}_fuzz_decoder
+    )
+  else()
+    message(STATUS "${PROJECT_NAME}: clang++ with libFuzzer not found, fuzz test skipped")
+  endif()
+endif()

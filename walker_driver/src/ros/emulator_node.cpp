@@ -1,0 +1,664 @@
+// walker_emulator: the robot as a serial device, for the tests and for people without the
+// hardware. It opens a pseudo-terminal (its slave path is printed, set as ~port and published
+// latched on ~port; ~link makes a symlink to it), speaks the device side of the protocol
+// (DeviceLogic: Acks, the 20 ms watchdog, the current limit), and runs walker_sim's core on the
+// URDF's robot in real time at a fixed step, with the hip torque held from the applied current
+// (torque constant, the motor's peak torque, the gear), quantised encoders, configurable latency
+// and noise, and fault injection (corrupt or drop bytes at a rate, stall, disconnect and come
+// back). Its ground truth goes to ~ground_truth (walker_msgs/WalkerState) and ~gait_event; the
+// driver never uses them.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <poll.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <unistd.h>
+#include <walker_control/ros/param_checks.h>
+#include <walker_msgs/GaitEvent.h>
+#include <walker_msgs/WalkerState.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <mutex>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "walker_driver/device_logic.h"
+#include "walker_driver/emulated_robot.h"
+#include "walker_driver/serial_port.h"
+#include "walker_sim/urdf_loader.h"
+
+namespace walker_driver {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double steadyNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+enum class FaultDirection { kBoth, kToHost, kToDevice };
+
+}  // namespace
+
+struct EmulatorOptions {
+  std::string link;  // symlink to the slave; empty: none
+  double state_rate_hz = 1000.0;
+  int ground_truth_decimation = 1;  // ground truth every this many state ticks
+  double tf_rate_hz = 50.0;
+  std::string urdf_file;
+  std::string robot_description_param = "robot_description";
+  double slope_deg = 0.0;
+  double heel_strike_velocity_factor = 1.0;
+  bool auto_reset = false;
+  double auto_reset_delay_s = 2.0;
+  // The operator holds the robot in its start pose until the amplifier is enabled and the
+  // first TorqueCommand arrives, then lets go (as walker_sim's wait_for_command).
+  bool hold_until_enabled = true;
+  EmulatedRobotOptions robot;
+  DeviceConfig device;
+  double state_latency_s = 0.0;
+  double command_latency_s = 0.0;
+  double corrupt_byte_rate = 0.0;
+  double drop_byte_rate = 0.0;
+  FaultDirection fault_direction = FaultDirection::kBoth;
+  double disconnect_duration_s = 1.0;
+  double stall_duration_s = 0.5;
+  std::string world_frame = "world";
+  std::string base_frame = "base_link";
+};
+
+bool loadEmulatorOptions(ros::NodeHandle& pnh, EmulatorOptions* o, walker_sim::WalkerParameters* w,
+                         std::string* error) {
+  using walker_control::ParamChecker;
+  ros::NodeHandle nh;
+  ParamChecker p(pnh);
+  o->link = p.text("link", "");
+  o->state_rate_hz = p.number("state_rate", 1000.0, 100.0, 5000.0, "Hz");
+  const double gt_rate = p.number("ground_truth_rate", o->state_rate_hz, 1.0, 5000.0, "Hz");
+  o->ground_truth_decimation =
+      std::max(1, static_cast<int>(std::lround(o->state_rate_hz / gt_rate)));
+  o->tf_rate_hz = p.number("tf_rate", 50.0, 0.0, 1000.0, "Hz");
+  o->urdf_file = p.text("urdf_file", "");
+  o->robot_description_param = p.text("robot_description_param", "robot_description");
+  o->slope_deg = p.number("slope_deg", 0.0, -10.0, 10.0, "deg");
+  o->heel_strike_velocity_factor =
+      p.number("heel_strike_velocity_factor", 1.0, 0.0, 1.0, "", ParamChecker::kOpen);
+  o->auto_reset = p.boolean("auto_reset", false);
+  o->auto_reset_delay_s = p.number("auto_reset_delay", 2.0, 0.0, 60.0, "s");
+  o->hold_until_enabled = p.boolean("hold_until_enabled", true);
+  EmulatedRobotOptions& r = o->robot;
+  r.integration_step_s = p.number("integration_step", 0.00025, 1e-5, 0.005, "s");
+  const double tick = 1.0 / o->state_rate_hz;
+  if (p.ok() &&
+      std::fabs(std::round(tick / r.integration_step_s) * r.integration_step_s - tick) > 1e-9) {
+    p.fail("integration_step",
+           "must divide the state period 1/~state_rate = " + std::to_string(tick) + " s");
+  }
+  r.initial_step_length_m = p.number("initial_step_length", 0.22, 0.02, 0.6, "m");
+  const std::string stance = p.choice("initial_stance", "inner", {"inner", "outer"});
+  r.initial_stance = stance == "outer" ? walker_sim::Leg::kOuter : walker_sim::Leg::kInner;
+  r.initial_omega_ratio = p.number("initial_omega_ratio", 7.53, 0.0, 30.0, "1/s");
+  r.motor_counts_per_rev = p.number("motor_counts_per_rev", 10000.0, 1.0, 1e9, "counts/rev");
+  r.gear_ratio = p.number("gear_ratio", 10.0, 0.0, 1000.0, "", ParamChecker::kOpen);
+  r.knee_counts_per_rev = p.number("knee_counts_per_rev", 4000.0, 1.0, 1e9, "counts/rev");
+  const char* pose_names[3] = {"hip_counts_at_pose", "inner_knee_counts_at_pose",
+                               "outer_knee_counts_at_pose"};
+  for (int j = 0; j < 3; ++j) {
+    r.counts_at_pose[j] = p.integer(pose_names[j], 0, std::numeric_limits<int>::min(),
+                                    std::numeric_limits<int>::max());
+  }
+  r.torque_constant_nm_per_a =
+      p.number("torque_constant", 0.30, 0.0, 100.0, "N m/A", ParamChecker::kOpen);
+  r.motor_peak_torque_nm =
+      p.number("motor_peak_torque", 0.95, 0.0, 1000.0, "N m at the motor", ParamChecker::kOpen);
+  r.encoder_noise_counts = p.number("encoder_noise", 0.0, 0.0, 100.0, "counts (std dev)");
+  r.current_noise_ma = p.number("current_noise", 0.0, 0.0, 1000.0, "mA (std dev)");
+  r.seed = static_cast<unsigned>(p.integer("seed", 1, 0, std::numeric_limits<int>::max()));
+  o->device.current_limit_ma =
+      static_cast<std::int16_t>(p.integer("current_limit", 3000, 1, 32767));
+  o->device.watchdog_timeout_us = static_cast<std::uint32_t>(
+      std::lround(1e6 * p.number("watchdog_timeout", 0.020, 0.001, 1.0, "s")));
+  o->state_latency_s = p.number("state_latency", 0.0, 0.0, 0.5, "s");
+  o->command_latency_s = p.number("command_latency", 0.0, 0.0, 0.5, "s");
+  o->corrupt_byte_rate = p.number("corrupt_byte_rate", 0.0, 0.0, 0.5, "per byte");
+  o->drop_byte_rate = p.number("drop_byte_rate", 0.0, 0.0, 0.5, "per byte");
+  const std::string dir = p.choice("fault_direction", "both", {"both", "to_host", "to_device"});
+  o->fault_direction = dir == "to_host"     ? FaultDirection::kToHost
+                       : dir == "to_device" ? FaultDirection::kToDevice
+                                            : FaultDirection::kBoth;
+  o->disconnect_duration_s = p.number("disconnect_duration", 1.0, 0.0, 600.0, "s");
+  o->stall_duration_s = p.number("stall_duration", 0.5, 0.0, 600.0, "s");
+  o->world_frame = p.text("world_frame", "world");
+  o->base_frame = p.text("base_frame", "base_link");
+
+  if (p.ok()) {
+    try {
+      if (!o->urdf_file.empty()) {
+        *w = walker_sim::loadWalkerFromUrdfFile(o->urdf_file);
+      } else {
+        std::string urdf;
+        if (!nh.getParam(o->robot_description_param, urdf)) {
+          p.fail(o->robot_description_param,
+                 "(the URDF of the robot to emulate) is not set and ~urdf_file is empty; "
+                 "walker_launch common.launch loads it");
+        } else {
+          *w = walker_sim::loadWalkerFromUrdfString(urdf);
+        }
+      }
+    } catch (const std::exception& e) {
+      p.fail(o->urdf_file.empty() ? o->robot_description_param : "urdf_file",
+             std::string("is not a usable walker URDF: ") + e.what());
+    }
+    w->slope_rad = o->slope_deg * kPi / 180.0;
+    w->heel_strike_velocity_factor = o->heel_strike_velocity_factor;
+    const std::string why = walker_sim::validate(*w);
+    if (p.ok() && !why.empty()) {
+      p.fail("slope_deg", "gives a walker the core rejects: " + why);
+    }
+  }
+  for (const auto& name : p.unknownParameters()) {
+    ROS_WARN("walker_emulator: unknown parameter %s (ignored; a typo?)", name.c_str());
+  }
+  *error = p.errorText();
+  return p.ok();
+}
+
+class EmulatorNode {
+ public:
+  EmulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh, const EmulatorOptions& options,
+               const walker_sim::WalkerParameters& parameters)
+      : nh_(nh),
+        pnh_(pnh),
+        options_(options),
+        robot_(parameters, options.robot),
+        device_(options.device),
+        rng_(options.robot.seed + 17u),
+        updater_(nh, pnh) {}
+
+  ~EmulatorNode() { stop(); }
+
+  bool start(std::string* error) {
+    port_pub_ = pnh_.advertise<std_msgs::String>("port", 1, true);
+    truth_pub_ = pnh_.advertise<walker_msgs::WalkerState>("ground_truth", 100);
+    event_pub_ = pnh_.advertise<walker_msgs::GaitEvent>("gait_event", 100);
+    robot_.simulator().onEvent([this](const walker_sim::GaitEventRecord& r) { publishEvent(r); });
+    if (!openPty(error)) {
+      return false;
+    }
+    services_.push_back(
+        pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "disconnect", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+              request_disconnect_ = true;
+              res.success = true;
+              res.message = "closing the pseudo-terminal for " +
+                            std::to_string(options_.disconnect_duration_s) + " s";
+              return true;
+            }));
+    services_.push_back(
+        pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "stall", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+              request_stall_ = true;
+              res.success = true;
+              res.message =
+                  "stalling the link for " + std::to_string(options_.stall_duration_s) + " s";
+              return true;
+            }));
+    services_.push_back(
+        pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+            "reset", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+              request_reset_ = true;
+              res.success = true;
+              res.message = "the walker starts again from its initial state";
+              return true;
+            }));
+    services_.push_back(
+        pnh_.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+            "set_estop", [this](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+              request_estop_ = req.data ? 1 : 0;
+              res.success = true;
+              res.message = req.data ? "e-stop circuit open" : "e-stop circuit closed";
+              return true;
+            }));
+    services_.push_back(
+        pnh_.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+            "set_amplifier_alarm",
+            [this](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+              request_alarm_ = req.data ? 1 : 0;
+              res.success = true;
+              res.message = req.data ? "amplifier alarm active" : "amplifier alarm cleared";
+              return true;
+            }));
+    updater_.setHardwareID("walker emulator");
+    updater_.add("device", this, &EmulatorNode::diagnose);
+    diag_timer_ = nh_.createSteadyTimer(
+        ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) { updater_.update(); });
+    held_ = options_.hold_until_enabled;
+    running_ = true;
+    loop_ = std::thread([this] { run(); });
+    return true;
+  }
+
+  void stop() {
+    if (running_.exchange(false)) {
+      loop_.join();
+    }
+    pty_.close();
+    if (!options_.link.empty()) {
+      ::unlink(options_.link.c_str());
+    }
+  }
+
+ private:
+  struct Delayed {
+    double release_s;
+    std::vector<std::uint8_t> bytes;
+  };
+
+  bool openPty(std::string* error) {
+    if (!pty_.open(error)) {
+      return false;
+    }
+    if (!options_.link.empty() && !replaceSymlink(pty_.slavePath(), options_.link, error)) {
+      pty_.close();
+      return false;
+    }
+    device_.onLinkReset();
+    link_up_ = true;
+    pnh_.setParam("port", pty_.slavePath());
+    std_msgs::String m;
+    m.data = options_.link.empty() ? pty_.slavePath() : options_.link;
+    port_pub_.publish(m);
+    ROS_INFO("walker_emulator: device on %s%s", pty_.slavePath().c_str(),
+             options_.link.empty() ? "" : (" (link " + options_.link + ")").c_str());
+    return true;
+  }
+
+  bool injectFaults(bool to_host) const {
+    return options_.fault_direction == FaultDirection::kBoth ||
+           (to_host ? options_.fault_direction == FaultDirection::kToHost
+                    : options_.fault_direction == FaultDirection::kToDevice);
+  }
+
+  // Corrupts or drops bytes at the configured rates (in place; returns the new size).
+  std::size_t inject(std::uint8_t* data, std::size_t n, bool to_host) {
+    if (!injectFaults(to_host) ||
+        (options_.corrupt_byte_rate <= 0.0 && options_.drop_byte_rate <= 0.0)) {
+      return n;
+    }
+    std::size_t w = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (options_.drop_byte_rate > 0.0 && uniform_(rng_) < options_.drop_byte_rate) {
+        ++bytes_dropped_;
+        continue;
+      }
+      std::uint8_t b = data[i];
+      if (options_.corrupt_byte_rate > 0.0 && uniform_(rng_) < options_.corrupt_byte_rate) {
+        b ^= static_cast<std::uint8_t>(1 + byte_(rng_) % 255);  // a different byte
+        ++bytes_corrupted_;
+      }
+      data[w++] = b;
+    }
+    return w;
+  }
+
+  void writeToHost(std::uint8_t* data, std::size_t n, double now) {
+    n = inject(data, n, true);
+    if (n == 0) {
+      return;
+    }
+    if (options_.state_latency_s > 0.0) {
+      to_host_.push_back(
+          {now + options_.state_latency_s, std::vector<std::uint8_t>(data, data + n)});
+      return;
+    }
+    rawWrite(data, n);
+  }
+
+  void rawWrite(const std::uint8_t* data, std::size_t n) {
+    if (!pty_.isOpen() || stalled_) {
+      return;
+    }
+    const ssize_t w = ::write(pty_.masterFd(), data, n);
+    if (w < static_cast<ssize_t>(n)) {
+      ++bytes_unsent_;  // nobody reads the slave: its buffer is full
+    }
+  }
+
+  std::uint32_t deviceUs(double now) const {
+    return static_cast<std::uint32_t>(static_cast<std::uint64_t>((now - t0_) * 1e6));
+  }
+
+  void advancePhysics(double now) {
+    if (!held_) {
+      robot_.advanceTo(now - t0_, device_.appliedCurrentMa());
+    }
+  }
+
+  void fromHost(std::uint8_t* data, std::size_t n, double now) {
+    // The physics up to the instant the bytes arrived, with the current applied until then.
+    advancePhysics(now);
+    device_.onBytes(data, n, deviceUs(now), [this, now](const protocol::Frame& f) {
+      if (held_ && device_.enabled() && f.type() == protocol::FrameType::kTorqueCommand) {
+        held_ = false;  // the operator lets go: the walk starts now
+        robot_.reset(now - t0_);
+        ROS_INFO("walker_emulator: enabled and commanded: the walker is released");
+      }
+    });
+    std::uint8_t acks[DeviceLogic::kAckQueue * protocol::kMaxWireFrameSize + 1];
+    const std::size_t k = device_.takeAcks(acks, sizeof(acks));
+    if (k > 0) {
+      writeToHost(acks, k, now);
+    }
+  }
+
+  void handleRequests(double now) {
+    if (request_disconnect_.exchange(false) && pty_.isOpen()) {
+      pty_.close();
+      link_up_ = false;
+      if (!options_.link.empty()) {
+        ::unlink(options_.link.c_str());
+      }
+      reopen_at_ = now + options_.disconnect_duration_s;
+      ++disconnects_;
+      ROS_WARN("walker_emulator: disconnected (pseudo-terminal closed) for %.2f s",
+               options_.disconnect_duration_s);
+    }
+    if (request_stall_.exchange(false)) {
+      stalled_ = true;
+      stall_until_ = now + options_.stall_duration_s;
+      ++stalls_;
+      ROS_WARN("walker_emulator: link stalled for %.2f s", options_.stall_duration_s);
+    }
+    if (request_reset_.exchange(false)) {
+      robot_.reset(now - t0_);
+      held_ = options_.hold_until_enabled;
+      fell_at_ = -1.0;
+      ROS_INFO("walker_emulator: reset to the initial state");
+    }
+    const int estop = request_estop_.exchange(-1);
+    if (estop >= 0) {
+      device_.setEstop(estop == 1);
+    }
+    const int alarm = request_alarm_.exchange(-1);
+    if (alarm >= 0) {
+      device_.setFaultCause(protocol::fault::kAmplifierAlarm, alarm == 1);
+    }
+    if (!pty_.isOpen() && reopen_at_ >= 0.0 && now >= reopen_at_) {
+      std::string error;
+      if (openPty(&error)) {
+        reopen_at_ = -1.0;
+      } else {
+        ROS_ERROR_THROTTLE(1.0, "walker_emulator: cannot reopen the pseudo-terminal: %s",
+                           error.c_str());
+        reopen_at_ = now + 0.5;
+      }
+    }
+    if (stalled_ && now >= stall_until_) {
+      stalled_ = false;
+      ROS_INFO("walker_emulator: link stall over");
+    }
+  }
+
+  void run() {
+    const double tick = 1.0 / options_.state_rate_hz;
+    t0_ = steadyNow();
+    std::uint64_t k = 0;  // ticks done
+    double next_tick = t0_ + tick;
+    std::vector<std::uint8_t> rx(4096);
+    std::uint8_t frame[2 * protocol::kMaxWireFrameSize];
+    while (running_) {
+      double now = steadyNow();
+      handleRequests(now);
+      double wake = next_tick;
+      if (!to_host_.empty()) wake = std::min(wake, to_host_.front().release_s);
+      if (!to_device_.empty()) wake = std::min(wake, to_device_.front().release_s);
+      const double wait = std::clamp(wake - now, 0.0, 0.01);
+      timespec ts;
+      ts.tv_sec = 0;
+      ts.tv_nsec = static_cast<long>(wait * 1e9);
+      pollfd fd{pty_.isOpen() && !stalled_ ? pty_.masterFd() : -1, POLLIN, 0};
+      ppoll(&fd, 1, &ts, nullptr);
+      now = steadyNow();
+      if (fd.fd >= 0 && (fd.revents & POLLIN)) {
+        for (;;) {
+          const ssize_t n = ::read(pty_.masterFd(), rx.data(), rx.size());
+          if (n <= 0) break;
+          bytes_from_host_ += static_cast<std::uint64_t>(n);
+          last_host_bytes_s_ = now;
+          const std::size_t m = inject(rx.data(), static_cast<std::size_t>(n), false);
+          if (options_.command_latency_s > 0.0) {
+            to_device_.push_back({now + options_.command_latency_s,
+                                  std::vector<std::uint8_t>(rx.begin(), rx.begin() + m)});
+          } else if (m > 0) {
+            fromHost(rx.data(), m, now);
+          }
+          if (static_cast<std::size_t>(n) < rx.size()) break;
+        }
+      }
+      while (!to_device_.empty() && to_device_.front().release_s <= now) {
+        Delayed d = std::move(to_device_.front());
+        to_device_.pop_front();
+        fromHost(d.bytes.data(), d.bytes.size(), now);
+      }
+      while (!to_host_.empty() && to_host_.front().release_s <= now) {
+        rawWrite(to_host_.front().bytes.data(), to_host_.front().bytes.size());
+        to_host_.pop_front();
+      }
+      if (now < next_tick) {
+        continue;
+      }
+      // A state tick: watchdog, physics to now, sample, send, ground truth.
+      const std::uint32_t now_us = deviceUs(now);
+      advancePhysics(now);
+      device_.tick(now_us);
+      ++k;
+      if (pty_.isOpen() && !stalled_) {
+        const DeviceSample sample = robot_.sample(device_.appliedCurrentMa());
+        const std::size_t n = device_.makeState(now_us, sample, frame, sizeof(frame));
+        writeToHost(frame, n, now);
+      }
+      if (k % static_cast<std::uint64_t>(options_.ground_truth_decimation) == 0) {
+        publishTruth();
+      }
+      if (options_.tf_rate_hz > 0.0 && now - last_tf_s_ >= 1.0 / options_.tf_rate_hz) {
+        last_tf_s_ = now;
+        publishTf();
+      }
+      checkFall(now);
+      held_flag_ = held_;
+      next_tick += tick;
+      if (now - next_tick > 0.05) {  // far behind (the machine is busy): skip, do not race
+        const double skipped = std::floor((now - next_tick) / tick);
+        late_ticks_ += static_cast<std::uint64_t>(skipped);
+        next_tick += skipped * tick;
+      }
+    }
+  }
+
+  void checkFall(double now) {
+    if (!robot_.fallen()) {
+      return;
+    }
+    if (fell_at_ < 0.0) {
+      fell_at_ = now;
+      ++falls_;
+      ROS_WARN("walker_emulator: the walker stopped (%s) at t = %.2f s after %d steps%s",
+               walker_sim::eventName(robot_.simulator().stopReason()), robot_.timeS(),
+               robot_.state().step_index,
+               options_.auto_reset ? "; it starts again" : "; ~reset starts it again");
+    }
+    if (options_.auto_reset && now - fell_at_ >= options_.auto_reset_delay_s) {
+      robot_.reset(now - t0_);
+      held_ = options_.hold_until_enabled && !device_.enabled();
+      fell_at_ = -1.0;
+    }
+  }
+
+  void publishTruth() {
+    const walker_sim::HybridState& s = robot_.state();
+    const walker_sim::WalkerModel& m = robot_.model();
+    walker_msgs::WalkerState msg;
+    msg.header.stamp = ros::Time::now();
+    msg.header.frame_id = options_.world_frame;
+    msg.phase = s.phase == walker_sim::Phase::kKneeFree
+                    ? walker_msgs::WalkerState::PHASE_KNEE_FREE
+                    : walker_msgs::WalkerState::PHASE_KNEE_LOCKED;
+    msg.stance_leg = s.stance == walker_sim::Leg::kInner ? walker_msgs::WalkerState::LEG_INNER
+                                                         : walker_msgs::WalkerState::LEG_OUTER;
+    msg.step_index = static_cast<std::uint32_t>(s.step_index);
+    for (int i = 0; i < 3; ++i) {
+      msg.theta_rad[i] = s.theta_rad[i];
+      msg.omega_radps[i] = s.omega_radps[i];
+    }
+    double x, z;
+    robot_.hipInWorld(&x, &z);
+    msg.hip_position_m.x = x;
+    msg.hip_position_m.z = z;
+    msg.kinetic_energy_j = m.kineticEnergy(s.stance, s.theta_rad, s.omega_radps);
+    msg.potential_energy_j =
+        m.potentialEnergy(s.stance, s.theta_rad) + m.footPotentialEnergy(s.stance_foot_m);
+    msg.hip_torque_nm = robot_.hipTorqueNm();  // applied now (the device's current)
+    const double t2 = walker_sim::WalkerModel::swingTorque(s.stance, msg.hip_torque_nm);
+    msg.input_power_paper_w = std::fabs(s.omega_radps[1] * t2);
+    msg.input_power_mechanical_w = t2 * (s.omega_radps[1] - s.omega_radps[0]);
+    msg.slope_rad = m.parameters().slope_rad;
+    truth_pub_.publish(msg);
+  }
+
+  void publishTf() {
+    const walker_sim::HybridState& s = robot_.state();
+    const double outer_thigh =
+        s.stance == walker_sim::Leg::kOuter ? s.theta_rad[0] - kPi : s.theta_rad[1];
+    const double pitch = robot_.model().parameters().slope_rad + outer_thigh;
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = ros::Time::now();
+    t.header.frame_id = options_.world_frame;
+    t.child_frame_id = options_.base_frame;
+    double x, z;
+    robot_.hipInWorld(&x, &z);
+    t.transform.translation.x = x;
+    t.transform.translation.z = z;
+    t.transform.rotation.y = std::sin(pitch / 2.0);
+    t.transform.rotation.w = std::cos(pitch / 2.0);
+    tf_.sendTransform(t);
+  }
+
+  void publishEvent(const walker_sim::GaitEventRecord& r) {
+    walker_msgs::GaitEvent msg;
+    msg.header.stamp = ros::Time::now();
+    msg.header.frame_id = options_.world_frame;
+    msg.type = static_cast<std::uint8_t>(r.type);
+    msg.stance_leg = r.stance == walker_sim::Leg::kInner ? walker_msgs::WalkerState::LEG_INNER
+                                                         : walker_msgs::WalkerState::LEG_OUTER;
+    msg.step_index = static_cast<std::uint32_t>(r.step_index);
+    if (r.type == walker_sim::EventType::kHeelStrike) {
+      msg.step_length_m = r.step_length_m;
+      msg.step_duration_s = r.step_duration_s;
+      ++heel_strikes_;
+    }
+    for (int i = 0; i < 3; ++i) {
+      msg.theta_rad[i] = r.theta_rad[i];
+      msg.omega_before_radps[i] = r.omega_before_radps[i];
+      msg.omega_after_radps[i] = r.omega_after_radps[i];
+    }
+    msg.energy_lost_j = r.energy_lost_j;
+    msg.description = walker_sim::eventName(r.type);
+    event_pub_.publish(msg);
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& st) {
+    using diagnostic_msgs::DiagnosticStatus;
+    // Read without the loop's lock: these are counters and flags for people, not for control.
+    const double now = steadyNow();
+    const bool host_active = now - last_host_bytes_s_ < 0.1;
+    if (!link_up_) {
+      st.summary(DiagnosticStatus::WARN, "disconnected (fault injection)");
+    } else if (stalled_) {
+      st.summary(DiagnosticStatus::WARN, "link stalled (fault injection)");
+    } else if (!host_active) {
+      st.summary(DiagnosticStatus::WARN, "no host frames");
+    } else if (held_flag_) {
+      st.summary(DiagnosticStatus::OK, "holding the walker until enabled and commanded");
+    } else {
+      st.summary(DiagnosticStatus::OK, "running");
+    }
+    st.add("port", options_.link.empty() ? std::string("(no link)") : options_.link);
+    st.add("state rate (Hz)", options_.state_rate_hz);
+    st.add("heel strikes", heel_strikes_.load());
+    st.add("falls", falls_.load());
+    st.add("late ticks skipped", late_ticks_.load());
+    st.add("bytes from host", bytes_from_host_.load());
+    st.add("bytes corrupted (injected)", bytes_corrupted_.load());
+    st.add("bytes dropped (injected)", bytes_dropped_.load());
+    st.add("bytes not sent (host not reading)", bytes_unsent_.load());
+    st.add("disconnects (injected)", disconnects_.load());
+    st.add("stalls (injected)", stalls_.load());
+  }
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  EmulatorOptions options_;
+  EmulatedRobot robot_;  // loop thread
+  DeviceLogic device_;   // loop thread
+  PseudoTerminal pty_;   // loop thread
+  std::mt19937 rng_;
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  std::uniform_int_distribution<int> byte_{0, 254};
+  diagnostic_updater::Updater updater_;
+  tf2_ros::TransformBroadcaster tf_;
+  ros::Publisher port_pub_, truth_pub_, event_pub_;
+  std::vector<ros::ServiceServer> services_;
+  ros::SteadyTimer diag_timer_;
+  std::thread loop_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> request_disconnect_{false}, request_stall_{false}, request_reset_{false};
+  std::atomic<int> request_estop_{-1}, request_alarm_{-1};
+  std::atomic<bool> stalled_{false};
+  std::atomic<bool> link_up_{false};
+  bool held_ = true;  // loop thread
+  std::atomic<bool> held_flag_{true};
+  double stall_until_ = 0.0;
+  double reopen_at_ = -1.0;
+  double t0_ = 0.0;
+  double last_tf_s_ = 0.0;
+  double fell_at_ = -1.0;
+  std::atomic<double> last_host_bytes_s_{0.0};
+  std::deque<Delayed> to_host_, to_device_;
+  std::atomic<std::uint64_t> heel_strikes_{0}, falls_{0}, late_ticks_{0}, bytes_from_host_{0},
+      bytes_corrupted_{0}, bytes_dropped_{0}, bytes_unsent_{0}, disconnects_{0}, stalls_{0};
+};
+
+}  // namespace walker_driver
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "walker_emulator");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  walker_driver::EmulatorOptions options;
+  walker_sim::WalkerParameters parameters = walker_sim::WalkerParameters::paperUniform();
+  std::string error;
+  if (!walker_driver::loadEmulatorOptions(pnh, &options, &parameters, &error)) {
+    ROS_FATAL("walker_emulator: bad parameters, not starting:\n%s", error.c_str());
+    return 1;
+  }
+  try {
+    walker_driver::EmulatorNode node(nh, pnh, options, parameters);
+    if (!node.start(&error)) {
+      ROS_FATAL("walker_emulator: %s", error.c_str());
+      return 1;
+    }
+    ros::spin();
+    node.stop();
+  } catch (const std::exception& e) {
+    ROS_FATAL("walker_emulator: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,220 @@
+// The whole hardware chain in one process without ROS or real time: EmulatedRobot (the core,
+// encoders, motor) <- DeviceLogic (firmware) <- bytes -> DriverCore (host) <- the controller's
+// law (walker_control's SelfExcitationLaw + GaitPhaseEstimator, eq. 10, as walker_control runs
+// it). Checks what the rostests check in real time, fast and deterministically.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "walker_control/self_excitation_law.h"
+#include "walker_driver/device_logic.h"
+#include "walker_driver/driver_core.h"
+#include "walker_driver/emulated_robot.h"
+#include "walker_sim/urdf_loader.h"
+
+namespace walker_driver {
+namespace {
+
+struct ChainOptions {
+  std::string urdf = "walker_uniform.urdf";
+  double k = 5.0;  // the eq.-(10) gait of the uniform model is robust at 4.8 .. 5.0 (k = 6: its
+                   // basin's edge)
+  double duration_s = 30.0;
+  double corrupt_byte_rate = 0.0;
+  double controller_stops_at_s = -1.0;  // the controller goes silent then
+  double slope_deg = 0.0;
+  double heel_strike_factor = 1.0;
+  double initial_step_length_m = 0.22;
+  double initial_omega_ratio = 7.53;
+  walker_sim::Leg initial_stance = walker_sim::Leg::kInner;
+};
+
+struct ChainResult {
+  int heel_strikes = 0;
+  bool fell = false;
+  double zero_after_stop_s = -1.0;  // device current zero this long after the last command
+  std::uint64_t host_rejected = 0;
+  std::uint64_t device_rejected = 0;
+  DriverState final_state = DriverState::kDisconnected;
+  std::uint64_t command_timeouts = 0;
+};
+
+ChainResult runChain(const ChainOptions& o) {
+  walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/" + o.urdf);
+  p.slope_rad = o.slope_deg * 3.14159265358979 / 180.0;
+  p.heel_strike_velocity_factor = o.heel_strike_factor;
+  EmulatedRobotOptions ro;
+  ro.initial_step_length_m = o.initial_step_length_m;
+  ro.initial_omega_ratio = o.initial_omega_ratio;
+  ro.initial_stance = o.initial_stance;
+  EmulatedRobot robot(p, ro);
+  DeviceLogic device;
+  DriverConfig dc;
+  dc.auto_enable = true;
+  dc.calibration.pose_rad = {{0.0, -p.leg(walker_sim::Leg::kInner).knee_offset_rad,
+                              -p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
+  DriverCore driver(dc);
+  walker_control::SelfExcitationConfig lc;
+  lc.gain_nm_per_rad = o.k;
+  lc.theta3_source = walker_control::Theta3Source::kEstimate;
+  walker_control::SelfExcitationLaw law(lc);
+  walker_control::PhaseEstimatorConfig pc;
+  pc.inner_stopper_rad = dc.calibration.pose_rad[kInnerKnee];
+  pc.outer_stopper_rad = dc.calibration.pose_rad[kOuterKnee];
+  walker_control::GaitPhaseEstimator phase(pc);
+
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto corrupt = [&](std::uint8_t* d, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (u(rng) < o.corrupt_byte_rate) d[i] ^= static_cast<std::uint8_t>(1 + rng() % 255);
+    }
+  };
+  ChainResult r;
+  robot.simulator().onEvent([&r](const walker_sim::GaitEventRecord& e) {
+    if (e.type == walker_sim::EventType::kHeelStrike) ++r.heel_strikes;
+  });
+  driver.onPortOpened(0.0);
+  double last_command_s = -1.0;
+  double last_torque = 0.0;
+  bool controller_dead = false;
+  std::uint8_t buf[4 * protocol::kMaxWireFrameSize];
+  auto hostToDevice = [&](double t) {
+    const std::size_t n = driver.poll(t, buf, sizeof(buf));
+    corrupt(buf, n);
+    device.onBytes(buf, n, static_cast<std::uint32_t>(t * 1e6));
+    std::uint8_t acks[DeviceLogic::kAckQueue * protocol::kMaxWireFrameSize + 1];
+    const std::size_t k = device.takeAcks(acks, sizeof(acks));
+    corrupt(acks, k);
+    driver.onBytes(acks, k, t, [](const JointSample&) {});
+  };
+  const double tick = 0.001;
+  for (int i = 1; i * tick <= o.duration_s; ++i) {
+    const double t = i * tick;
+    robot.advanceTo(t, device.appliedCurrentMa());
+    device.tick(static_cast<std::uint32_t>(t * 1e6));
+    if (controller_dead && r.zero_after_stop_s < 0.0 && device.appliedCurrentMa() == 0) {
+      r.zero_after_stop_s = t - last_command_s;
+    }
+    const std::uint32_t us = static_cast<std::uint32_t>(t * 1e6);
+    const std::size_t n =
+        device.makeState(us, robot.sample(device.appliedCurrentMa()), buf, sizeof(buf));
+    corrupt(buf, n);
+    bool got = false;
+    JointSample js;
+    driver.onBytes(buf, n, t, [&](const JointSample& s) {
+      got = true;
+      js = s;
+    });
+    // The controller dies right after a non-zero command (a kill mid-swing).
+    if (o.controller_stops_at_s >= 0.0 && t >= o.controller_stops_at_s && last_torque != 0.0) {
+      controller_dead = true;
+    }
+    const bool controller_alive = !controller_dead;
+    if (got && controller_alive) {
+      walker_control::JointAngles q;
+      q.hip_rad = js.position_rad[kHip];
+      q.inner_knee_rad = js.position_rad[kInnerKnee];
+      q.outer_knee_rad = js.position_rad[kOuterKnee];
+      phase.update(q);
+      const double torque = law.hipMotorTorque(q, phase.swingLeg(), phase.swingKneeFree(), 0.0);
+      driver.onCommand(torque, t + 0.0003);  // the controller answers 0.3 ms later
+      last_command_s = t + 0.0003;
+      last_torque = torque;
+      hostToDevice(t + 0.0003);
+    } else {
+      hostToDevice(t);
+    }
+    for (int sub = 1; sub < 4; ++sub) hostToDevice(t + sub * 0.00025);  // timer wake-ups
+    if (robot.fallen()) {
+      r.fell = true;
+      std::printf("fell at %.3f s after %d heel strikes: %s\n", t, r.heel_strikes,
+                  walker_sim::eventName(robot.simulator().stopReason()));
+      break;
+    }
+  }
+  r.host_rejected = driver.linkStats().rejected();
+  r.device_rejected = device.rxStats().rejected();
+  r.final_state = driver.state();
+  r.command_timeouts = driver.counters().command_timeouts;
+  return r;
+}
+
+TEST(EmulationChain, TheDriverReadsTheEmulatedJointsToACount) {
+  const walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker.urdf");
+  EmulatedRobot robot(p, EmulatedRobotOptions());
+  DriverConfig dc;  // the default calibration: powered up in the pose, knees on their stoppers
+  dc.calibration.pose_rad = {{0.0, -p.leg(walker_sim::Leg::kInner).knee_offset_rad,
+                              -p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
+  DriverCore driver(dc);
+  const DeviceSample s = robot.sample(0);
+  const walker_control::JointAngles q =
+      walker_sim::jointAngles(robot.model(), robot.state().stance, robot.state().theta_rad);
+  EXPECT_NEAR(driver.jointAngle(kHip, s.motor_counts), q.hip_rad, 2 * 3.1416 / 1e5);
+  EXPECT_NEAR(driver.jointAngle(kInnerKnee, s.inner_knee_counts), q.inner_knee_rad,
+              2 * 3.1416 / 4000);
+  EXPECT_NEAR(driver.jointAngle(kOuterKnee, s.outer_knee_counts), q.outer_knee_rad,
+              2 * 3.1416 / 4000);
+  EXPECT_NEAR(q.inner_knee_rad, -0.0349, 1e-3);  // the stance knee on its 2 deg stopper
+}
+
+TEST(EmulationChain, TheUniformModelWalksThroughTheDriver) {
+  ChainOptions o;
+  const ChainResult r = runChain(o);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GE(r.heel_strikes, 20);
+  EXPECT_EQ(r.host_rejected, 0u);
+  EXPECT_EQ(r.final_state, DriverState::kEnabled);
+}
+
+TEST(EmulationChain, OnePercentCorruptedBytesAreDroppedAndTheWalkGoesOn) {
+  ChainOptions o;
+  o.corrupt_byte_rate = 0.01;
+  const ChainResult r = runChain(o);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GE(r.heel_strikes, 20);
+  EXPECT_GT(r.host_rejected, 100u);
+  EXPECT_GT(r.device_rejected, 10u);
+}
+
+TEST(EmulationChain, Section5RobotWalksAtK3) {
+  ChainOptions o;
+  o.urdf = "walker.urdf";
+  o.k = 3.0;
+  o.slope_deg = 0.8;
+  o.heel_strike_factor = 0.94;
+  o.initial_step_length_m = 0.18;
+  o.initial_omega_ratio = 4.5;
+  o.initial_stance = walker_sim::Leg::kOuter;
+  o.duration_s = 40.0;
+  const ChainResult r = runChain(o);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GE(r.heel_strikes, 40);
+}
+
+TEST(EmulationChain, Section5RobotFallsAtK7) {
+  ChainOptions o;
+  o.urdf = "walker.urdf";
+  o.k = 7.0;
+  o.slope_deg = 0.8;
+  o.heel_strike_factor = 0.94;
+  const ChainResult r = runChain(o);
+  EXPECT_TRUE(r.fell);
+  EXPECT_LT(r.heel_strikes, 20);
+}
+
+TEST(EmulationChain, ASilentControllerMeansZeroCurrentWithin20Ms) {
+  ChainOptions o;
+  o.duration_s = 6.0;
+  o.controller_stops_at_s = 3.0;
+  const ChainResult r = runChain(o);
+  ASSERT_GT(r.zero_after_stop_s, 0.0);
+  EXPECT_LE(r.zero_after_stop_s, 0.020);
+  EXPECT_EQ(r.command_timeouts, 1u);
+}
+
+}  // namespace
+}  // namespace walker_driver

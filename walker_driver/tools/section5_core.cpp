@@ -1,0 +1,184 @@
+// walker_section5_core: Section 5's experiment on walker_sim's core alone (no ROS, no real
+// time), to see quickly whether and from where the robot walks before running it in emulation.
+//
+// Two controllers:
+//  - ideal:    walker_sim::SelfExcitationTorque (the law on the model's true phase, eq. 10),
+//  - hardware: what the emulated chain does: every 1 ms the joint angles the encoders give
+//              (quantised: 100000 counts per hip turn, 4000 per knee turn), walker_control's
+//              GaitPhaseEstimator (knee free/locked from the knee angles) and SelfExcitationLaw
+//              with the eq.-(10) estimate, the torque held for the next 1 ms.
+// It searches a grid of starts (paperInitialState: step length, theta1'/theta0, stance leg) and
+// prints, for the starts that walk, the steady gait: period (two steps), step length, speed.
+//
+//   walker_section5_core [--urdf FILE] [--k 7] [--slope-deg 0.8] [--heel-factor 0.94]
+//                        [--controller hardware|ideal] [--steps 60] [--verbose]
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "walker_control/self_excitation_law.h"
+#include "walker_sim/simulator.h"
+#include "walker_sim/torque_source.h"
+#include "walker_sim/urdf_loader.h"
+
+namespace {
+
+using walker_sim::Leg;
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Outcome {
+  int steps = 0;
+  bool fell = false;
+  std::string reason;
+  double period_s = 0.0;  // two steps
+  double step_m = 0.0;
+  double speed_mps = 0.0;
+};
+
+Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware, double step0,
+            double omega_ratio, Leg stance, int max_steps) {
+  walker_sim::SimulatorOptions so;
+  so.integrator.kind = walker_sim::IntegratorKind::kFixedStep;
+  so.integrator.fixed_step_s = 0.00025;
+  walker_sim::Simulator sim(model, so);
+  walker_control::SelfExcitationConfig lc;
+  lc.gain_nm_per_rad = k;
+  lc.theta3_source = walker_control::Theta3Source::kEstimate;
+  walker_sim::SelfExcitationTorque ideal(model, lc);
+  walker_sim::HeldTorque held;
+  sim.setTorqueSource(hardware ? static_cast<walker_sim::TorqueSource*>(&held) : &ideal);
+  std::vector<walker_sim::StepRecord> steps;
+  sim.onStep([&steps](const walker_sim::StepRecord& s) { steps.push_back(s); });
+  sim.reset(walker_sim::paperInitialState(model, step0, stance, omega_ratio));
+
+  const double max_time = 3.0 * max_steps;
+  if (hardware) {
+    walker_control::SelfExcitationLaw law(lc);
+    walker_control::PhaseEstimatorConfig pc;
+    pc.inner_stopper_rad = -model.parameters().leg(Leg::kInner).knee_offset_rad;
+    pc.outer_stopper_rad = -model.parameters().leg(Leg::kOuter).knee_offset_rad;
+    walker_control::GaitPhaseEstimator phase(pc);
+    const double hip_count = 2 * kPi / 1e5;
+    const double knee_count = 2 * kPi / 4000.0;
+    auto quantise = [](double x, double q) { return std::round(x / q) * q; };
+    for (int i = 1;
+         i * 0.001 < max_time && !sim.stopped() && static_cast<int>(steps.size()) < max_steps;
+         ++i) {
+      sim.advanceTo(i * 0.001);
+      const walker_sim::HybridState& s = sim.state();
+      walker_control::JointAngles q = walker_sim::jointAngles(model, s.stance, s.theta_rad);
+      q.hip_rad = quantise(q.hip_rad, hip_count);
+      q.inner_knee_rad = quantise(q.inner_knee_rad, knee_count);
+      q.outer_knee_rad = quantise(q.outer_knee_rad, knee_count);
+      phase.update(q);
+      held.set(law.hipMotorTorque(q, phase.swingLeg(), phase.swingKneeFree(), 0.0));
+    }
+  } else {
+    sim.advanceSteps(max_steps, max_time);
+  }
+  Outcome o;
+  o.steps = static_cast<int>(steps.size());
+  o.fell = sim.stopped();
+  o.reason = sim.stopped() ? walker_sim::eventName(sim.stopReason()) : "";
+  const std::size_t n = std::min<std::size_t>(10, steps.size() / 2);
+  if (n >= 2) {
+    double duration = 0.0, length = 0.0;
+    for (std::size_t i = steps.size() - n; i < steps.size(); ++i) {
+      duration += steps[i].duration_s;
+      length += steps[i].length_m;
+    }
+    o.period_s = 2.0 * duration / n;
+    o.step_m = length / n;
+    o.speed_mps = length / duration;
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string urdf = std::string(WALKER_URDF_DIR) + "/walker.urdf";
+  double k = 7.0, slope_deg = 0.8, heel = 0.94;
+  bool hardware = true, verbose = false;
+  int max_steps = 60;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : ""; };
+    if (a == "--urdf")
+      urdf = next();
+    else if (a == "--k")
+      k = std::atof(next());
+    else if (a == "--slope-deg")
+      slope_deg = std::atof(next());
+    else if (a == "--heel-factor")
+      heel = std::atof(next());
+    else if (a == "--controller")
+      hardware = std::strcmp(next(), "ideal") != 0;
+    else if (a == "--steps")
+      max_steps = std::atoi(next());
+    else if (a == "--verbose")
+      verbose = true;
+    else {
+      std::printf(
+          "usage: %s [--urdf FILE] [--k K] [--slope-deg DEG] [--heel-factor F] "
+          "[--controller hardware|ideal] [--steps N] [--verbose]\n",
+          argv[0]);
+      return 2;
+    }
+  }
+  walker_sim::WalkerParameters p = walker_sim::loadWalkerFromUrdfFile(urdf);
+  p.slope_rad = slope_deg * kPi / 180.0;
+  p.heel_strike_velocity_factor = heel;
+  const walker_sim::WalkerModel model(p);
+  std::printf(
+      "%s: k = %.2f N m/rad, slope %.2f deg, heel-strike factor %.2f, knee offsets %.2f / "
+      "%.2f deg, %s controller; starts: step length x theta1'/theta0 x stance\n",
+      urdf.c_str(), k, slope_deg, heel, p.leg(Leg::kInner).knee_offset_rad * 180 / kPi,
+      p.leg(Leg::kOuter).knee_offset_rad * 180 / kPi, hardware ? "hardware" : "ideal");
+  int tried = 0, walked = 0, best_steps = -1;
+  Outcome best;
+  double best_step0 = 0, best_ratio = 0;
+  Leg best_stance = Leg::kInner;
+  for (Leg stance : {Leg::kInner, Leg::kOuter}) {
+    for (double step0 = 0.10; step0 < 0.405; step0 += 0.02) {
+      for (double ratio = 2.0; ratio < 12.05; ratio += 0.5) {
+        const Outcome o = run(model, k, hardware, step0, ratio, stance, max_steps);
+        ++tried;
+        if (!o.fell) ++walked;
+        if (verbose || !o.fell) {
+          std::printf("  step0 %.2f m, ratio %4.1f, stance %s: %d steps%s%s", step0, ratio,
+                      walker_sim::legName(stance), o.steps, o.fell ? ", stopped: " : "",
+                      o.reason.c_str());
+          if (!o.fell) {
+            std::printf("; period %.3f s, step %.3f m, speed %.3f m/s", o.period_s, o.step_m,
+                        o.speed_mps);
+          }
+          std::printf("\n");
+        }
+        if (o.steps > best_steps) {
+          best_steps = o.steps;
+          best = o;
+          best_step0 = step0;
+          best_ratio = ratio;
+          best_stance = stance;
+        }
+      }
+    }
+  }
+  std::printf(
+      "%d of %d starts walk %d steps; the longest walk: %d steps from step0 %.2f m, ratio "
+      "%.1f, stance %s%s%s\n",
+      walked, tried, max_steps, best_steps, best_step0, best_ratio,
+      walker_sim::legName(best_stance), best.fell ? ", then " : "", best.reason.c_str());
+  if (best.period_s > 0.0) {
+    std::printf(
+        "  its gait (last steps): period %.3f s, step %.3f m, speed %.3f m/s (paper: 1.9 s, "
+        "0.28 m, 0.29 m/s)\n",
+        best.period_s, best.step_m, best.speed_mps);
+  }
+  return 0;
+}

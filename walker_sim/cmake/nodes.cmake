@@ -1,0 +1,90 @@
+# walker_sim's ROS part: the SimNodelet (plugin library walker_sim_nodelet), its node
+# walker_sim_node (a nodelet::Loader), the scripts (walker_bag_report, the suite benchmark), the
+# launch files, and the rostests of the suite (test/ros/, one .test per behaviour). Included by
+# walker_sim/CMakeLists.txt after catkin_package().
+# pluginlib (PLUGINLIB_EXPORT_CLASS) on its own, so that catkin_LIBRARIES keeps walker_sim's components.
+find_package(pluginlib REQUIRED)
+
+add_library(walker_sim_nodelet
+  src/nodes/sim_nodelet.cpp
+  src/nodes/sim_options.cpp
+  src/nodes/ros_messages.cpp
+  src/nodes/gait_markers.cpp
+  src/nodes/world_geometry.cpp
+  src/nodes/limit_cycle.cpp
+)
+target_include_directories(walker_sim_nodelet PRIVATE ${catkin_INCLUDE_DIRS} ${pluginlib_INCLUDE_DIRS})
+target_link_libraries(walker_sim_nodelet walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
+target_compile_options(walker_sim_nodelet PRIVATE -Wall -Wextra)
+add_dependencies(walker_sim_nodelet ${catkin_EXPORTED_TARGETS})
+
+add_executable(walker_sim_node src/nodes/sim_node.cpp)
+target_include_directories(walker_sim_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_sim_node ${catkin_LIBRARIES})
+target_compile_options(walker_sim_node PRIVATE -Wall -Wextra)
+
+# Prints the core's limit cycle as JSON (the rostests' and the benchmark's reference).
+add_executable(walker_limit_cycle src/nodes/limit_cycle_main.cpp)
+target_link_libraries(walker_limit_cycle walker_sim_nodelet)
+target_compile_options(walker_limit_cycle PRIVATE -Wall -Wextra)
+
+# A recorder with deep subscriber queues (record.launch), on rosbag_storage and topic_tools.
+# (rosbag brings rosbag_storage and topic_tools; walker_bag_report uses rosbag's Python API.)
+find_package(rosbag REQUIRED)
+add_executable(walker_record src/nodes/record_node.cpp)
+target_include_directories(walker_record PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
+target_link_libraries(walker_record ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
+target_compile_options(walker_record PRIVATE -Wall -Wextra)
+
+# The bare roscpp round trip (walker_suite_bench's baseline).
+add_executable(walker_pingpong src/nodes/pingpong_node.cpp)
+target_include_directories(walker_pingpong PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_pingpong ${catkin_LIBRARIES})
+target_compile_options(walker_pingpong PRIVATE -Wall -Wextra)
+
+install(TARGETS walker_sim_nodelet walker_sim_node walker_limit_cycle walker_record walker_pingpong
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# Scripts. catkin_install_python also puts relays into devel/lib/walker_sim/, which is where
+# `make bench` finds walker_suite_bench.
+catkin_install_python(PROGRAMS
+  scripts/walker_bag_report
+  scripts/walker_suite_bench
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/walker_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+find_package(roslaunch REQUIRED)  # the launch file checks
+# walker_sim.launch includes walker_launch's common.launch and record.launch (run time only; found
+# here so that package.xml's <depend> on it is a configured one).
+find_package(walker_launch REQUIRED)
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
+
+  # Unit tests of the node-side pieces (no master).
+  catkin_add_gtest(test_sim_node_parts test/ros/test_sim_node_parts.cpp)
+  target_compile_definitions(test_sim_node_parts PRIVATE
+    WALKER_URDF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../walker_description/urdf")
+  target_include_directories(test_sim_node_parts PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_sim_node_parts walker_sim_nodelet)
+
+  # rostest nodes written in C++ (they use the core for their reference).
+  add_executable(test_lockstep_walk test/ros/test_lockstep_walk.cpp)
+  target_link_libraries(test_lockstep_walk walker_sim_nodelet ${GTEST_LIBRARIES} ${catkin_LIBRARIES})
+  set_target_properties(test_lockstep_walk PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  target_include_directories(test_lockstep_walk PRIVATE ${GTEST_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  add_dependencies(tests test_lockstep_walk)
+
+  # One .test per behaviour, each with its time limit inside.
+  foreach(t
+      lockstep_walk lockstep_walk_nodelets lockstep_determinism estimate_walk estimate_walk_k6
+      realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls
+      bag_record rviz_screenshot)
+    add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk)
+  endforeach()
+endif()

@@ -1,0 +1,189 @@
+// walker_sim/SimNodelet: the simulation node, a thin wrapper over the ROS-free core (the node
+// walker_sim_node is a nodelet::Loader of this class). Names are relative to the node's
+// namespace (the defaults below are for the root namespace):
+//
+// Publishes   /joint_states        sensor_msgs/JointState: hip, inner_knee, outer_knee (rad,
+//                                  rad/s; effort: the hip motor torque acting, N m), every tick
+//             /walker/state        walker_msgs/WalkerState (ground truth), every tick
+//             /walker/gait_event   walker_msgs/GaitEvent, when one happens
+//             /walker/markers      visualization_msgs/MarkerArray (frame world), ~marker_rate
+//             /tf                  world -> base_link, ~tf_rate
+//             /clock               rosgraph_msgs/Clock (lockstep only)
+//             /diagnostics         1 Hz (wall)
+// Subscribes  /walker/hip_torque   walker_msgs/HipTorque (tcpNoDelay)
+// Services    /walker/reset        walker_msgs/Reset (step length, state, limit cycle)
+//             /walker/pause        std_srvs/Trigger
+//             /walker/resume       std_srvs/Trigger
+// Parameters: sim_options.h and config/sim.yaml; the robot from /robot_description.
+//
+// Threads: the loop thread owns the physics; in realtime mode commands arrive on a spinner
+// thread of their own and cross to the loop through a RealtimeBuffer; in lockstep mode the
+// loop thread itself serves the command queue while it waits for the answer to its state.
+// Services and diagnostics run on the nodelet's callback queue and take the loop's mutex.
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <walker_control/realtime_buffer.h>
+#include <walker_msgs/GaitEvent.h>
+#include <walker_msgs/HipTorque.h>
+#include <walker_msgs/Reset.h>
+#include <walker_msgs/WalkerState.h>
+
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "walker_sim/ros/gait_markers.h"
+#include "walker_sim/ros/latency_stats.h"
+#include "walker_sim/ros/limit_cycle.h"
+#include "walker_sim/ros/sim_options.h"
+#include "walker_sim/ros/world_geometry.h"
+#include "walker_sim/simulator.h"
+
+namespace walker_sim {
+class SimNodelet : public nodelet::Nodelet {
+ public:
+  SimNodelet() = default;
+  ~SimNodelet() override;
+
+ private:
+  using SteadyClock = std::chrono::steady_clock;
+
+  // A command as it crosses from the subscriber to the loop (realtime mode).
+  struct Command {
+    double torque_nm = 0.0;
+    ros::Time stamp;
+    SteadyClock::time_point received;
+    bool valid = false;
+  };
+
+  void onInit() override;
+  void loop();
+  bool waitForPeers();
+  // One tick: physics to tick_ (with the command chosen for it), messages built. Under mutex_.
+  void advanceTick();
+  void publishTick();
+  // Lockstep: serve the command queue until the answer to stamp arrives. false: it did not.
+  bool waitForAnswer(const ros::Time& stamp);
+  void stop(const std::string& why, bool error);
+  void endProcess();
+
+  ros::Time stampOf(long long tick) const;
+  double tickSeconds(long long tick) const { return static_cast<double>(tick) * period_ns_ * 1e-9; }
+  HybridState initialState() const;
+  // Under mutex_. A reset to s at the current tick; message on failure.
+  bool resetTo(HybridState s, std::string* message);
+  void onCoreEvent(const GaitEventRecord& record);
+  void onCoreStep(const StepRecord& record);
+  std::string statusText() const;
+
+  void commandCallback(const walker_msgs::HipTorque::ConstPtr& msg);
+  bool resetService(walker_msgs::Reset::Request& req, walker_msgs::Reset::Response& res);
+  bool pauseService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool resumeService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  SimNodeOptions options_;
+  long long period_ns_ = 1000000;
+  std::unique_ptr<WalkerModel> model_;
+  std::unique_ptr<WorldGeometry> world_;
+  std::unique_ptr<Simulator> sim_;
+  HeldTorque held_;
+  std::unique_ptr<GaitMarkers> markers_;
+
+  // ---- The loop's state; mutex_ guards it against services and diagnostics.
+  mutable std::mutex mutex_;
+  std::condition_variable resume_cv_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> unloading_{false};
+  std::thread thread_;
+  bool paused_ = false;
+  bool fallen_ = false;
+  bool started_ = false;      // realtime: the first command came (or none is awaited)
+  double fall_time_s_ = 0.0;  // tick time of the fall
+  std::string fall_reason_;
+  int falls_ = 0;
+  long long tick_ = 0;  // ticks since the start; the ROS clock is epoch_ + tick_ * period
+  ros::Time epoch_;
+  double core_offset_s_ = 0.0;  // tick time minus core time (grows while the core is frozen)
+  double next_path_sample_s_ = 0.0;
+  long long tf_every_ = 0, marker_every_ = 0, clock_every_ = 0;
+  bool command_timed_out_ = false;
+  bool zero_next_tick_ = false;  // set by a reset
+  std::uint64_t command_timeouts_ = 0;
+  std::string stop_reason_;
+  bool stopped_with_error_ = false;
+
+  // Steps (for text and diagnostics).
+  int steps_ = 0;
+  double last_step_length_m_ = 0.0;
+  double last_step_duration_s_[2] = {0.0, 0.0};  // the last two
+  double last_velocity_mps_ = 0.0;
+
+  // Messages built in advanceTick() and sent by publishTick() outside the lock.
+  std::vector<walker_msgs::GaitEventPtr> pending_events_;
+  sensor_msgs::JointStatePtr joint_state_msg_;
+  walker_msgs::WalkerStatePtr walker_state_msg_;
+  geometry_msgs::TransformStamped base_tf_;
+  bool send_tf_ = false;
+  visualization_msgs::MarkerArrayPtr marker_msg_;
+  bool send_clock_ = false;
+  std::uint32_t joint_state_seq_ = 0;
+  std::uint64_t joint_states_published_ = 0;
+
+  // ---- Commands.
+  ros::CallbackQueue command_queue_;
+  std::unique_ptr<ros::AsyncSpinner> command_spinner_;  // realtime
+  walker_control::RealtimeBuffer<Command> command_buffer_;
+  // Lockstep (touched by the loop thread only: it runs the callbacks).
+  ros::Time awaited_stamp_;
+  bool answered_ = false;
+  double lockstep_torque_nm_ = 0.0;
+  SteadyClock::time_point state_sent_;
+  SteadyClock::duration busy_poll_{};
+  std::atomic<std::uint64_t> commands_accepted_{0};
+  std::atomic<std::uint64_t> commands_rejected_nan_{0};
+  std::atomic<std::uint64_t> commands_rejected_range_{0};
+  std::atomic<std::uint64_t> commands_stale_{0};
+  std::atomic<std::uint64_t> lockstep_resends_{0};
+  std::atomic<std::uint64_t> realtime_overruns_{0};
+  std::atomic<std::uint64_t> realtime_late_ticks_{0};
+  LatencyStats latency_;  // realtime: state published -> command arrived; lockstep: round trip
+  LatencyStats stamp_latency_;  // realtime: the state's stamp (its tick) -> command arrived
+  // realtime: when each recent state was published, by tick (a seqlock-like pair of atomics:
+  // the loop writes, the command callback reads).
+  static constexpr int kSentRing = 256;
+  std::array<std::atomic<long long>, kSentRing> sent_stamp_ns_{};
+  std::array<std::atomic<long long>, kSentRing> sent_at_ns_{};
+  // Lockstep throughput.
+  std::atomic<std::uint64_t> cycles_{0};
+  SteadyClock::time_point cycles_since_;
+  std::uint64_t diag_cycles_ = 0;
+  SteadyClock::time_point diag_time_;
+  double diag_rate_ = 0.0;
+
+  // Limit cycle for MODE_LIMIT_CYCLE (computed on first use).
+  std::mutex limit_cycle_mutex_;
+  std::unique_ptr<LimitCycleResult> limit_cycle_;
+
+  // ---- ROS.
+  ros::Publisher joint_state_pub_, walker_state_pub_, event_pub_, marker_pub_, clock_pub_;
+  ros::Subscriber command_sub_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  ros::ServiceServer reset_srv_, pause_srv_, resume_srv_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::SteadyTimer diagnostics_timer_;
+};
+
+}  // namespace walker_sim

@@ -1,0 +1,62 @@
+// The simulation node's options: every private parameter of walker_sim, read once at start and
+// checked (walker_control::ParamChecker); a bad one stops the node with its resolved name and
+// the allowed range. Defaults: config/sim.yaml documents the same values.
+#pragma once
+
+#include <ros/node_handle.h>
+
+#include <string>
+
+#include "walker_sim/parameters.h"
+
+namespace walker_sim {
+enum class SimMode {
+  kRealtime,  // physics paced to the wall clock, state at publish_rate, commands held
+  kLockstep,  // /clock; state after each control period, then wait for its command
+};
+
+struct SimNodeOptions {
+  SimMode mode = SimMode::kRealtime;
+  double publish_rate_hz = 1000.0;       // realtime: state rate and physics tick
+  double control_period_s = 0.001;       // lockstep: simulated time per state/command cycle
+  double integration_step_s = 0.00025;   // RK4 step (events located exactly inside it)
+  double command_timeout_s = 0.02;       // realtime: a command is held at most this long
+  double max_hip_torque_nm = 50.0;       // commands beyond this are rejected
+  double lockstep_command_wait_s = 5.0;  // lockstep: wall time to wait for one command
+  double startup_timeout_s = 30.0;       // lockstep: wall time to wait for the controller
+  int start_subscribers = 1;             // lockstep: /joint_states subscribers needed to start
+  double lockstep_resend_s = 0.25;       // lockstep: resend the state after this long (wall)
+  double busy_poll_s = 0.0;              // lockstep: poll for the answer this long before sleeping
+  double max_speed = 0.0;  // lockstep: at most this many sim seconds per wall second (0: no limit)
+  double initial_step_length_m = 0.22;
+  Leg initial_stance = Leg::kInner;
+  double slope_deg = 0.0;
+  double heel_strike_velocity_factor = 1.0;
+  bool auto_reset = false;
+  double auto_reset_delay_s = 1.0;  // sim time after a fall
+  double duration_s = 0.0;          // sim time; 0 = run until shut down
+  bool shutdown_after_duration = true;
+  bool shutdown_on_error = true;  // lockstep: a command that never comes ends the node
+  bool start_paused = false;
+  bool wait_for_command = true;  // realtime: hold the start pose until a first command
+  double tf_rate_hz = 100.0;
+  double marker_rate_hz = 10.0;
+  double clock_period_s = 0.0;         // lockstep /clock period; 0 = every control period
+  double path_sample_period_s = 0.02;  // sim time between path points
+  int path_points = 1000;
+  int footprints = 100;
+  double reference_gain_nm_per_rad = 6.0;  // MODE_LIMIT_CYCLE resets: the law's k
+  std::string world_frame = "world";
+  std::string base_frame = "base_link";
+  std::string robot_description_param = "robot_description";
+
+  // The tick of the loop in nanoseconds: 1/publish_rate (realtime) or control_period (lockstep).
+  long long periodNs() const;
+};
+
+// Reads and checks the private parameters of nh; false and one line per bad parameter in
+// *error. slope_deg and heel_strike_velocity_factor go into *parameters.
+bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* options,
+                        std::string* error);
+
+}  // namespace walker_sim

@@ -1,0 +1,24 @@
+// walker_sim_node: the SimNodelet in a process of its own (a nodelet::Loader), like
+// pointcloud_to_laserscan's node. Exits with 1 when the nodelet does not start (bad parameters,
+// a bad robot_description).
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "walker_sim");
+  nodelet::Loader loader(false);
+  const nodelet::M_string remappings(ros::names::getRemappings());
+  const nodelet::V_string my_argv(argv + 1, argv + argc);
+  bool loaded = false;
+  try {
+    loaded = loader.load(ros::this_node::getName(), "walker_sim/SimNodelet", remappings, my_argv);
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s", e.what());
+  }
+  if (!loaded) {
+    ROS_FATAL("walker_sim did not start (see the error above)");
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,153 @@
+// rostest node: the suite walks in lockstep, and its gait is the core's limit cycle.
+//
+// Listens to walker/gait_event until ~steps heel strikes (or a fall), then compares the steady
+// steps (after ~skip_steps) with the limit cycle that the core finds for the same robot
+// (/robot_description) and gain (~k), with the law on the true phase and theta3 from
+// ~theta3_source: period (two steps) and step length within ~tolerance (relative).
+//   ~steps        heel strikes to collect (default 40)
+//   ~skip_steps   transient steps left out (default 20)
+//   ~tolerance    relative, default 0.005
+//   ~k            N m/rad, default 6
+//   ~theta3_source ground_truth | estimate (of the reference), default ground_truth
+//   ~expect       walk (default: no fall, reference check) | report (print the gait, assert only
+//                 that the suite ran: for modes whose outcome the test documents)
+//   ~timeout      wall seconds for the whole walk (default 100)
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <walker_msgs/GaitEvent.h>
+
+#include <cmath>
+#include <mutex>
+#include <numeric>
+#include <vector>
+
+#include "walker_sim/ros/limit_cycle.h"
+#include "walker_sim/urdf_loader.h"
+
+namespace {
+struct Step {
+  double duration_s;
+  double length_m;
+  int stance;
+};
+
+class WalkRecorder {
+ public:
+  void onEvent(const walker_msgs::GaitEvent::ConstPtr& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (e->type == walker_msgs::GaitEvent::HEEL_STRIKE)
+      steps_.push_back(Step{e->step_duration_s, e->step_length_m, e->stance_leg});
+    else if (e->type == walker_msgs::GaitEvent::SCUFF ||
+             e->type == walker_msgs::GaitEvent::FALL_FORWARD ||
+             e->type == walker_msgs::GaitEvent::FALL_BACKWARD ||
+             e->type == walker_msgs::GaitEvent::FOOT_DID_NOT_LIFT ||
+             e->type == walker_msgs::GaitEvent::STEP_TIMEOUT) {
+      fell_ = true;
+      fall_ = e->description;
+    }
+  }
+  std::vector<Step> steps() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return steps_;
+  }
+  bool fell(std::string* why) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    *why = fall_;
+    return fell_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<Step> steps_;
+  bool fell_ = false;
+  std::string fall_;
+};
+}  // namespace
+
+TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
+  ros::NodeHandle nh, pnh("~");
+  const int steps = pnh.param("steps", 40);
+  const int skip = pnh.param("skip_steps", 20);
+  const double tolerance = pnh.param("tolerance", 0.005);
+  const double k = pnh.param("k", 6.0);
+  const std::string source = pnh.param<std::string>("theta3_source", "ground_truth");
+  const std::string expect = pnh.param<std::string>("expect", "walk");
+  const double timeout = pnh.param("timeout", 100.0);
+
+  WalkRecorder recorder;
+  ros::Subscriber sub = nh.subscribe("walker/gait_event", 1000, &WalkRecorder::onEvent, &recorder);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+  std::string why;
+  while (ros::ok() && ros::WallTime::now() < deadline &&
+         static_cast<int>(recorder.steps().size()) < steps && !recorder.fell(&why))
+    ros::WallDuration(0.05).sleep();  // polling our own recorder, not waiting for a peer
+  const std::vector<Step> walked = recorder.steps();
+  const bool fell = recorder.fell(&why);
+
+  if (expect == "report") {
+    std::printf("[ REPORT   ] theta3_source %s: %zu heel strikes, %s\n", source.c_str(),
+                walked.size(), fell ? ("then a fall: " + why).c_str() : "no fall");
+    for (std::size_t i = 0; i < walked.size(); ++i)
+      std::printf("[ REPORT   ]   step %2zu: %.5f m in %.5f s (%s stance)\n", i, walked[i].length_m,
+                  walked[i].duration_s, walked[i].stance == 0 ? "inner" : "outer");
+    testing::Test::RecordProperty("steps", static_cast<int>(walked.size()));
+    testing::Test::RecordProperty("fall", fell ? why : std::string("none"));
+    EXPECT_TRUE(fell || static_cast<int>(walked.size()) >= steps)
+        << "neither walked " << steps << " steps nor fell within " << timeout << " s";
+    return;
+  }
+
+  ASSERT_FALSE(fell) << "the walker fell after " << walked.size() << " steps: " << why;
+  ASSERT_GE(static_cast<int>(walked.size()), steps)
+      << "only " << walked.size() << " heel strikes in " << timeout << " s";
+
+  std::string urdf;
+  ASSERT_TRUE(nh.getParam("robot_description", urdf));
+  const walker_sim::WalkerModel model(walker_sim::loadWalkerFromUrdfString(urdf));
+  walker_sim::LimitCycleOptions options;
+  options.law.gain_nm_per_rad = k;
+  options.law.theta3_source = source == "estimate" ? walker_control::Theta3Source::kEstimate
+                                                   : walker_control::Theta3Source::kGroundTruth;
+  const walker_sim::LimitCycleResult reference = walker_sim::findLimitCycle(model, options);
+  ASSERT_TRUE(reference.converged) << reference.message;
+
+  // Whole periods of the steady part.
+  std::vector<Step> steady(walked.begin() + skip, walked.end());
+  if (steady.size() % 2) steady.pop_back();
+  ASSERT_GE(steady.size(), 10u);
+  double duration = 0.0, length = 0.0;
+  for (const Step& s : steady) {
+    duration += s.duration_s;
+    length += s.length_m;
+  }
+  const double period = 2.0 * duration / steady.size();
+  const double step_length = length / steady.size();
+  std::printf(
+      "[ MEASURED ] lockstep (%zu steady steps of %zu): period %.6f s, step length %.6f m; core "
+      "limit "
+      "cycle: period %.6f s, step length %.6f m (relative errors %.3g, %.3g)\n",
+      steady.size(), walked.size(), period, step_length, reference.period_s,
+      reference.mean_step_length_m, period / reference.period_s - 1.0,
+      step_length / reference.mean_step_length_m - 1.0);
+  testing::Test::RecordProperty("period_s", std::to_string(period));
+  testing::Test::RecordProperty("reference_period_s", std::to_string(reference.period_s));
+  testing::Test::RecordProperty("step_length_m", std::to_string(step_length));
+  testing::Test::RecordProperty("reference_step_length_m",
+                                std::to_string(reference.mean_step_length_m));
+  EXPECT_NEAR(period / reference.period_s, 1.0, tolerance);
+  EXPECT_NEAR(step_length / reference.mean_step_length_m, 1.0, tolerance);
+  // And every steady period, not only the mean.
+  for (std::size_t i = 0; i + 1 < steady.size(); i += 2)
+    EXPECT_NEAR((steady[i].duration_s + steady[i + 1].duration_s) / reference.period_s, 1.0,
+                tolerance)
+        << "period of steps " << skip + i << " and " << skip + i + 1;
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_lockstep_walk");
+  return RUN_ALL_TESTS();
+}

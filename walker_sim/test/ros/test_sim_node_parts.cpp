@@ -1,0 +1,139 @@
+// The simulation node's mapping code without a master: the world frame and base_link agree with
+// the URDF tree and the joint angles; the messages carry what they claim; the limit cycle the
+// MODE_LIMIT_CYCLE reset uses is the measured one.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "walker_sim/ros/limit_cycle.h"
+#include "walker_sim/ros/ros_messages.h"
+#include "walker_sim/ros/world_geometry.h"
+#include "walker_sim/urdf_loader.h"
+
+using namespace walker_sim;
+
+namespace {
+WalkerParameters uniform(double slope_rad = 0.0) {
+  WalkerParameters p =
+      loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker_uniform.urdf");
+  p.slope_rad = slope_rad;
+  return p;
+}
+
+Eigen::Vector3d down(double angle) {
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()) * Eigen::Vector3d(0, 0, -1);
+}
+
+// The feet through the URDF tree: base_link pose, fixed outer thighs, the joint angles.
+void feetThroughUrdf(const WalkerModel& m, const WorldGeometry& w, const HybridState& s,
+                     Eigen::Vector3d* inner, Eigen::Vector3d* outer) {
+  const Eigen::Isometry3d base = w.basePose(s);
+  const walker_control::JointAngles q = jointAngles(m, s.stance, s.theta_rad);
+  const auto& in = m.parameters().leg(Leg::kInner);
+  const auto& out = m.parameters().leg(Leg::kOuter);
+  const double a = std::atan2(base.linear()(0, 2), base.linear()(2, 2));  // about +y
+  *outer = base.translation() + out.thigh.length_m * down(a) +
+           out.shank.length_m * down(a + q.outer_knee_rad);
+  *inner = base.translation() + in.thigh.length_m * down(a + q.hip_rad) +
+           in.shank.length_m * down(a + q.hip_rad + q.inner_knee_rad);
+}
+}  // namespace
+
+TEST(WorldGeometry, FeetFromBaseLinkAndJointsMatchTheCore) {
+  for (double slope : {0.0, 0.02, -0.03})
+    for (Leg stance : {Leg::kInner, Leg::kOuter}) {
+      const WalkerModel model(uniform(slope));
+      const WorldGeometry world(model);
+      HybridState s;
+      s.stance = stance;
+      s.theta_rad = Vector3(3.141592653589793 - 0.12, 0.25, 0.55);  // swing knee bent
+      s.stance_foot_m = 1.7;
+      Eigen::Vector3d inner, outer;
+      feetThroughUrdf(model, world, s, &inner, &outer);
+      const Eigen::Vector3d stance_foot = stance == Leg::kInner ? inner : outer;
+      const Eigen::Vector3d swing_tip = stance == Leg::kInner ? outer : inner;
+      EXPECT_LT((stance_foot - world.stanceFoot(s)).norm(), 1e-12);
+      EXPECT_LT((swing_tip - world.swingTip(s)).norm(), 1e-12);
+      // The stance foot lies on the floor, which descends along +x on a positive slope.
+      EXPECT_NEAR(world.stanceFoot(s).z(), -std::sin(slope) * 1.7, 1e-12);
+      // The hip is above and (early in the step) behind the stance foot: x forward.
+      EXPECT_GT(world.hip(s).z(), world.stanceFoot(s).z() + 0.7);
+      EXPECT_LT(world.hip(s).x(), world.stanceFoot(s).x());
+      // The swing leg is behind the hip.
+      EXPECT_LT(world.swingTip(s).x(), world.hip(s).x());
+    }
+}
+
+TEST(Messages, JointStateNamesUnitsAndEffort) {
+  const WalkerModel model(uniform());
+  HybridState s = paperInitialState(model, 0.22, Leg::kInner);
+  sensor_msgs::JointState js;
+  fillJointState(model, s, 1.25, &js);
+  ASSERT_EQ(js.name, (std::vector<std::string>{"hip", "inner_knee", "outer_knee"}));
+  const walker_control::JointAngles q = jointAngles(model, s.stance, s.theta_rad);
+  EXPECT_DOUBLE_EQ(js.position[0], q.hip_rad);
+  EXPECT_DOUBLE_EQ(js.position[2], q.outer_knee_rad);
+  EXPECT_DOUBLE_EQ(js.effort[0], 1.25);
+  EXPECT_DOUBLE_EQ(js.effort[1], 0.0);
+  // Inner stance, theta1 = pi - theta0, theta2 = theta0: hip = stance thigh - swing thigh = -2
+  // theta0.
+  const double theta0 = std::asin(0.5 * 0.22 / 0.8);
+  EXPECT_NEAR(js.position[0], -2.0 * theta0, 1e-6);
+}
+
+TEST(Messages, WalkerStateAndEvent) {
+  const WalkerModel model(uniform(0.01));
+  const WorldGeometry world(model);
+  HybridState s = paperInitialState(model, 0.22, Leg::kOuter);
+  SampleExtras x;
+  x.hip_torque_nm = -0.5;
+  walker_msgs::WalkerState ws;
+  fillWalkerState(model, world, s, x, &ws);
+  EXPECT_EQ(ws.stance_leg, walker_msgs::WalkerState::LEG_OUTER);
+  EXPECT_EQ(ws.phase, walker_msgs::WalkerState::PHASE_KNEE_FREE);
+  EXPECT_DOUBLE_EQ(ws.slope_rad, 0.01);
+  EXPECT_DOUBLE_EQ(ws.hip_torque_nm, -0.5);
+  EXPECT_NEAR(ws.hip_position_m.z, world.hip(s).z(), 1e-15);
+  GaitEventRecord e{};
+  e.type = EventType::kHeelStrike;
+  e.step_length_m = 0.15;
+  e.step_duration_s = 0.65;
+  walker_msgs::GaitEvent ge;
+  fillGaitEvent(e, &ge);
+  EXPECT_EQ(ge.type, walker_msgs::GaitEvent::HEEL_STRIKE);
+  EXPECT_DOUBLE_EQ(ge.step_length_m, 0.15);
+  e.type = EventType::kSwingKneeReload;
+  fillGaitEvent(e, &ge);
+  EXPECT_EQ(ge.type, walker_msgs::GaitEvent::SWING_KNEE_RELOAD);
+  EXPECT_EQ(ge.step_length_m, 0.0);
+}
+
+TEST(LimitCycle, UniformModelAtK6) {
+  const WalkerModel model(uniform());
+  LimitCycleOptions o;
+  o.law.gain_nm_per_rad = 6.0;
+  o.law.theta3_source = walker_control::Theta3Source::kGroundTruth;
+  const LimitCycleResult r = findLimitCycle(model, o);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_NEAR(r.period_s, 1.31, 0.02) << r.message;
+  EXPECT_NEAR(r.mean_step_length_m, 0.153, 0.005) << r.message;
+  // The two start states are the two halves of one cycle.
+  EXPECT_EQ(r.start_state[0].stance, Leg::kInner);
+  EXPECT_EQ(r.start_state[1].stance, Leg::kOuter);
+  // Starting on the cycle stays on it.
+  Simulator sim(model);
+  SelfExcitationTorque law(model, o.law);
+  sim.setTorqueSource(&law);
+  HybridState start = r.start_state[0];
+  start.time_s = 0.0;
+  sim.reset(start);
+  ASSERT_EQ(sim.advanceSteps(2, 5.0), 2);
+  EXPECT_LT((sim.state().theta_rad - start.theta_rad).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_NEAR(sim.state().time_s, r.period_s, 1e-7);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
