@@ -11,7 +11,9 @@ install(DIRECTORY launch
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
-  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
-  # hardware.launch's emulated branch (the default checks the robot's).
-  roslaunch_add_file_check(launch/hardware.launch emulated=true model=uniform USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(launch/common.launch USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(launch/record.launch USE_TEST_DEPENDENCIES)
+  # hardware.launch starts walker_driver's nodes, and walker_driver builds on walker_sim, which
+  # runs walker_launch's files: declaring walker_driver here would make a dependency cycle, so
+  # roslaunch-check cannot resolve it. The hardware-in-the-loop rostests start it instead.
 endif()

@@ -23,7 +23,7 @@
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>roslaunch</depend>
-  <depend>walker_launch</depend>
+  <exec_depend>walker_launch</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>orocos_kdl</test_depend>

@@ -60,6 +60,12 @@ double now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+double wallNow() {  // the clock of ros::Time (the driver stamps /joint_states with it)
+  timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -142,6 +148,9 @@ struct Bench {
   std::mutex m;                                           // guards everything below
   std::array<double, 65536> sent_at{};                    // State frame k written at, by k mod 2^16
   std::deque<std::pair<std::int16_t, double>> published;  // HipTorque current, publish time
+  std::array<double, 65536> sent_at_wall{};
+  LatencyWindow to_driver{200000};    // write() -> the driver's read (its JointState stamp)
+  LatencyWindow from_driver{200000};  // that stamp -> the JointState callback here
   LatencyWindow state_latency{200000};
   LatencyWindow command_latency{200000};
   std::uint64_t states_written = 0, joint_states = 0, commands_published = 0, commands_matched = 0;
@@ -171,6 +180,7 @@ struct Bench {
       {
         std::lock_guard<std::mutex> lock(m);
         sent_at[k & 0xFFFF] = now();
+        sent_at_wall[k & 0xFFFF] = wallNow();
         ++states_written;
       }
       (void)!write(pty.masterFd(), buf, n);
@@ -227,6 +237,7 @@ struct Bench {
 // One measurement: a master, the driver and the fake device/controller; prints the figures.
 // realtime_priority > 0: the driver's process and this process's threads run SCHED_FIFO.
 int measure(int argc, char** argv, double duration, double warmup, int realtime_priority);
+bool keep_logs = false;
 
 int main(int argc, char** argv) {
   double duration = 10.0;
@@ -237,11 +248,13 @@ int main(int argc, char** argv) {
       duration = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--warmup") && i + 1 < argc)
       warmup = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--keep-logs"))
+      keep_logs = true;
     else if (!std::strcmp(argv[i], "--realtime") && i + 1 < argc)
       rt = std::atoi(argv[++i]);
     else {
       std::printf(
-          "usage: %s [--duration SECONDS] [--warmup SECONDS] [--realtime PRIORITY]\n"
+          "usage: %s [--duration SECONDS] [--warmup SECONDS] [--realtime PRIORITY] [--keep-logs]\n"
           "  default: one run at normal scheduling, then one at SCHED_FIFO 50 (if "
           "permitted); --realtime 0 or N: only that one\n",
           argv[0]);
@@ -337,6 +350,7 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
       "joint_states", 100,
       [&](const sensor_msgs::JointState::ConstPtr& js) {
         const double t = now();
+        const double t_wall = wallNow();
         const std::uint64_t k =
             static_cast<std::uint64_t>(std::llround(js->position[0] / rad_per_count));
         walker_msgs::HipTorque cmd;
@@ -346,7 +360,11 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
         {
           std::lock_guard<std::mutex> lock(bench.m);
           ++bench.joint_states;
-          if (bench.measuring) bench.state_latency.add(t - bench.sent_at[k & 0xFFFF]);
+          if (bench.measuring) {
+            bench.state_latency.add(t - bench.sent_at[k & 0xFFFF]);
+            bench.to_driver.add(js->header.stamp.toSec() - bench.sent_at_wall[k & 0xFFFF]);
+            bench.from_driver.add(t_wall - js->header.stamp.toSec());
+          }
           bench.published.emplace_back(ma, now());
           ++bench.commands_published;
         }
@@ -385,6 +403,8 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
       std::lock_guard<std::mutex> lock(bench.m);
       bench.state_latency.clear();
       bench.command_latency.clear();
+      bench.to_driver.clear();
+      bench.from_driver.clear();
       bench.unmatched = 0;
       states0 = bench.states_written;
       js0 = bench.joint_states;
@@ -420,6 +440,12 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
         "(%zu samples; %llu frames written, %llu joint states)\n",
         st.p50 * 1e3, st.p99 * 1e3, st.max * 1e3, st.mean * 1e3, st.count,
         static_cast<unsigned long long>(states), static_cast<unsigned long long>(js));
+    const LatencyWindow::Summary a = bench.to_driver.summary();
+    const LatencyWindow::Summary b = bench.from_driver.summary();
+    std::printf(
+        "    of which: pty + the driver's wake-up, to its read p50 %.3f ms p99 %.3f ms; "
+        "decode + publish + TCPROS p50 %.3f ms p99 %.3f ms\n",
+        a.p50 * 1e3, a.p99 * 1e3, b.p50 * 1e3, b.p99 * 1e3);
     std::printf(
         "  command -> device         p50 %.3f ms  p99 %.3f ms  max %.3f ms  mean %.3f ms  "
         "(%zu samples; %llu commands matched, %llu unmatched)\n",
@@ -427,6 +453,18 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
         static_cast<unsigned long long>(cmds), static_cast<unsigned long long>(bench.unmatched));
     std::printf("  driver CPU                %.1f %% of one core (user %.1f %%, system %.1f %%)\n",
                 cpu, 100.0 * (u1 - u0) / wall, 100.0 * (s1 - s0) / wall);
+    {
+      std::lock_guard<std::mutex> dlock(bench.device_mutex);
+      const walker_driver::DeviceCounters& dc = bench.device.counters();
+      std::printf(
+          "  device                    %s at the end; %llu TorqueCommands, %llu Heartbeats, "
+          "%llu Enables received, %llu watchdog trips\n",
+          bench.device.enabled() ? "enabled" : "NOT enabled",
+          static_cast<unsigned long long>(dc.torque_commands),
+          static_cast<unsigned long long>(dc.heartbeats),
+          static_cast<unsigned long long>(dc.enables),
+          static_cast<unsigned long long>(dc.watchdog_trips));
+    }
     const bool met = st.p99 < 1e-3 && cm.p99 < 1e-3;
     std::printf("  goal p99 < 1 ms each: %s\n", met ? "met" : "NOT met");
   }
@@ -439,8 +477,10 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
   stopChild(driver);
   ros::shutdown();
   stopChild(master);
-  if (rc == 0) {
+  if (rc == 0 && !keep_logs) {
     std::system(("rm -rf '" + tmp + "'").c_str());
+  } else {
+    std::printf("  logs: %s\n", tmp.c_str());
   }
   return rc;
 }

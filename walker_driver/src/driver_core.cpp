@@ -214,6 +214,14 @@ void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_
   if ((fault || (s.status & status::kEstop)) && !request_.active) {
     want_enabled_ = false;  // a fault or the e-stop disabled the amplifier: it stays off
   }
+  // The amplifier went off by itself (its watchdog, a fault, the e-stop, a reboot): the host no
+  // longer wants it on, and auto_enable may try again (autoEnableDue() refuses e-stops and
+  // faults other than the watchdog's).
+  const bool was_enabled = (device_status_ & status::kEnabled) != 0;
+  if (was_enabled && !(s.status & status::kEnabled) && !host_off_) {
+    want_enabled_ = false;
+    auto_enable_done_ = false;
+  }
   device_status_ = s.status;
   device_faults_ = s.faults;
   device_rx_errors_ = s.rx_error_count;
@@ -332,7 +340,7 @@ void DriverCore::onCommand(double torque_nm, double now_s) {
 }
 
 bool DriverCore::autoEnableDue(double now_s) const {
-  if (!config_.auto_enable || auto_enable_done_ || host_estop_ || !device_alive_ ||
+  if (!config_.auto_enable || auto_enable_done_ || host_estop_ || host_off_ || !device_alive_ ||
       !commandFresh(now_s) || (device_status_ & status::kEstop)) {
     return false;
   }
@@ -546,11 +554,13 @@ std::uint32_t DriverCore::requestEnable(double now_s, std::string* why) {
     *why = "the device's e-stop circuit is open";
     return 0;
   }
+  host_off_ = false;
   return startRequest(FrameType::kEnable);
 }
 
 std::uint32_t DriverCore::requestDisable(double now_s) {
   (void)now_s;
+  host_off_ = true;  // auto_enable leaves it off until the operator's enable
   want_enabled_ = false;
   output_nm_ = 0.0;
   const std::uint32_t id = startRequest(FrameType::kDisable);

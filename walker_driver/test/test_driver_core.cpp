@@ -502,6 +502,21 @@ TEST(DriverCore, AutoEnableRecoversFromAWatchdogTripButNotFromAnEstop) {
   h.run(0.002);
   EXPECT_EQ(h.core.state(), DriverState::kEnabled);
   EXPECT_EQ(h.countSent(FrameType::kDisable), 0);
+  // The watchdog trips while the device goes on answering (no device timeout): re-armed too.
+  const int before = h.countSent(FrameType::kEnable);
+  h.device_status &= static_cast<std::uint16_t>(~status::kEnabled);
+  h.next_state.faults = fault::kCommandTimeout;
+  for (int i = 0; i < 5; ++i) {
+    h.core.onCommand(0.0, h.t);
+    h.run(0.001);
+  }
+  EXPECT_EQ(h.countSent(FrameType::kEnable), before + 1);
+  h.next_state.faults = 0;
+  h.device_status |= status::kEnabled;
+  h.ack(h.lastSent(FrameType::kEnable)->seq, FrameType::kEnable);
+  h.core.onCommand(0.0, h.t);
+  h.run(0.002);
+  EXPECT_EQ(h.core.state(), DriverState::kEnabled);
   // After the host's e-stop nothing is automatic.
   h.core.estop(h.t);
   h.device_status &= static_cast<std::uint16_t>(~status::kEnabled);
@@ -545,7 +560,7 @@ TEST(DriverCore, DeviceEstopCircuitRefusesEnable) {
   EXPECT_NE(why.find("e-stop"), std::string::npos) << why;
 }
 
-TEST(DriverCore, AutoEnableOncePerConnectionWhenDisabledWithoutFault) {
+TEST(DriverCore, AutoEnableWhenAControllerIsThereButNeverAgainstTheOperator) {
   DriverConfig c;
   c.auto_enable = true;
   Harness h(c);
@@ -566,11 +581,11 @@ TEST(DriverCore, AutoEnableOncePerConnectionWhenDisabledWithoutFault) {
   h.device_status &= static_cast<std::uint16_t>(~status::kEnabled);
   h.run(0.2);
   EXPECT_EQ(h.countSent(FrameType::kEnable), 1);
-  // A new connection enables again.
+  // Nor does a new connection: the operator's disable holds until an enable.
   h.core.onPortOpened(h.t);
   h.core.onCommand(0.0, h.t);
-  h.run(0.003);
-  EXPECT_EQ(h.countSent(FrameType::kEnable), 2);
+  h.run(0.1);
+  EXPECT_EQ(h.countSent(FrameType::kEnable), 1);
 }
 
 TEST(DriverCore, CalibrateZeroesWithLegsStraight) {

@@ -59,9 +59,9 @@ catkin_install_python(PROGRAMS
 install(PROGRAMS scripts/walker_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 find_package(roslaunch REQUIRED)  # the launch file checks
-# walker_sim.launch includes walker_launch's common.launch and record.launch (run time only; found
-# here so that package.xml's <depend> on it is a configured one).
-find_package(walker_launch REQUIRED)
+# walker_sim.launch includes walker_launch's common.launch and record.launch.
+
+# (walker_launch is an exec_depend: run time only)
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)

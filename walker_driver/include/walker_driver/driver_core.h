@@ -97,9 +97,10 @@ struct DriverConfig {
   int request_attempts = kDefaultRequestAttempts;
   double velocity_cutoff_hz = kDefaultVelocityCutoffHz;
   // Send Enable by itself when the device is disabled, no e-stop is latched and a controller is
-  // there (a fresh command): once per episode of the device answering (re-armed after a device
-  // timeout or a reconnection, not after ~disable). It also clears a command_timeout fault (the
-  // device's watchdog: a link hiccup whose cause is gone), never another fault.
+  // there (a fresh command): once, and again whenever the device went off by itself (a device
+  // timeout, a reconnection, its watchdog, a reboot), never against the operator's disable or
+  // e-stop (until the next enable). It also clears a command_timeout fault (the device's
+  // watchdog: a link hiccup whose cause is gone), never another fault.
   bool auto_enable = false;
 
   // Empty when valid, else one line naming the first bad field and its allowed range.
@@ -282,6 +283,7 @@ class DriverCore {
   // host intent
   bool want_enabled_ = false;
   bool host_estop_ = false;
+  bool host_off_ = false;  // the operator disabled (or e-stopped): no auto_enable until an enable
   Request request_;
   std::uint32_t next_request_id_ = 0;
   std::array<std::pair<std::uint32_t, RequestStatus>, 8> history_{};  // the latest requests

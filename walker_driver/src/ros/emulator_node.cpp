@@ -80,6 +80,7 @@ bool loadEmulatorOptions(ros::NodeHandle& pnh, EmulatorOptions* o, walker_sim::W
   ros::NodeHandle nh;
   ParamChecker p(pnh);
   o->link = p.text("link", "");
+  (void)p.text("port", "");  // an output (the slave's path, set at each opening): not read
   o->state_rate_hz = p.number("state_rate", 1000.0, 100.0, 5000.0, "Hz");
   const double gt_rate = p.number("ground_truth_rate", o->state_rate_hz, 1.0, 5000.0, "Hz");
   o->ground_truth_decimation =

@@ -15,7 +15,7 @@
   <arg name="step_length" default="0.22"/>
   <arg name="omega_ratio" default="7.53"/>
   <arg name="stance" default="inner"/>
-  <arg name="rt" default="" doc="a launch prefix for the emulator, the driver and the controller"/>
+  <arg name="rt" default="$(find walker_driver)/scripts/rt_exec 40" doc="a launch prefix for the emulator, the driver and the controller"/>
 
   <include file="$(find walker_launch)/launch/hardware.launch">
     <arg name="emulated" value="true"/>

@@ -94,6 +94,7 @@ void SimNodelet::onInit() {
 
   const bool lockstep = options_.mode == SimMode::kLockstep;
   epoch_ = lockstep ? ros::Time(1.0) : ros::Time::now();
+  epoch_ns_ = static_cast<long long>(epoch_.toNSec());
   auto every = [this](double rate_hz) -> long long {
     if (!(rate_hz > 0.0)) return 0;
     return std::max<long long>(1, std::llround(1e9 / rate_hz / period_ns_));
@@ -377,7 +378,7 @@ void SimNodelet::commandCallback(const walker_msgs::HipTorque::ConstPtr& msg) {
   stamp_latency_.add((ros::Time::now() - msg->header.stamp).toSec());
   // From the moment its state was published (not the tick's nominal time).
   const long long stamp_ns = static_cast<long long>(msg->header.stamp.toNSec());
-  const long long tick = (stamp_ns - static_cast<long long>(epoch_.toNSec())) / period_ns_;
+  const long long tick = (stamp_ns - epoch_ns_.load()) / period_ns_;
   if (tick < 0) return;
   const int slot = static_cast<int>(tick % kSentRing);
   const long long before = sent_stamp_ns_[slot].load(std::memory_order_acquire);
@@ -546,6 +547,7 @@ void SimNodelet::loop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!lockstep) epoch_ = ros::Time::now();
+    epoch_ns_ = static_cast<long long>(epoch_.toNSec());
     advanceTick();  // tick 0: the initial state
   }
   while (running_) {
@@ -586,6 +588,7 @@ void SimNodelet::loop() {
         ros::Duration skipped;
         skipped.fromNSec(behind * period_ns_);
         epoch_ += skipped;  // stamps stay on the wall clock
+        epoch_ns_ = static_cast<long long>(epoch_.toNSec());
       } else if (now > next)
         ++realtime_late_ticks_;
       std::this_thread::sleep_until(next);

@@ -116,6 +116,7 @@ class SimNodelet : public nodelet::Nodelet {
   int falls_ = 0;
   long long tick_ = 0;  // ticks since the start; the ROS clock is epoch_ + tick_ * period
   ros::Time epoch_;
+  std::atomic<long long> epoch_ns_{0};  // epoch_ for the command callback's thread
   double core_offset_s_ = 0.0;  // tick time minus core time (grows while the core is frozen)
   double next_path_sample_s_ = 0.0;
   long long tf_every_ = 0, marker_every_ = 0, clock_every_ = 0;
