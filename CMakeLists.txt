@@ -32,4 +32,15 @@ if(NOT CATKIN_TOPLEVEL_CMAKE)
 endif()
 message(STATUS "walker: catkin workspace from ${CATKIN_TOPLEVEL_CMAKE}")
 
+# catkin caches the devel space's environment (catkin_generated/setup_cached.sh, which every
+# run_tests command runs under) when it configures, and adds only the directories that exist
+# then. On a fresh build tree the Python and library directories do not exist yet, so the
+# cache would set PYTHONPATH='' and the Python rostests could not import walker_msgs.
+if(DEFINED CATKIN_DEVEL_PREFIX)
+  set(_walker_devel "${CATKIN_DEVEL_PREFIX}")
+else()
+  set(_walker_devel "${CMAKE_BINARY_DIR}/devel")
+endif()
+file(MAKE_DIRECTORY "${_walker_devel}/lib/python3/dist-packages" "${_walker_devel}/lib/pkgconfig")
+
 include("${CATKIN_TOPLEVEL_CMAKE}")
