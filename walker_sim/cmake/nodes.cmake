@@ -11,10 +11,9 @@ add_library(walker_sim_nodelet
   src/nodes/ros_messages.cpp
   src/nodes/gait_markers.cpp
   src/nodes/world_geometry.cpp
-  src/nodes/limit_cycle.cpp
 )
 target_include_directories(walker_sim_nodelet PRIVATE ${catkin_INCLUDE_DIRS} ${pluginlib_INCLUDE_DIRS})
-target_link_libraries(walker_sim_nodelet walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
+target_link_libraries(walker_sim_nodelet walker_sim_analysis walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
 target_compile_options(walker_sim_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(walker_sim_nodelet ${catkin_EXPORTED_TARGETS})
 
@@ -22,11 +21,6 @@ add_executable(walker_sim_node src/nodes/sim_node.cpp)
 target_include_directories(walker_sim_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_sim_node ${catkin_LIBRARIES})
 target_compile_options(walker_sim_node PRIVATE -Wall -Wextra)
-
-# Prints the core's limit cycle as JSON (the rostests' and the benchmark's reference).
-add_executable(walker_limit_cycle src/nodes/limit_cycle_main.cpp)
-target_link_libraries(walker_limit_cycle walker_sim_nodelet)
-target_compile_options(walker_limit_cycle PRIVATE -Wall -Wextra)
 
 # A recorder with deep subscriber queues (record.launch), on rosbag_storage and topic_tools.
 # (rosbag brings rosbag_storage and topic_tools; walker_bag_report uses rosbag's Python API.)
@@ -42,7 +36,7 @@ target_include_directories(walker_pingpong PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_pingpong ${catkin_LIBRARIES})
 target_compile_options(walker_pingpong PRIVATE -Wall -Wextra)
 
-install(TARGETS walker_sim_nodelet walker_sim_node walker_limit_cycle walker_record walker_pingpong
+install(TARGETS walker_sim_nodelet walker_sim_node walker_record walker_pingpong
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -85,6 +79,6 @@ if(CATKIN_ENABLE_TESTING)
       lockstep_walk lockstep_walk_nodelets lockstep_determinism estimate_walk estimate_walk_k6
       realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls
       bag_record rviz_screenshot)
-    add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk)
+    add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
   endforeach()
 endif()

@@ -642,23 +642,28 @@ bool SimNodelet::resetService(walker_msgs::Reset::Request& req, walker_msgs::Res
     case walker_msgs::Reset::Request::MODE_LIMIT_CYCLE: {
       std::lock_guard<std::mutex> lock(limit_cycle_mutex_);
       if (!limit_cycle_) {
-        LimitCycleOptions o;
-        o.law.gain_nm_per_rad = options_.reference_gain_nm_per_rad;
-        o.law.theta3_source = walker_control::Theta3Source::kGroundTruth;
-        o.start_step_length_m = options_.initial_step_length_m;
-        o.start_stance = options_.initial_stance;
-        limit_cycle_ = std::make_unique<LimitCycleResult>(findLimitCycle(*model_, o));
-        NODELET_INFO("walker_sim: %s (k = %.3f N m/rad)", limit_cycle_->message.c_str(),
-                     options_.reference_gain_nm_per_rad);
+        walker_control::SelfExcitationConfig law;
+        law.gain_nm_per_rad = options_.reference_gain_nm_per_rad;
+        law.theta3_source = walker_control::Theta3Source::kGroundTruth;
+        analysis::GaitSystem system(model_->parameters(), law);
+        limit_cycle_ = std::make_unique<analysis::LimitCycle>(
+            analysis::findLimitCycle(system, analysis::LimitCycleOptions()));
+        if (limit_cycle_->found)
+          NODELET_INFO(
+              "walker_sim: limit cycle at k = %.3f N m/rad: period %.4f s, step length %.4f m, "
+              "%s (largest Floquet multiplier %.3f)",
+              options_.reference_gain_nm_per_rad, limit_cycle_->period_s,
+              limit_cycle_->step_length_m, limit_cycle_->stable ? "stable" : "unstable",
+              limit_cycle_->multipliers.empty() ? 0.0 : std::abs(limit_cycle_->multipliers[0]));
       }
-      if (!limit_cycle_->converged) {
+      if (!limit_cycle_->found) {
         res.success = false;
         res.message = "no limit cycle at ~reference_k = " +
                       std::to_string(options_.reference_gain_nm_per_rad) +
-                      " N m/rad: " + limit_cycle_->message;
+                      " N m/rad: " + limit_cycle_->failure;
         return true;
       }
-      s = limit_cycle_->start_state[index(stance)];
+      s = limit_cycle_->startWith(stance);
       break;
     }
     default:

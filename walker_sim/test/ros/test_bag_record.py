@@ -2,7 +2,7 @@
 """rostest node: a 60 s (simulated) lockstep walk recorded with record:=true holds every
 /joint_states message the simulator published (none lost: as many distinct states as the
 simulator counted, header.seq without a gap), and walker_bag_report on the bag finds the period
-of the core's limit cycle to 0.5 % (walker_limit_cycle), and writes its plots."""
+of the core's limit cycle to 0.5 % (walker_analysis limit-cycle), and writes its plots."""
 import json
 import os
 import signal
@@ -17,6 +17,10 @@ import rospkg
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
+
+# The reference: walker_analysis's limit cycle of the same URDF, the law on the true phase.
+LIMIT_CYCLE = ['rosrun', 'walker_sim', 'walker_analysis', 'limit-cycle', '--k', '6', '--theta3', 'true', '--json',
+               '--urdf']
 
 
 class BagRecord(unittest.TestCase):
@@ -54,7 +58,7 @@ class BagRecord(unittest.TestCase):
         self.assertEqual(report.returncode, 0, report.stderr.decode())
         m = json.loads(report.stdout)
         urdf = os.path.join(rospkg.RosPack().get_path('walker_description'), 'urdf', 'walker_uniform.urdf')
-        ref = json.loads(subprocess.run(['rosrun', 'walker_sim', 'walker_limit_cycle', urdf, '--k', '6'],
+        ref = json.loads(subprocess.run(LIMIT_CYCLE + [urdf],
                                         stdout=subprocess.PIPE, timeout=60, check=True).stdout)
         print('[ MEASURED ] published %d joint states; the bag has %d (%d duplicates from resends, %d seq gaps); '
               'bag report: %d steps, period %.5f s, step %.5f m, %.4f m/s, power %.4f W (eq. 9) / %.4f W '
@@ -68,7 +72,7 @@ class BagRecord(unittest.TestCase):
         self.assertEqual(m['falls'], [])
         self.assertGreater(m['steps'], 80)
         self.assertAlmostEqual(m['period_s'] / ref['period_s'], 1.0, delta=0.005)
-        self.assertAlmostEqual(m['step_length_m'] / ref['mean_step_length_m'], 1.0, delta=0.005)
+        self.assertAlmostEqual(m['step_length_m'] / ref['step_length_m'], 1.0, delta=0.005)
         for png in ('joint_angles.png', 'theta3_phase_plane.png', 'hip_torque.png', 'stick_figure.png'):
             path = os.path.join(out_dir, png)
             self.assertTrue(os.path.getsize(path) > 10000, path)

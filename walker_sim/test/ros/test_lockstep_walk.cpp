@@ -21,7 +21,7 @@
 #include <numeric>
 #include <vector>
 
-#include "walker_sim/ros/limit_cycle.h"
+#include "walker_sim/analysis/gait.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace {
@@ -106,13 +106,14 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
 
   std::string urdf;
   ASSERT_TRUE(nh.getParam("robot_description", urdf));
-  const walker_sim::WalkerModel model(walker_sim::loadWalkerFromUrdfString(urdf));
-  walker_sim::LimitCycleOptions options;
-  options.law.gain_nm_per_rad = k;
-  options.law.theta3_source = source == "estimate" ? walker_control::Theta3Source::kEstimate
-                                                   : walker_control::Theta3Source::kGroundTruth;
-  const walker_sim::LimitCycleResult reference = walker_sim::findLimitCycle(model, options);
-  ASSERT_TRUE(reference.converged) << reference.message;
+  walker_control::SelfExcitationConfig law;
+  law.gain_nm_per_rad = k;
+  law.theta3_source = source == "estimate" ? walker_control::Theta3Source::kEstimate
+                                           : walker_control::Theta3Source::kGroundTruth;
+  walker_sim::analysis::GaitSystem system(walker_sim::loadWalkerFromUrdfString(urdf), law);
+  const walker_sim::analysis::LimitCycle reference =
+      walker_sim::analysis::findLimitCycle(system, walker_sim::analysis::LimitCycleOptions());
+  ASSERT_TRUE(reference.found) << reference.failure;
 
   // Whole periods of the steady part.
   std::vector<Step> steady(walked.begin() + skip, walked.end());
@@ -130,15 +131,15 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
       "limit "
       "cycle: period %.6f s, step length %.6f m (relative errors %.3g, %.3g)\n",
       steady.size(), walked.size(), period, step_length, reference.period_s,
-      reference.mean_step_length_m, period / reference.period_s - 1.0,
-      step_length / reference.mean_step_length_m - 1.0);
+      reference.step_length_m, period / reference.period_s - 1.0,
+      step_length / reference.step_length_m - 1.0);
   testing::Test::RecordProperty("period_s", std::to_string(period));
   testing::Test::RecordProperty("reference_period_s", std::to_string(reference.period_s));
   testing::Test::RecordProperty("step_length_m", std::to_string(step_length));
   testing::Test::RecordProperty("reference_step_length_m",
-                                std::to_string(reference.mean_step_length_m));
+                                std::to_string(reference.step_length_m));
   EXPECT_NEAR(period / reference.period_s, 1.0, tolerance);
-  EXPECT_NEAR(step_length / reference.mean_step_length_m, 1.0, tolerance);
+  EXPECT_NEAR(step_length / reference.step_length_m, 1.0, tolerance);
   // And every steady period, not only the mean.
   for (std::size_t i = 0; i + 1 < steady.size(); i += 2)
     EXPECT_NEAR((steady[i].duration_s + steady[i + 1].duration_s) / reference.period_s, 1.0,

@@ -25,6 +25,10 @@ from std_srvs.srv import Trigger
 from walker_msgs.msg import GaitEvent, WalkerState
 from walker_msgs.srv import Reset, ResetRequest
 
+# The reference: walker_analysis's limit cycle of the same URDF, the law on the true phase.
+LIMIT_CYCLE = ['rosrun', 'walker_sim', 'walker_analysis', 'limit-cycle', '--k', '6', '--theta3', 'true', '--json',
+               '--urdf']
+
 FAILURES = {GaitEvent.SCUFF, GaitEvent.FALL_FORWARD, GaitEvent.FALL_BACKWARD, GaitEvent.FOOT_DID_NOT_LIFT,
             GaitEvent.STEP_TIMEOUT}
 FALLING_STEP_M = 0.05  # far outside the k = 6 gait's basin: it scuffs in the first step
@@ -37,7 +41,8 @@ class Suite:
         self.ns = ns
         self.lock = threading.Lock()
         self.events = []
-        self.states = []
+        self.states = []  # the last 2000
+        self.states_received = 0
         self.diag = None
         rospy.Subscriber(ns + '/walker/gait_event', GaitEvent, self.on_event, queue_size=1000)
         rospy.Subscriber(ns + '/walker/state', WalkerState, self.on_state, queue_size=1000)
@@ -56,6 +61,7 @@ class Suite:
         with self.lock:
             self.states.append((m.header.stamp.to_sec(), tuple(m.theta_rad), m.step_index))
             del self.states[:-2000]
+            self.states_received += 1
 
     def on_diag(self, m):
         for s in m.status:
@@ -72,7 +78,7 @@ class Suite:
 
     def state_count(self):
         with self.lock:
-            return len(self.states)
+            return self.states_received
 
 
 def wait(test, what, condition, timeout):
@@ -84,7 +90,7 @@ def wait(test, what, condition, timeout):
 
 def reference():
     urdf = os.path.join(rospkg.RosPack().get_path('walker_description'), 'urdf', 'walker_uniform.urdf')
-    out = subprocess.run(['rosrun', 'walker_sim', 'walker_limit_cycle', urdf, '--k', '6'], stdout=subprocess.PIPE,
+    out = subprocess.run(LIMIT_CYCLE + [urdf], stdout=subprocess.PIPE,
                          timeout=60, check=True).stdout
     return json.loads(out)
 
@@ -119,7 +125,7 @@ class ServicesAndFalls(unittest.TestCase):
     def test_2_reset_to_the_limit_cycle(self):
         s = self.main
         ref = reference()
-        self.assertTrue(ref['converged'], ref)
+        self.assertTrue(ref['found'], ref)
         r = s.reset(ResetRequest(mode=ResetRequest.MODE_LIMIT_CYCLE, stance_leg=WalkerState.LEG_INNER))
         self.assertTrue(r.success, r.message)
         n = len(s.heel_strikes())
@@ -130,10 +136,10 @@ class ServicesAndFalls(unittest.TestCase):
         for e in steps:
             # On the cycle from the first step on (no transient): the core's step to 0.5 %.
             self.assertAlmostEqual(e.step_duration_s / step, 1.0, delta=0.005, msg='step %s' % e)
-            self.assertAlmostEqual(e.step_length_m / ref['mean_step_length_m'], 1.0, delta=0.005)
+            self.assertAlmostEqual(e.step_length_m / ref['step_length_m'], 1.0, delta=0.005)
         print('[ MEASURED ] after MODE_LIMIT_CYCLE: steps %s s, %s m; core %.5f s, %.5f m' % (
             ['%.5f' % e.step_duration_s for e in steps], ['%.5f' % e.step_length_m for e in steps], step,
-            ref['mean_step_length_m']))
+            ref['step_length_m']))
 
     def test_3_bad_resets_are_refused(self):
         s = self.main

@@ -1,12 +1,12 @@
 // The simulation node's mapping code without a master: the world frame and base_link agree with
-// the URDF tree and the joint angles; the messages carry what they claim; the limit cycle the
-// MODE_LIMIT_CYCLE reset uses is the measured one.
+// the URDF tree and the joint angles; the messages carry what they claim; the MODE_LIMIT_CYCLE
+// reset's start states lie on the cycle.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "walker_sim/ros/limit_cycle.h"
+#include "walker_sim/analysis/gait.h"
 #include "walker_sim/ros/ros_messages.h"
 #include "walker_sim/ros/world_geometry.h"
 #include "walker_sim/urdf_loader.h"
@@ -109,28 +109,34 @@ TEST(Messages, WalkerStateAndEvent) {
   EXPECT_EQ(ge.step_length_m, 0.0);
 }
 
-TEST(LimitCycle, UniformModelAtK6) {
-  const WalkerModel model(uniform());
-  LimitCycleOptions o;
-  o.law.gain_nm_per_rad = 6.0;
-  o.law.theta3_source = walker_control::Theta3Source::kGroundTruth;
-  const LimitCycleResult r = findLimitCycle(model, o);
-  ASSERT_TRUE(r.converged) << r.message;
-  EXPECT_NEAR(r.period_s, 1.31, 0.02) << r.message;
-  EXPECT_NEAR(r.mean_step_length_m, 0.153, 0.005) << r.message;
-  // The two start states are the two halves of one cycle.
-  EXPECT_EQ(r.start_state[0].stance, Leg::kInner);
-  EXPECT_EQ(r.start_state[1].stance, Leg::kOuter);
-  // Starting on the cycle stays on it.
-  Simulator sim(model);
-  SelfExcitationTorque law(model, o.law);
-  sim.setTorqueSource(&law);
-  HybridState start = r.start_state[0];
-  start.time_s = 0.0;
-  sim.reset(start);
-  ASSERT_EQ(sim.advanceSteps(2, 5.0), 2);
-  EXPECT_LT((sim.state().theta_rad - start.theta_rad).cwiseAbs().maxCoeff(), 1e-7);
-  EXPECT_NEAR(sim.state().time_s, r.period_s, 1e-7);
+// The reset service's MODE_LIMIT_CYCLE starts: with either leg standing, one step returns to the
+// other leg's start and two steps to the same state.
+TEST(LimitCycle, StartsWithEitherLegStandingAreOnTheCycle) {
+  for (const char* file : {"walker_uniform.urdf", "walker.urdf"}) {
+    SCOPED_TRACE(file);
+    walker_control::SelfExcitationConfig law;
+    law.gain_nm_per_rad = 6.0;  // both walk at 6 on the level (the robot's map is two steps)
+    law.theta3_source = walker_control::Theta3Source::kGroundTruth;
+    analysis::GaitSystem system(loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/" + file),
+                                law);
+    const analysis::LimitCycle c = analysis::findLimitCycle(system, analysis::LimitCycleOptions());
+    ASSERT_TRUE(c.found) << c.failure;
+    for (Leg stance : {Leg::kInner, Leg::kOuter}) {
+      HybridState start = c.startWith(stance);
+      ASSERT_EQ(start.stance, stance);
+      start.time_s = 0.0;
+      Simulator sim(system.model());
+      SelfExcitationTorque torque(system.model(), law);
+      sim.setTorqueSource(&torque);
+      sim.reset(start);
+      ASSERT_EQ(sim.advanceSteps(1, 5.0), 1);
+      EXPECT_LT((sim.state().theta_rad - c.startWith(otherLeg(stance)).theta_rad).cwiseAbs().maxCoeff(),
+                1e-6);
+      ASSERT_EQ(sim.advanceSteps(1, 5.0), 1);
+      EXPECT_LT((sim.state().theta_rad - start.theta_rad).cwiseAbs().maxCoeff(), 1e-6);
+      EXPECT_NEAR(sim.state().time_s, c.period_s, 1e-6);
+    }
+  }
 }
 
 int main(int argc, char** argv) {

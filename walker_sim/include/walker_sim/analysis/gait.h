@@ -119,6 +119,12 @@ struct LimitCycle {
   Stability stability = Stability::kStable;
   std::vector<StepRecord> steps;  // one map period from the fixed point
 
+  // The post-heel-strike state on the cycle with `stance` standing: start for the inner leg, the
+  // state after the first step's heel strike for the outer leg. Only when found.
+  HybridState startWith(Leg stance) const {
+    return stance == Leg::kInner || steps.empty() ? start : steps.front().end_state;
+  }
+
   // Over one map period (two steps make the walking period of the paper).
   double period_s = 0.0;
   double step_length_m = 0.0;

@@ -46,9 +46,9 @@
 
 #include "walker_sim/ros/gait_markers.h"
 #include "walker_sim/ros/latency_stats.h"
-#include "walker_sim/ros/limit_cycle.h"
 #include "walker_sim/ros/sim_options.h"
 #include "walker_sim/ros/world_geometry.h"
+#include "walker_sim/analysis/gait.h"
 #include "walker_sim/simulator.h"
 
 namespace walker_sim {
@@ -174,9 +174,9 @@ class SimNodelet : public nodelet::Nodelet {
   SteadyClock::time_point diag_time_;
   double diag_rate_ = 0.0;
 
-  // Limit cycle for MODE_LIMIT_CYCLE (computed on first use).
+  // Limit cycle for MODE_LIMIT_CYCLE (walker_sim_analysis's Newton fixed point, on first use).
   std::mutex limit_cycle_mutex_;
-  std::unique_ptr<LimitCycleResult> limit_cycle_;
+  std::unique_ptr<analysis::LimitCycle> limit_cycle_;
 
   // ---- ROS.
   ros::Publisher joint_state_pub_, walker_state_pub_, event_pub_, marker_pub_, clock_pub_;
