@@ -136,8 +136,7 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
   testing::Test::RecordProperty("period_s", std::to_string(period));
   testing::Test::RecordProperty("reference_period_s", std::to_string(reference.period_s));
   testing::Test::RecordProperty("step_length_m", std::to_string(step_length));
-  testing::Test::RecordProperty("reference_step_length_m",
-                                std::to_string(reference.step_length_m));
+  testing::Test::RecordProperty("reference_step_length_m", std::to_string(reference.step_length_m));
   EXPECT_NEAR(period / reference.period_s, 1.0, tolerance);
   EXPECT_NEAR(step_length / reference.step_length_m, 1.0, tolerance);
   // And every steady period, not only the mean.

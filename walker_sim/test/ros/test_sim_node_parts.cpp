@@ -130,8 +130,9 @@ TEST(LimitCycle, StartsWithEitherLegStandingAreOnTheCycle) {
       sim.setTorqueSource(&torque);
       sim.reset(start);
       ASSERT_EQ(sim.advanceSteps(1, 5.0), 1);
-      EXPECT_LT((sim.state().theta_rad - c.startWith(otherLeg(stance)).theta_rad).cwiseAbs().maxCoeff(),
-                1e-6);
+      EXPECT_LT(
+          (sim.state().theta_rad - c.startWith(otherLeg(stance)).theta_rad).cwiseAbs().maxCoeff(),
+          1e-6);
       ASSERT_EQ(sim.advanceSteps(1, 5.0), 1);
       EXPECT_LT((sim.state().theta_rad - start.theta_rad).cwiseAbs().maxCoeff(), 1e-6);
       EXPECT_NEAR(sim.state().time_s, c.period_s, 1e-6);

@@ -44,11 +44,11 @@
 #include <thread>
 #include <vector>
 
+#include "walker_sim/analysis/gait.h"
 #include "walker_sim/ros/gait_markers.h"
 #include "walker_sim/ros/latency_stats.h"
 #include "walker_sim/ros/sim_options.h"
 #include "walker_sim/ros/world_geometry.h"
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/simulator.h"
 
 namespace walker_sim {
