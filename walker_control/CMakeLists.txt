@@ -72,4 +72,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_controller_logic test/test_controller_logic.cpp)
   target_include_directories(test_controller_logic PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_controller_logic walker_control_nodelet ${catkin_LIBRARIES})
+
+  # The inline and polling callback queues of the state -> command loop.
+  catkin_add_gtest(test_callback_queues test/test_callback_queues.cpp)
+  target_include_directories(test_callback_queues PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_callback_queues ${catkin_LIBRARIES})
 endif()

@@ -16,7 +16,6 @@
   <arg name="knee_free_above" default="0.02"
        doc="rad above the knee stopper at which the controller takes the swing knee as free (encoder noise margin; the simulation's encoders are exact)"/>
   <arg name="knee_locked_below" default="0.005" doc="rad above the stopper at which the swing knee counts as locked again"/>
-  <arg name="busy_poll" default="0" doc="controller: seconds to poll for the next state before sleeping (lockstep speed)"/>
   <arg name="controller_prefix" default="" doc="launch-prefix of walker_control (e.g. chrt -f 50: real-time scheduling)"/>
   <arg name="rsp" default="true" doc="start robot_state_publisher"/>
   <arg name="rsp_frequency" default="50" doc="robot_state_publisher's /tf rate, Hz"/>
@@ -35,7 +34,6 @@
     <param name="walker_control/theta3_source" value="$(arg theta3_source)"/>
     <param name="walker_control/knee_free_above" value="$(arg knee_free_above)"/>
     <param name="walker_control/knee_locked_below" value="$(arg knee_locked_below)"/>
-    <param name="walker_control/busy_poll" value="$(arg busy_poll)"/>
     <node if="$(eval manager == '')" name="walker_control" pkg="walker_control" type="walker_control_node"
           output="screen" required="$(arg controller_required)" launch-prefix="$(arg controller_prefix)"/>
     <node unless="$(eval manager == '')" name="walker_control" pkg="nodelet" type="nodelet"

@@ -25,6 +25,7 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#include <walker_control/ros/callback_queues.h>
 #include <walker_msgs/HipTorque.h>
 
 #include <array>
@@ -346,7 +347,11 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
   ros::Publisher pub = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 100);
   const protocol::DeviceUnits units;
   const double rad_per_count = units.hipRad(1);
-  ros::Subscriber sub = nh.subscribe<sensor_msgs::JointState>(
+  // The state callback runs inline on roscpp's poll thread, as walker_control's does.
+  walker_control::InlineCallbackQueue inline_queue;
+  ros::NodeHandle state_nh;
+  state_nh.setCallbackQueue(&inline_queue);
+  ros::Subscriber sub = state_nh.subscribe<sensor_msgs::JointState>(
       "joint_states", 100,
       [&](const sensor_msgs::JointState::ConstPtr& js) {
         const double t = now();

@@ -25,7 +25,7 @@
   <arg name="controller_required" default="true" doc="the launch ends when the controller ends (false: tests that kill it)"/>
   <arg name="rsp" default="true" doc="start robot_state_publisher (false: only the simulator and the controller, e.g. for benchmarks)"/>
   <arg name="busy_poll" default="0"
-       doc="lockstep: seconds the simulator and the controller poll for each other's next message before sleeping (e.g. 0.0005: faster, costs CPU)"/>
+       doc="lockstep: seconds the simulator polls for the controller's answer before sleeping (e.g. 0.0005: faster, costs a core while it polls)"/>
   <arg name="max_speed" default="$(eval 1.0 if record else 0.0)"
        doc="lockstep: at most this many simulated seconds per wall second (0: as fast as the loop allows; recording: 1, so that rosbag keeps every message)"/>
   <arg name="rt_priority" default="0"
@@ -55,7 +55,6 @@
     <arg name="controller" value="$(arg controller)"/>
     <arg name="controller_required" value="$(arg controller_required)"/>
     <arg name="controller_prefix" value="$(arg rt_prefix)"/>
-    <arg name="busy_poll" value="$(arg busy_poll)"/>
     <!-- The simulated encoders are exact: the phase estimator needs almost no margin. -->
     <arg name="knee_free_above" value="0.001"/>
     <arg name="knee_locked_below" value="0.00025"/>

@@ -4,7 +4,6 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <boost/make_shared.hpp>
-#include <chrono>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,30 +11,11 @@
 
 namespace walker_control {
 ControllerNodelet::~ControllerNodelet() {
-  running_ = false;
-  state_queue_.disable();  // wakes the state thread at once
-  if (state_thread_.joinable()) state_thread_.join();
+  state_queue_.disable();
+  joint_state_sub_.shutdown();
+  walker_state_sub_.shutdown();
   watchdog_timer_.stop();
   diagnostics_timer_.stop();
-}
-
-void ControllerNodelet::serveStates() {
-  using Clock = std::chrono::steady_clock;
-  while (running_) {
-    if (busy_poll_s_ > 0.0) {
-      // Poll for a while after each message: the next state of a lockstep loop comes within
-      // microseconds, and a sleeping thread takes tens of them to wake.
-      const auto until = Clock::now() + std::chrono::duration<double>(busy_poll_s_);
-      while (running_ && Clock::now() < until) {
-        if (!state_queue_.isEmpty()) break;
-      }
-      if (!state_queue_.isEmpty()) {
-        state_queue_.callAvailable(ros::WallDuration(0.0));
-        continue;
-      }
-    }
-    state_queue_.callAvailable(ros::WallDuration(0.05));
-  }
 }
 
 bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* error) {
@@ -47,7 +27,6 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
   options->law.theta3_source =
       source == "ground_truth" ? Theta3Source::kGroundTruth : Theta3Source::kEstimate;
   state_timeout_s_ = p.number("state_timeout", 0.05, 0.0, 10.0, "s", ParamChecker::kOpen);
-  busy_poll_s_ = p.number("busy_poll", 0.0, 0.0, 0.01, "s");
   options->phase.free_above_rad =
       p.number("knee_free_above", 0.02, 0.0, 0.5, "rad", ParamChecker::kOpen);
   options->phase.locked_below_rad = p.number("knee_locked_below", 0.005, 0.0, 0.5, "rad",
@@ -96,8 +75,6 @@ void ControllerNodelet::onInit() {
   if (options.law.theta3_source == Theta3Source::kGroundTruth)
     walker_state_sub_ = state_nh.subscribe("walker/state", 100,
                                            &ControllerNodelet::walkerStateCallback, this, hints);
-  running_ = true;
-  state_thread_ = std::thread(&ControllerNodelet::serveStates, this);
 
   reconfigure_server_ =
       std::make_unique<dynamic_reconfigure::Server<ControllerConfig>>(reconfigure_mutex_, pnh);

@@ -3,10 +3,12 @@
 // a pseudo-terminal works the same), /joint_states with the simulator's names and units, the
 // HipTorque commands the simulator takes, std_srvs services, diagnostics.
 //
-// Threads: one I/O thread owns the port and the DriverCore; the command subscriber and the
-// services run on callback queues of their own and hand their work to the I/O thread through a
-// mailbox (a mutex-guarded queue and an eventfd that wakes the I/O thread's ppoll), so the core
-// is never shared; diagnostics run on the global queue and ask the I/O thread for a snapshot.
+// Threads: one I/O thread owns the port and the DriverCore; the command callback runs inline on
+// roscpp's poll thread (walker_control's InlineCallbackQueue: no spinner hand-over on the way
+// to the device), the services on a callback queue of their own; both hand their work to the
+// I/O thread through a mailbox (a mutex-guarded queue and an eventfd that wakes the I/O thread's
+// ppoll), so the core is never shared; diagnostics run on the global queue and ask the I/O thread
+// for a snapshot.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <poll.h>
 #include <pthread.h>
@@ -17,6 +19,7 @@
 #include <std_srvs/Trigger.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
+#include <walker_control/ros/callback_queues.h>
 #include <walker_control/ros/param_checks.h>
 #include <walker_msgs/HipTorque.h>
 
@@ -261,9 +264,7 @@ class DriverNode {
 
     running_ = true;
     io_thread_ = std::thread([this] { ioLoop(); });
-    command_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &command_queue_);
     service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
-    command_spinner_->start();
     service_spinner_->start();
     ROS_INFO(
         "walker_driver: port %s at %d baud; command timeout %.3f s, device timeout %.3f s, max "
@@ -276,7 +277,7 @@ class DriverNode {
   }
 
   void stop() {
-    if (command_spinner_) command_spinner_->stop();
+    command_queue_.disable();
     if (service_spinner_) service_spinner_->stop();
     if (running_.exchange(false)) {
       wake();
@@ -738,9 +739,8 @@ class DriverNode {
   SerialPort port_;  // the I/O thread's
   diagnostic_updater::Updater updater_;
 
-  ros::CallbackQueue command_queue_;
+  walker_control::InlineCallbackQueue command_queue_;
   ros::CallbackQueue service_queue_;
-  std::unique_ptr<ros::AsyncSpinner> command_spinner_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   ros::Publisher joint_pub_;
   ros::Subscriber command_sub_;

@@ -27,9 +27,9 @@ SimNodelet::~SimNodelet() {
   unloading_ = true;
   running_ = false;
   resume_cv_.notify_all();
-  command_queue_.disable();  // wakes the loop if it waits for a command
+  command_queue_.disable();         // wakes the loop if it waits for a command
+  inline_command_queue_.disable();  // no callback after this (it waits for one running)
   if (thread_.joinable()) thread_.join();
-  if (command_spinner_) command_spinner_->stop();
   diagnostics_timer_.stop();
 }
 
@@ -118,15 +118,12 @@ void SimNodelet::onInit() {
   if (lockstep) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
   tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
-  // Commands on a queue of their own: served by a spinner (realtime) or by the loop (lockstep).
+  // Commands on a queue of their own: served by the loop (lockstep) or called inline (realtime).
   ros::NodeHandle command_nh(nh);
-  command_nh.setCallbackQueue(&command_queue_);
+  command_nh.setCallbackQueue(lockstep ? static_cast<ros::CallbackQueueInterface*>(&command_queue_)
+                                       : &inline_command_queue_);
   command_sub_ = command_nh.subscribe("walker/hip_torque", 100, &SimNodelet::commandCallback, this,
                                       ros::TransportHints().tcpNoDelay());
-  if (!lockstep) {
-    command_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &command_queue_);
-    command_spinner_->start();
-  }
 
   reset_srv_ = nh.advertiseService("walker/reset", &SimNodelet::resetService, this);
   pause_srv_ = nh.advertiseService("walker/pause", &SimNodelet::pauseService, this);
@@ -412,7 +409,7 @@ bool SimNodelet::waitForPeers() {
       stop(s.str(), true);
       return false;
     }
-    command_queue_.callAvailable(ros::WallDuration(0.01));
+    command_queue_.callAvailable(SteadyClock::now() + std::chrono::milliseconds(10));
   }
   return false;
 }
@@ -448,20 +445,9 @@ bool SimNodelet::waitForAnswer(const ros::Time& stamp) {
       joint_state_pub_.publish(joint_state_msg_);
       next_resend = now + std::chrono::duration_cast<SteadyClock::duration>(resend_every);
     }
-    if (busy_poll_ > SteadyClock::duration::zero()) {
-      // Poll for the answer a while before sleeping: it comes within microseconds in one
-      // process, and waking a sleeping thread takes tens of them.
-      const auto poll_until = std::min(now + busy_poll_, deadline);
-      while (command_queue_.isEmpty() && SteadyClock::now() < poll_until) {
-      }
-      if (!command_queue_.isEmpty()) {
-        command_queue_.callAvailable(ros::WallDuration(0.0));
-        continue;
-      }
-    }
-    const auto until = std::min(deadline, next_resend);
-    command_queue_.callAvailable(
-        ros::WallDuration(std::chrono::duration<double>(until - now).count()));
+    // Poll a while before sleeping (~busy_poll): in one process the answer comes within
+    // microseconds, and waking a sleeping thread takes tens of them.
+    command_queue_.callAvailable(std::min(deadline, next_resend), busy_poll_);
   }
   return false;
 }

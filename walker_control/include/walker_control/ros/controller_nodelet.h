@@ -3,7 +3,10 @@
 //
 // Subscribes  joint_states        sensor_msgs/JointState (tcpNoDelay)
 //             walker/state        walker_msgs/WalkerState (only with theta3_source: ground_truth)
-// Publishes   walker/hip_torque   walker_msgs/HipTorque, stamped with the JointState it answers
+// Publishes   walker/hip_torque   walker_msgs/HipTorque, stamped with the JointState it answers,
+//                                 from the state's callback, which runs inline on the thread
+//                                 that delivers the state (InlineCallbackQueue: roscpp's poll
+//                                 thread, or the simulator's own thread in one nodelet manager)
 //             diagnostics         diagnostic_msgs/DiagnosticArray (1 Hz, wall clock)
 // Parameters (private, checked at start; an out-of-range value stops the node with its resolved
 // name and the allowed range):
@@ -14,8 +17,6 @@
 //                       zero command (stamped with the last state's stamp) and a warning
 //   ~knee_free_above    rad, (0, 0.5], default 0.02: the phase estimator's hysteresis
 //   ~knee_locked_below  rad, [0, knee_free_above), default 0.005
-//   ~busy_poll          s (wall), [0, 0.01], default 0: after each state, poll for the next one
-//                       this long before sleeping (lockstep speed; costs a core while it polls)
 //   /robot_description  the URDF: the knee stoppers are the lower limits of inner_knee and
 //                       outer_knee (the parameter's name is ~robot_description_param)
 #pragma once
@@ -27,15 +28,12 @@
 #include <sensor_msgs/JointState.h>
 #include <walker_msgs/WalkerState.h>
 
-#include <ros/callback_queue.h>
-
-#include <atomic>
 #include <boost/thread/recursive_mutex.hpp>
 #include <memory>
 #include <mutex>
-#include <thread>
 
 #include "walker_control/ControllerConfig.h"
+#include "walker_control/ros/callback_queues.h"
 #include "walker_control/ros/controller_logic.h"
 
 namespace walker_control {
@@ -53,7 +51,6 @@ class ControllerNodelet : public nodelet::Nodelet {
   void watchdog(const ros::SteadyTimerEvent& event);
   void publish(const HipCommand& command);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
-  void serveStates();
 
   std::mutex mutex_;  // the logic, between the subscriber, reconfigure and watchdog callbacks
   std::unique_ptr<ControllerLogic> logic_;
@@ -63,12 +60,9 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::uint64_t stale_count_ = 0;
   std::uint64_t last_rejected_ = 0;
 
-  // The state subscriptions have a queue and a thread of their own: one hand-over from the
-  // transport to the law, and no nodelet queue manager in between.
-  ros::CallbackQueue state_queue_;
-  std::thread state_thread_;
-  std::atomic<bool> running_{false};
-  double busy_poll_s_ = 0.0;
+  // The state subscriptions answer at once, on the delivering thread: no hand-over to a
+  // spinner between the transport and the law.
+  InlineCallbackQueue state_queue_;
   ros::Subscriber joint_state_sub_;
   ros::Subscriber walker_state_sub_;
   ros::Publisher command_pub_;

@@ -16,20 +16,21 @@
 //             /walker/resume       std_srvs/Trigger
 // Parameters: sim_options.h and config/sim.yaml; the robot from /robot_description.
 //
-// Threads: the loop thread owns the physics; in realtime mode commands arrive on a spinner
-// thread of their own and cross to the loop through a RealtimeBuffer; in lockstep mode the
-// loop thread itself serves the command queue while it waits for the answer to its state.
+// Threads: the loop thread owns the physics; in realtime mode the command callback runs inline
+// on the thread that delivers it (roscpp's poll thread, or the controller's publish inside one
+// nodelet manager) and crosses to the loop through a RealtimeBuffer; in lockstep mode the loop
+// thread itself serves the command queue while it waits for the answer to its state.
 // Services and diagnostics run on the nodelet's callback queue and take the loop's mutex.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
-#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <walker_control/realtime_buffer.h>
+#include <walker_control/ros/callback_queues.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/Reset.h>
@@ -144,8 +145,8 @@ class SimNodelet : public nodelet::Nodelet {
   std::uint64_t joint_states_published_ = 0;
 
   // ---- Commands.
-  ros::CallbackQueue command_queue_;
-  std::unique_ptr<ros::AsyncSpinner> command_spinner_;  // realtime
+  walker_control::PollingCallbackQueue command_queue_;        // lockstep: the loop serves it
+  walker_control::InlineCallbackQueue inline_command_queue_;  // realtime
   walker_control::RealtimeBuffer<Command> command_buffer_;
   // Lockstep (touched by the loop thread only: it runs the callbacks).
   ros::Time awaited_stamp_;
