@@ -314,8 +314,9 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
     return 1;
   }
   if (realtime_priority > 0) {
-    // This process (its threads, created below, inherit it: the fake device and controller) and
-    // the driver started below (all its threads: no priority inversion inside it).
+    // This process (its threads, created below, inherit it: the stand-in controller; the fake
+    // device's threads go back to normal) and the driver started below (all its threads: no
+    // priority inversion inside it).
     sched_param sp{};
     sp.sched_priority = realtime_priority;
     if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
@@ -380,8 +381,16 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
   spinner.start();
 
   bench.t0 = now();
-  std::thread writer([&] { bench.writer(); });
-  std::thread reader([&] { bench.reader(); });
+  // The fake device stands in for the robot's microcontroller, not for a process of the host:
+  // its threads run at normal priority in every run (a SCHED_FIFO writer would hold the CPU the
+  // pty's kernel worker and the driver's wake-up need).
+  auto as_device = [](void (Bench::*part)(), Bench* b) {
+    sched_param normal{};
+    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+    (b->*part)();
+  };
+  std::thread writer(as_device, &Bench::writer, &bench);
+  std::thread reader(as_device, &Bench::reader, &bench);
 
   // Warm-up: until the driver is enabled and commands arrive, then `warmup` more seconds.
   const double ready_deadline = now() + 20.0;
@@ -436,7 +445,7 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
         "%s (load average %.2f on %ld cores)\n",
         wall,
         realtime_priority > 0 ? ("SCHED_FIFO " + std::to_string(realtime_priority) +
-                                 " (the driver process, fake device and controller)")
+                                 " (the driver process and the stand-in controller)")
                                     .c_str()
                               : "normal scheduling",
         load[0], sysconf(_SC_NPROCESSORS_ONLN));

@@ -145,6 +145,7 @@ void SimNodelet::onInit() {
       options_.initial_step_length_m, legName(options_.initial_stance),
       options_.start_paused ? " (paused)" : "");
   running_ = true;
+  init_done_ = SteadyClock::now();
   thread_ = std::thread(&SimNodelet::loop, this);
 }
 
@@ -498,6 +499,12 @@ void SimNodelet::endProcess() {
   // In a nodelet manager: ask our load client (the node of our name) to shut down; it unloads
   // us, and roslaunch (required="true") ends the rest in order. Shutting the manager down
   // itself would tear down the other nodelets' bonds under them.
+  // The load client takes over its "shutdown" call only once our onInit() has returned through
+  // the manager's load service to it; asked before that, roscpp's own handler ends its ROS side
+  // and the client waits forever for a flag that never comes (a lockstep run of a few simulated
+  // seconds can be over within milliseconds). So a run this short waits out the hand-over.
+  const auto handed_over = init_done_ + std::chrono::milliseconds(500);
+  if (SteadyClock::now() < handed_over) std::this_thread::sleep_until(handed_over);
   XmlRpc::XmlRpcValue args, result, payload;
   args[0] = getName();
   args[1] = getName();

@@ -109,6 +109,7 @@ class SimNodelet : public nodelet::Nodelet {
   std::atomic<bool> running_{false};
   std::atomic<bool> unloading_{false};
   std::thread thread_;
+  SteadyClock::time_point init_done_;  // the end of onInit() (endProcess waits for the loader)
   bool paused_ = false;
   bool fallen_ = false;
   bool started_ = false;      // realtime: the first command came (or none is awaited)
