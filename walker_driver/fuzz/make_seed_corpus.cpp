@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "../test/example_frames.h"
 #include "walker_driver/protocol.h"
 
 using namespace walker_driver::protocol;
@@ -44,16 +45,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string dir = argv[1];
-  StateFrame s;
-  s.device_time_us = 1000000;
-  s.motor_counts = -12345;
-  s.inner_knee_counts = 1000;
-  s.motor_current_ma = -1500;
-  s.applied_current_ma = -1520;
-  s.status = status::kEnabled | status::kCommandValid;
-  s.last_command_seq = 0x0BCD;
-  s.last_command_age_us = 250;
-  s.rx_error_count = 3;
+  const StateFrame s = exampleStateFrame();
   const Payload to_host[] = {s, StateFrame{}, Ack{0x0BCE, 0x02, 0}, Ack{7, 0x02, 2}};
   const Payload to_device[] = {TorqueCommand{-1500}, TorqueCommand{0}, Enable{}, Disable{},
                                Heartbeat{}};

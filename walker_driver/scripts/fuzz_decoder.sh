@@ -72,7 +72,8 @@ needs_build() {
 }
 
 all_inputs=("${sources[@]}" "${headers[@]}" "${pkg_dir}/fuzz/fuzz_decoder.cpp"
-            "${pkg_dir}/fuzz/make_seed_corpus.cpp" "${BASH_SOURCE[0]}")
+            "${pkg_dir}/fuzz/make_seed_corpus.cpp" "${pkg_dir}/test/example_frames.h"
+            "${BASH_SOURCE[0]}")
 if needs_build "${fuzzer}" "${all_inputs[@]}"; then
   echo "fuzz_decoder.sh: building ${fuzzer}"
   "${cxx}" -std=c++17 -O1 -g -fno-omit-frame-pointer \

@@ -74,6 +74,13 @@ class Harness {
       }
     }
   }
+  // The controller commands torque_nm every millisecond for `ms` milliseconds.
+  void command(double torque_nm, int ms) {
+    for (int i = 0; i < ms; ++i) {
+      core.onCommand(torque_nm, t);
+      run(0.001);
+    }
+  }
   // Connect and enable (the device accepts).
   void enable() {
     run(0.003);
@@ -243,10 +250,7 @@ TEST(DriverCore, EnableIsResentWithoutAckWithin50Ms) {
 TEST(DriverCore, EnableAcceptedEntersEnabledAndSendsTorque) {
   Harness h;
   h.enable();
-  for (int i = 0; i < 5; ++i) {  // 1.5 N m ramps up at 0.5 N m per ms
-    h.core.onCommand(1.5, h.t);
-    h.run(0.001);
-  }
+  h.command(1.5, 5);  // 1.5 N m ramps up at 0.5 N m per ms
   EXPECT_EQ(h.lastCurrent(), 500);
 }
 
@@ -337,10 +341,7 @@ TEST(DriverCore, CommandTimeoutZeroesTorqueBefore20Ms) {
 TEST(DriverCore, NanCommandGivesZeroAndIsCounted) {
   Harness h;
   h.enable();
-  for (int i = 0; i < 10; ++i) {
-    h.core.onCommand(3.0, h.t);
-    h.run(0.001);
-  }
+  h.command(3.0, 10);
   ASSERT_NE(h.lastCurrent(), 0);
   h.core.onCommand(std::numeric_limits<double>::quiet_NaN(), h.t);
   h.pump();
@@ -354,10 +355,7 @@ TEST(DriverCore, NanCommandGivesZeroAndIsCounted) {
 TEST(DriverCore, OutOfRangeCommandGivesZeroAndIsCounted) {
   Harness h;
   h.enable();
-  for (int i = 0; i < 10; ++i) {
-    h.core.onCommand(3.0, h.t);
-    h.run(0.001);
-  }
+  h.command(3.0, 10);
   ASSERT_NE(h.lastCurrent(), 0);
   h.core.onCommand(kDefaultRejectTorqueNm * 1.01, h.t);
   h.pump();
@@ -370,10 +368,7 @@ TEST(DriverCore, TorqueIsSaturatedAtMaxTorque) {
   c.max_torque_nm = 3.0;
   Harness h(c);
   h.enable();
-  for (int i = 0; i < 40; ++i) {
-    h.core.onCommand(7.5, h.t);
-    h.run(0.001);
-  }
+  h.command(7.5, 40);
   EXPECT_EQ(h.lastCurrent(), 1000);  // 3 N m
   EXPECT_EQ(h.core.counters().commands_clamped, 40u);
   h.core.onCommand(-7.5, h.t);
@@ -409,10 +404,7 @@ TEST(DriverCore, SafetyZeroIsNotRamped) {
   c.max_torque_rate_nm_per_s = 10.0;  // slow ramps
   Harness h(c);
   h.enable();
-  for (int i = 0; i < 200; ++i) {
-    h.core.onCommand(1.0, h.t);
-    h.run(0.001);
-  }
+  h.command(1.0, 200);
   ASSERT_GT(h.lastCurrent(), 300);
   h.run(0.025);  // command timeout: zero in one step despite the slow ramp
   EXPECT_EQ(h.lastCurrent(), 0);
@@ -506,10 +498,7 @@ TEST(DriverCore, AutoEnableRecoversFromAWatchdogTripButNotFromAnEstop) {
   const int before = h.countSent(FrameType::kEnable);
   h.device_status &= static_cast<std::uint16_t>(~status::kEnabled);
   h.next_state.faults = fault::kCommandTimeout;
-  for (int i = 0; i < 5; ++i) {
-    h.core.onCommand(0.0, h.t);
-    h.run(0.001);
-  }
+  h.command(0.0, 5);
   EXPECT_EQ(h.countSent(FrameType::kEnable), before + 1);
   h.next_state.faults = 0;
   h.device_status |= status::kEnabled;
@@ -523,10 +512,7 @@ TEST(DriverCore, AutoEnableRecoversFromAWatchdogTripButNotFromAnEstop) {
   std::string why;
   h.core.resetEstop(&why);
   const int enables = h.countSent(FrameType::kEnable);
-  for (int i = 0; i < 50; ++i) {
-    h.core.onCommand(0.0, h.t);
-    h.run(0.001);
-  }
+  h.command(0.0, 50);
   EXPECT_EQ(h.countSent(FrameType::kEnable), enables);
 }
 

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "example_frames.h"
 #include "walker_driver/protocol.h"
 #include "walker_driver/units.h"
 
@@ -57,21 +58,6 @@ StateFrame randomState(std::mt19937& rng) {
   return s;
 }
 
-StateFrame exampleState() {
-  StateFrame s;
-  s.device_time_us = 1000000;
-  s.motor_counts = -12345;
-  s.inner_knee_counts = 1000;
-  s.outer_knee_counts = 0;
-  s.motor_current_ma = -1500;
-  s.applied_current_ma = -1520;
-  s.status = status::kEnabled | status::kCommandValid;
-  s.last_command_seq = 0x0BCD;
-  s.last_command_age_us = 250;
-  s.rx_error_count = 3;
-  return s;
-}
-
 // One frame of each type, with the direction that receives it.
 struct Sample {
   Payload payload;
@@ -79,7 +65,7 @@ struct Sample {
 };
 std::vector<Sample> samples() {
   return {
-      {exampleState(), Direction::kDeviceToHost},
+      {exampleStateFrame(), Direction::kDeviceToHost},
       {Ack{0x0BCE, static_cast<std::uint8_t>(FrameType::kEnable),
            static_cast<std::uint8_t>(AckResult::kAccepted)},
        Direction::kDeviceToHost},
@@ -104,18 +90,18 @@ TEST(Protocol, SizesAndBounds) {
       EXPECT_NE(w[i], 0) << "a 0x00 inside a stuffed frame";
     }
   }
-  EXPECT_EQ(wire(exampleState(), 0x1234).size(), kStateWireSize);
+  EXPECT_EQ(wire(exampleStateFrame(), 0x1234).size(), kStateWireSize);
 }
 
 TEST(Protocol, EncodeRefusesSmallBuffer) {
   std::uint8_t out[kMaxWireFrameSize];
-  const std::size_t need = wire(exampleState(), 7).size();
-  EXPECT_EQ(encodeFrame(exampleState(), 7, out, need - 1), 0u);
-  EXPECT_EQ(encodeFrame(exampleState(), 7, out, need), need);
+  const std::size_t need = wire(exampleStateFrame(), 7).size();
+  EXPECT_EQ(encodeFrame(exampleStateFrame(), 7, out, need - 1), 0u);
+  EXPECT_EQ(encodeFrame(exampleStateFrame(), 7, out, need), need);
   Encoder enc(5);
-  EXPECT_EQ(enc.encode(exampleState(), out, need - 1), 0u);
+  EXPECT_EQ(enc.encode(exampleStateFrame(), out, need - 1), 0u);
   EXPECT_EQ(enc.nextSequence(), 5) << "a failed encode must not use up a sequence number";
-  EXPECT_EQ(enc.encode(exampleState(), out, sizeof(out)), need);
+  EXPECT_EQ(enc.encode(exampleStateFrame(), out, sizeof(out)), need);
   EXPECT_EQ(enc.nextSequence(), 6);
 }
 
@@ -196,7 +182,7 @@ TEST(Protocol, WrongDirectionIsUnknownType) {
   EXPECT_TRUE(feedAll(host, wire(Heartbeat{}, 2)).empty());
   EXPECT_EQ(host.stats().unknown_type, 2u);
   Decoder device(Direction::kHostToDevice);
-  EXPECT_TRUE(feedAll(device, wire(exampleState(), 1)).empty());
+  EXPECT_TRUE(feedAll(device, wire(exampleStateFrame(), 1)).empty());
   EXPECT_EQ(device.stats().unknown_type, 1u);
 }
 
@@ -259,7 +245,7 @@ TEST(Corruption, EverySingleBitFlipIsRejected) {
 
 // CRC-16/CCITT detects every 2-bit error in frames this short; through COBS too.
 TEST(Corruption, EveryDoubleBitFlipOfAStateFrameIsRejected) {
-  const Bytes good = wire(exampleState(), 100);
+  const Bytes good = wire(exampleStateFrame(), 100);
   const std::size_t bits = (good.size() - 1) * 8;
   Decoder decoder(Direction::kDeviceToHost);
   std::size_t pairs = 0;
@@ -280,11 +266,11 @@ TEST(Corruption, EveryDoubleBitFlipOfAStateFrameIsRejected) {
 }
 
 TEST(Corruption, FlippedDelimiterLosesTwoFramesOnly) {
-  const Bytes a = wire(exampleState(), 1);
+  const Bytes a = wire(exampleStateFrame(), 1);
   Bytes stream = a;
   stream.back() = 0x40;  // the delimiter is corrupted: frames 1 and 2 merge
-  append(stream, wire(exampleState(), 2));
-  append(stream, wire(exampleState(), 3));
+  append(stream, wire(exampleStateFrame(), 2));
+  append(stream, wire(exampleStateFrame(), 3));
   Decoder decoder(Direction::kDeviceToHost);
   const auto frames = feedAll(decoder, stream);
   ASSERT_EQ(frames.size(), 1u);
@@ -323,7 +309,7 @@ TEST(Corruption, OversizedInputWithoutDelimiter) {
   EXPECT_EQ(decoder.stats().bytes_discarded, junk.size());
   // The next delimiter ends it; the frame after that is fine.
   Bytes rest{kDelimiter};
-  append(rest, wire(exampleState(), 9));
+  append(rest, wire(exampleStateFrame(), 9));
   const auto frames = feedAll(decoder, rest);
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_EQ(decoder.stats().oversized, 1u);
@@ -386,10 +372,10 @@ TEST(Corruption, GarbageBetweenValidFrames) {
 
 TEST(Corruption, GarbageWithoutDelimiterCostsOnlyTheNextFrame) {
   Decoder decoder(Direction::kDeviceToHost);
-  Bytes stream = wire(exampleState(), 1);
+  Bytes stream = wire(exampleStateFrame(), 1);
   append(stream, Bytes{0x13, 0x37, 0x42});  // noise right before frame 2, no 0x00
-  append(stream, wire(exampleState(), 2));
-  append(stream, wire(exampleState(), 3));
+  append(stream, wire(exampleStateFrame(), 2));
+  append(stream, wire(exampleStateFrame(), 3));
   const auto frames = feedAll(decoder, stream);
   ASSERT_EQ(frames.size(), 2u);
   EXPECT_EQ(frames[0].seq, 1);
@@ -402,7 +388,7 @@ TEST(Corruption, GarbageWithoutDelimiterCostsOnlyTheNextFrame) {
 std::vector<Frame> feedSeqs(Decoder& decoder, const std::vector<std::uint16_t>& seqs) {
   Bytes stream;
   for (const auto s : seqs) {
-    append(stream, wire(exampleState(), s));
+    append(stream, wire(exampleStateFrame(), s));
   }
   return feedAll(decoder, stream);
 }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "example_frames.h"
 #include "walker_driver/protocol.h"
 
 #ifndef WALKER_DRIVER_PROTOCOL_MD
@@ -60,18 +61,7 @@ struct Example {
 };
 
 std::vector<Example> documentedFrames() {
-  StateFrame s;
-  s.device_time_us = 1000000;
-  s.motor_counts = -12345;
-  s.inner_knee_counts = 1000;
-  s.outer_knee_counts = 0;
-  s.motor_current_ma = -1500;
-  s.applied_current_ma = -1520;
-  s.status = status::kEnabled | status::kCommandValid;
-  s.faults = 0;
-  s.last_command_seq = 0x0BCD;
-  s.last_command_age_us = 250;
-  s.rx_error_count = 3;
+  const StateFrame s = exampleStateFrame();
   return {
       {"state", s, 0x1234},
       {"ack", Ack{0x0BCE, static_cast<std::uint8_t>(FrameType::kEnable), 0}, 0x1235},
