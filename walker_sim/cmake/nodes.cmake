@@ -77,7 +77,7 @@ if(CATKIN_ENABLE_TESTING)
   # One .test per behaviour, each with its time limit inside.
   foreach(t
       lockstep_walk lockstep_walk_nodelets lockstep_determinism estimate_walk estimate_walk_k6
-      realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls
+      realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls duration_ends
       bag_record rviz_screenshot)
     add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
   endforeach()
