@@ -37,22 +37,29 @@ help:
 	@sed -n 's/^#   //p' $(firstword $(MAKEFILE_LIST))
 
 # ---------------------------------------------------------------- main jobs
-# The main job. For now: load and validate the URDFs, show the robot in rviz when a display
-# exists. (The simulation issue replaces this recipe.)
+# The main job: the walker walks (walker_sim.launch: the uniform model at k = 6 from a start in
+# its gait's basin; master and nodes on loopback). With a display: in rviz, in real time, until
+# Ctrl-C. Without one: 20 s of the gait in lockstep (paced to real time, as recording asks),
+# recorded to a bag, then the bag's gait report and plots.
+DEMO_DIR := $(CURDIR)/$(BUILD_DIR)/demo
 demo: build
 	@set -e; source $(DEVEL_SETUP); \
-	for f in walker_description/urdf/walker.urdf walker_description/urdf/walker_uniform.urdf; do \
-	  echo "== check_urdf $$f"; check_urdf "$$f"; \
-	done; \
 	if [ -n "$$DISPLAY" ]; then \
-	  echo "== roslaunch walker_description display.launch (close rviz to stop)"; \
-	  roslaunch walker_description display.launch; \
+	  echo "== rosrun walker_sim walker_demo: the walker in rviz (Ctrl-C to stop)"; \
+	  rosrun walker_sim walker_demo; \
 	else \
+	  mkdir -p $(DEMO_DIR); rm -f $(DEMO_DIR)/walker_demo.bag; \
+	  echo "== no display (\$$DISPLAY is not set): 20 s of the walk in lockstep, recorded to $(DEMO_DIR)/walker_demo.bag"; \
+	  rosrun walker_sim walker_demo mode:=lockstep duration:=20 record:=true rviz:=false \
+	    bag:=$(DEMO_DIR)/walker_demo.bag > $(DEMO_DIR)/roslaunch.log 2>&1 \
+	    || { tail -n 30 $(DEMO_DIR)/roslaunch.log; exit 1; }; \
+	  grep -h "walker_sim: duration" $(DEMO_DIR)/roslaunch.log | sed 's/.*walker_sim: /  /; s/\x1b\[[0-9;]*m//g'; \
+	  echo "== walker_bag_report $(DEMO_DIR)/walker_demo.bag"; \
+	  rosrun walker_sim walker_bag_report $(DEMO_DIR)/walker_demo.bag --out $(DEMO_DIR); \
 	  echo; \
-	  echo "No display (\$$DISPLAY is not set), so rviz is not started. To see the robot:"; \
-	  echo "  on a desktop:  source $(DEVEL_SETUP) && roslaunch walker_description display.launch"; \
-	  echo "  over ssh:      ssh -X this-machine, then the same command"; \
-	  echo "  headless:      make test stores rviz screenshots in $(BUILD_DIR)/test_results/walker_description/screenshots/"; \
+	  echo "Plots (joint angles, the theta3 phase plane, hip torque, a stick figure): $(DEMO_DIR)/*.png"; \
+	  echo "To watch the walker: on a desktop (or ssh -X) run make demo again, or"; \
+	  echo "  source $(DEVEL_SETUP) && rosrun walker_sim walker_demo"; \
 	fi
 
 # A failed set-up or build still ends with the summary line.
