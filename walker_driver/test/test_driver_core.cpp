@@ -81,6 +81,16 @@ class Harness {
       run(0.001);
     }
   }
+  // With auto_enable: a controller appears (a zero command), the driver sends Enable by itself
+  // and the device accepts it.
+  void autoEnable() {
+    core.onCommand(0.0, t);
+    run(0.003);
+    const Frame* e = lastSent(FrameType::kEnable);
+    ASSERT_NE(e, nullptr) << "auto_enable sent no Enable";
+    device_status |= status::kEnabled;
+    ack(e->seq, FrameType::kEnable);
+  }
   // Connect and enable (the device accepts).
   void enable() {
     run(0.003);
@@ -432,12 +442,7 @@ TEST(DriverCore, DeviceFaultZeroesTorqueAndNeedsAnEnable) {
   DriverConfig c;
   c.auto_enable = true;
   Harness h(c);
-  h.core.onCommand(0.0, h.t);
-  h.run(0.005);
-  const Frame* e = h.lastSent(FrameType::kEnable);
-  ASSERT_NE(e, nullptr);  // auto_enable sent it
-  h.device_status |= status::kEnabled;
-  h.ack(e->seq, FrameType::kEnable);
+  h.autoEnable();
   h.core.onCommand(2.0, h.t);
   h.run(0.005);
   ASSERT_EQ(h.core.state(), DriverState::kEnabled);
@@ -458,10 +463,7 @@ TEST(DriverCore, AutoEnableRecoversFromAWatchdogTripButNotFromAnEstop) {
   DriverConfig c;
   c.auto_enable = true;
   Harness h(c);
-  h.core.onCommand(0.0, h.t);
-  h.run(0.003);
-  h.device_status |= status::kEnabled;
-  h.ack(h.lastSent(FrameType::kEnable)->seq, FrameType::kEnable);
+  h.autoEnable();
   h.run(0.002);
   ASSERT_EQ(h.core.state(), DriverState::kEnabled);
   // A hiccup: the device is silent for 30 ms (device timeout) and its watchdog trips.
@@ -552,12 +554,7 @@ TEST(DriverCore, AutoEnableWhenAControllerIsThereButNeverAgainstTheOperator) {
   Harness h(c);
   h.run(0.1);
   EXPECT_EQ(h.countSent(FrameType::kEnable), 0);  // no controller yet: no commands
-  h.core.onCommand(0.0, h.t);
-  h.run(0.003);
-  const Frame* e = h.lastSent(FrameType::kEnable);
-  ASSERT_NE(e, nullptr);
-  h.device_status |= status::kEnabled;
-  h.ack(e->seq, FrameType::kEnable);
+  h.autoEnable();
   h.run(0.002);
   EXPECT_EQ(h.core.state(), DriverState::kEnabled);
   // The operator disables: auto_enable does not fight it.

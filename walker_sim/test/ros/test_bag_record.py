@@ -13,14 +13,11 @@ import unittest
 from xmlrpc.client import ServerProxy
 
 import rosgraph
-import rospkg
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 
-# The reference: walker_analysis's limit cycle of the same URDF, the law on the true phase.
-LIMIT_CYCLE = ['rosrun', 'walker_sim', 'walker_analysis', 'limit-cycle', '--k', '6', '--theta3', 'true', '--json',
-               '--urdf']
+import limit_cycle_reference
 
 
 class BagRecord(unittest.TestCase):
@@ -57,9 +54,7 @@ class BagRecord(unittest.TestCase):
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=300)
         self.assertEqual(report.returncode, 0, report.stderr.decode())
         m = json.loads(report.stdout)
-        urdf = os.path.join(rospkg.RosPack().get_path('walker_description'), 'urdf', 'walker_uniform.urdf')
-        ref = json.loads(subprocess.run(LIMIT_CYCLE + [urdf],
-                                        stdout=subprocess.PIPE, timeout=60, check=True).stdout)
+        ref = limit_cycle_reference.uniform_k6()
         print('[ MEASURED ] published %d joint states; the bag has %d (%d duplicates from resends, %d seq gaps); '
               'bag report: %d steps, period %.5f s, step %.5f m, %.4f m/s, power %.4f W (eq. 9) / %.4f W '
               '(mechanical); core limit cycle: period %.5f s' % (

@@ -8,16 +8,12 @@
                    diagnostics, and the walker stays down until a reset;
   auto_reset       a second simulator (namespace auto, auto_reset: true) gets up by itself.
 """
-import json
 import math
-import os
-import subprocess
 import sys
 import threading
 import time
 import unittest
 
-import rospkg
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
@@ -25,9 +21,7 @@ from std_srvs.srv import Trigger
 from walker_msgs.msg import GaitEvent, WalkerState
 from walker_msgs.srv import Reset, ResetRequest
 
-# The reference: walker_analysis's limit cycle of the same URDF, the law on the true phase.
-LIMIT_CYCLE = ['rosrun', 'walker_sim', 'walker_analysis', 'limit-cycle', '--k', '6', '--theta3', 'true', '--json',
-               '--urdf']
+import limit_cycle_reference
 
 FAILURES = {GaitEvent.SCUFF, GaitEvent.FALL_FORWARD, GaitEvent.FALL_BACKWARD, GaitEvent.FOOT_DID_NOT_LIFT,
             GaitEvent.STEP_TIMEOUT}
@@ -88,13 +82,6 @@ def wait(test, what, condition, timeout):
         time.sleep(0.01)  # polling our own subscribers' state
 
 
-def reference():
-    urdf = os.path.join(rospkg.RosPack().get_path('walker_description'), 'urdf', 'walker_uniform.urdf')
-    out = subprocess.run(LIMIT_CYCLE + [urdf], stdout=subprocess.PIPE,
-                         timeout=60, check=True).stdout
-    return json.loads(out)
-
-
 class ServicesAndFalls(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -124,7 +111,7 @@ class ServicesAndFalls(unittest.TestCase):
 
     def test_2_reset_to_the_limit_cycle(self):
         s = self.main
-        ref = reference()
+        ref = limit_cycle_reference.uniform_k6()
         self.assertTrue(ref['found'], ref)
         r = s.reset(ResetRequest(mode=ResetRequest.MODE_LIMIT_CYCLE, stance_leg=WalkerState.LEG_INNER))
         self.assertTrue(r.success, r.message)

@@ -125,17 +125,14 @@ TEST(LimitCycle, StartsWithEitherLegStandingAreOnTheCycle) {
       HybridState start = c.startWith(stance);
       ASSERT_EQ(start.stance, stance);
       start.time_s = 0.0;
-      Simulator sim(system.model());
-      SelfExcitationTorque torque(system.model(), law);
-      sim.setTorqueSource(&torque);
-      sim.reset(start);
-      ASSERT_EQ(sim.advanceSteps(1, 5.0), 1);
+      const analysis::StepMapResult two = system.run(start, 2);
+      ASSERT_TRUE(two.ok) << eventName(two.failure);
+      const HybridState& after_one = two.steps[0].end_state;
       EXPECT_LT(
-          (sim.state().theta_rad - c.startWith(otherLeg(stance)).theta_rad).cwiseAbs().maxCoeff(),
+          (after_one.theta_rad - c.startWith(otherLeg(stance)).theta_rad).cwiseAbs().maxCoeff(),
           1e-6);
-      ASSERT_EQ(sim.advanceSteps(1, 5.0), 1);
-      EXPECT_LT((sim.state().theta_rad - start.theta_rad).cwiseAbs().maxCoeff(), 1e-6);
-      EXPECT_NEAR(sim.state().time_s, c.period_s, 1e-6);
+      EXPECT_LT((two.end.theta_rad - start.theta_rad).cwiseAbs().maxCoeff(), 1e-6);
+      EXPECT_NEAR(two.end.time_s, c.period_s, 1e-6);
     }
   }
 }
