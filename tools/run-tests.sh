@@ -3,7 +3,8 @@
 # with the summary line "N passed, N failed". Exit status 1 if anything failed.
 #
 # Checks, each a JUnit result under $BUILD_DIR/test_results/ (read by catkin_test_results):
-#   walker_checks/  format-check (clang-format) and catkin_lint on every package
+#   walker_checks/  format-check (clang-format), catkin_lint on every package, hostname_check
+#                   (a rostest under an unresolvable hostname: tools/hostname-check.sh)
 #   <package>/      the packages' catkin tests (gtest, rosunit, roslaunch-check, rostest)
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -22,6 +23,11 @@ if [[ -z ${ROS_HOME:-} || -z ${ROS_LOG_DIR:-} ]]; then
 fi
 mkdir -p "$ROS_HOME" "$ROS_LOG_DIR"
 unset ROS_MASTER_URI  # tests start their own masters on their own ports
+# Every master and node of the tests is on loopback, whatever the machine's network and hostname
+# (a hostname that does not resolve, as in many containers, would otherwise break every rostest:
+# "Unable to contact my own server"). Checked by hostname_check below.
+export ROS_IP=127.0.0.1
+unset ROS_HOSTNAME ROS_IPV6 WALKER_BIND_ADDRESS
 
 # Packages left out of the build (make SKIP_PACKAGES=...) are left out of the checks too.
 read -r -a skip_packages <<<"${SKIP_PACKAGES//;/ }"
@@ -87,6 +93,13 @@ for pkg_xml in "${package_xmls[@]}"; do
     step_failed=1
   fi
 done
+
+echo "== hostname_check"
+# One rostest again, in a UTS namespace with a hostname that does not resolve.
+if ! is_skipped walker_sim; then
+  (set +u && source "$build_dir/devel/setup.bash" &&
+    "${junit[@]}" "$checks/hostname_check.xml" walker_checks hostname_check -- tools/hostname-check.sh)
+fi
 
 echo "== catkin_test_results"
 summary_out=$(catkin_test_results --verbose "$results" 2>&1)

@@ -29,7 +29,7 @@ catkin_package(
 )
 
 # The ROS-free law: shared by the controller node, the simulator's tools and the tests.
-add_library(walker_control_law src/self_excitation_law.cpp)
+add_library(walker_control_law src/self_excitation_law.cpp src/xml_limits.cpp)
 target_include_directories(walker_control_law PUBLIC include)
 target_compile_options(walker_control_law PRIVATE -Wall -Wextra)
 
@@ -68,10 +68,19 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_self_excitation_law test/test_self_excitation_law.cpp test/gtest_main.cpp)
   target_link_libraries(test_self_excitation_law walker_control_law)
 
+  # The limits on URDF text and files before urdfdom parses them.
+  catkin_add_gtest(test_xml_limits test/test_xml_limits.cpp test/gtest_main.cpp)
+  target_link_libraries(test_xml_limits walker_control_law)
+
   # The controller node's logic without a master: message validation, pairing, the law.
   catkin_add_gtest(test_controller_logic test/test_controller_logic.cpp)
   target_include_directories(test_controller_logic PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_controller_logic walker_control_nodelet ${catkin_LIBRARIES})
+
+  # Total arithmetic on received stamps; the one command source.
+  catkin_add_gtest(test_stamp_checks test/test_stamp_checks.cpp test/gtest_main.cpp)
+  target_include_directories(test_stamp_checks PRIVATE include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_stamp_checks ${catkin_LIBRARIES})
 
   # The inline and polling callback queues of the state -> command loop.
   catkin_add_gtest(test_callback_queues test/test_callback_queues.cpp)

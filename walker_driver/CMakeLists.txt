@@ -173,7 +173,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(${PROJECT_NAME}_hil_test ${catkin_EXPORTED_TARGETS})
   add_dependencies(tests ${PROJECT_NAME}_hil_test)
   foreach(t hil_walk hil_corrupt_bytes hil_disconnect hil_services
-      hil_bad_parameters hil_controller_killed hil_section5 hil_section5_k7)
+      hil_bad_parameters hil_controller_killed hil_section5 hil_section5_k7
+      hil_hostile_stamp hil_second_publisher hil_estop_release)
     add_rostest(test/hil/${t}.test DEPENDENCIES ${PROJECT_NAME}_node walker_emulator ${PROJECT_NAME}_hil_test)
   endforeach()
 
@@ -211,6 +212,23 @@ if(CATKIN_ENABLE_TESTING)
     catkin_run_tests_target("fuzz" "decoder" "fuzz-decoder.xml"
       COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus --dir ${_fuzz_dir} --cxx ${WALKER_DRIVER_CLANGXX} --junit ${_fuzz_result}"
       DEPENDENCIES ${PROJECT_NAME}_fuzz_decoder
+    )
+    # The ROS messages the nodes accept (HipTorque, JointState, Reset, reconfigure values).
+    set(_fuzz_messages_dir ${PROJECT_BINARY_DIR}/fuzz_messages)
+    set(_fuzz_messages_args --target messages --devel-include ${CATKIN_DEVEL_PREFIX}/include
+        --dir ${_fuzz_messages_dir} --cxx ${WALKER_DRIVER_CLANGXX})
+    add_custom_target(${PROJECT_NAME}_fuzz_messages
+      COMMAND ${_fuzz_script} --build-only ${_fuzz_messages_args}
+      COMMENT "Building the ${PROJECT_NAME} message fuzzer with ${WALKER_DRIVER_CLANGXX}"
+      VERBATIM
+    )
+    add_dependencies(${PROJECT_NAME}_fuzz_messages ${catkin_EXPORTED_TARGETS})
+    add_dependencies(tests ${PROJECT_NAME}_fuzz_messages)
+    string(REPLACE ";" " " _fuzz_messages_line "${_fuzz_messages_args}")
+    set(_fuzz_messages_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-messages.xml)
+    catkin_run_tests_target("fuzz" "messages" "fuzz-messages.xml"
+      COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus ${_fuzz_messages_line} --junit ${_fuzz_messages_result}"
+      DEPENDENCIES ${PROJECT_NAME}_fuzz_messages
     )
   else()
     message(STATUS "${PROJECT_NAME}: clang++ with libFuzzer not found, fuzz test skipped")

@@ -39,6 +39,7 @@ add_library(walker_sim_core
   src/parameters.cpp
   src/walker_model.cpp
   src/simulator.cpp
+  src/state_checks.cpp
   src/torque_source.cpp
 )
 target_include_directories(walker_sim_core PUBLIC ${walker_control_INCLUDE_DIRS})

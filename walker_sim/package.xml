@@ -26,6 +26,10 @@
   <exec_depend>walker_launch</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
+  <!-- test_master_restart: a master of its own, a new subscriber, a service call -->
+  <test_depend>rosmaster</test_depend>
+  <test_depend>rostopic</test_depend>
+  <test_depend>rosservice</test_depend>
   <test_depend>orocos_kdl</test_depend>
   <test_depend>walker_description</test_depend>
 

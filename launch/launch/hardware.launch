@@ -4,9 +4,16 @@
      eq. 10, as the robot has no absolute angle sensor) plus the servo driver walker_driver,
      which stands where walker_sim stands in walker_sim.launch (same /joint_states, same
      walker/hip_torque). With emulated:=true the robot is walker_emulator on a pseudo-terminal.
-       roslaunch walker_launch hardware.launch port:=/dev/ttyUSB0        # the robot; then
+     ROS 1 cannot authenticate, and a plain roslaunch leaves every roscpp node's XML-RPC port on
+     0.0.0.0: on the robot, start it through walker_bound on the address of the robot's dedicated
+     link (every socket of roslaunch, the master and the nodes on that address only) and admit
+     only the laptop with walker_firewall (README.md, "Network", says what remains exposed):
+       export ROS_MASTER_URI=http://10.42.0.1:11311 ROS_IP=10.42.0.1
+       (as root) rosrun walker_launch walker_firewall apply, interface eth1, allowing 10.42.0.2
+       rosrun walker_launch walker_bound roslaunch walker_launch hardware.launch port:=/dev/ttyUSB0
          rosservice call /walker_driver/enable                           # (after ~calibrate)
-       roslaunch walker_launch hardware.launch emulated:=true model:=uniform
+     Emulated, on loopback only (ROS_MASTER_URI=http://127.0.0.1:11311 ROS_IP=127.0.0.1):
+       rosrun walker_launch walker_bound roslaunch walker_launch hardware.launch emulated:=true model:=uniform
        roslaunch walker_launch hardware.launch emulated:=true slope_deg:=0.8 heel_strike_velocity_factor:=0.94
      To see it: rosrun rviz rviz -d $(rospack find walker_description)/rviz/walker.rviz (the
      emulator publishes its ground-truth world -> base_link; on the robot, rviz shows the legs). -->

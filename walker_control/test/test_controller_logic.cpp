@@ -189,7 +189,51 @@ TEST(KneeStoppers, FromTheUrdfLowerLimits) {
             std::string::npos);
 }
 
+// A robot_description nested 100000 deep overflowed the stack in urdfdom's parser (the
+// controller node crashed with SIGSEGV at start); now it is an error string, which the node
+// reports as a bad /robot_description and refuses to start.
+TEST(KneeStoppers, DeepNestingIsAnErrorNotACrash) {
+  std::string deep = "<robot name=\"w\">";
+  for (int i = 0; i < 100000; ++i) deep += "<a>";
+  for (int i = 0; i < 100000; ++i) deep += "</a>";
+  deep += "</robot>";
+  double inner = 1, outer = 1;
+  EXPECT_EQ(walker_control::kneeStoppersFromUrdf(deep, &inner, &outer),
+            "XML nested 100001 deep (at most 64 allowed; level 65 at line 1)");
+  EXPECT_EQ(inner, 1.0);
+  EXPECT_EQ(outer, 1.0);
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+TEST(ControllerLogic, JointStateStampedOutOfTheWindowIsRejectedAndCounted) {
+  ControllerLogic logic(options());
+  HipCommand c;
+  std::string why;
+  sensor_msgs::JointState far = state(0.3, 0.0, 0.5);
+  far.header.stamp.sec = 4000000000U;  // beyond ros::Duration's range from any now
+  EXPECT_FALSE(logic.onJointState(far, ros::Time(1.7e9), &c, &why));
+  EXPECT_NE(why.find("ahead"), std::string::npos) << why;
+  EXPECT_EQ(logic.counters().rejected[static_cast<int>(JointStateError::kStampOutOfRange)], 1U);
+  EXPECT_FALSE(logic.haveState());
+  // A state in the window is answered with its stamp.
+  why.clear();
+  ASSERT_TRUE(logic.onJointState(state(0.3, 0.0, 0.5, 1.7e9 - 0.001), ros::Time(1.7e9), &c, &why))
+      << why;
+  EXPECT_EQ(c.stamp, ros::Time(1.7e9 - 0.001));
+}
+
+TEST(ControllerLogic, TunablesMustBeFiniteAndInRange) {
+  EXPECT_EQ(walker_control::checkTunables(6.0, 20.0), "");
+  EXPECT_NE(walker_control::checkTunables(std::nan(""), 20.0), "");
+  EXPECT_NE(walker_control::checkTunables(6.0, std::nan("")), "");
+  EXPECT_NE(walker_control::checkTunables(std::numeric_limits<double>::infinity(), 20.0), "");
+  EXPECT_NE(walker_control::checkTunables(-1.0, 20.0), "");
+  EXPECT_NE(walker_control::checkTunables(16.0, 20.0), "");
+  EXPECT_NE(walker_control::checkTunables(6.0, 0.0), "");
+  EXPECT_NE(walker_control::checkTunables(6.0, 101.0), "");
+  EXPECT_NE(walker_control::checkTunables(std::nan(""), 20.0).find("k = nan"), std::string::npos);
 }

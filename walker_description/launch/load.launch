@@ -4,9 +4,14 @@
      model:=uniform  urdf/walker_uniform.urdf, Table 1 uniform bars (the analytical model) -->
 <launch>
   <arg name="model" default="robot" doc="robot (Table 2, walker.urdf) or uniform (Table 1, walker_uniform.urdf)"/>
-  <!-- An unknown model names a file that does not exist, so roslaunch stops and says why. -->
+  <!-- Any other model is an error of one line (roslaunch prints "Value error: " and the message,
+       exits 1): walker_sim.launch, common.launch, hardware.launch and display.launch pass their
+       model:= here. A ValueError, not SystemExit, so that programs that load the file through
+       roslaunch's Python API (rostest, roslaunch-check) get an exception. -->
+  <group if="$(eval model not in ('robot', 'uniform') and (m for m in ()).throw(ValueError(
+      'model:=' + str(model) + ' is not a walker model: use model:=robot (urdf/walker.urdf, Table 2) or model:=uniform (urdf/walker_uniform.urdf, Table 1)')))"/>
   <arg name="urdf_file"
-       default="$(eval find('walker_description') + '/urdf/' + {'robot': 'walker.urdf', 'uniform': 'walker_uniform.urdf'}.get(model, 'unknown_model_' + model + '_use_robot_or_uniform.urdf'))"
+       default="$(eval find('walker_description') + '/urdf/' + {'robot': 'walker.urdf', 'uniform': 'walker_uniform.urdf'}.get(model, ''))"
        doc="the URDF to load; overrides model"/>
   <param name="robot_description" textfile="$(arg urdf_file)"/>
 </launch>

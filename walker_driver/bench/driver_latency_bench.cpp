@@ -328,7 +328,8 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
   const std::string driver_exe = siblingExecutable("walker_driver_node");
   const pid_t driver =
       spawn({driver_exe, "__name:=walker_driver", "_port:=" + bench.pty.slavePath(),
-             "_auto_enable:=true", "_max_torque_rate:=1000000.0"},
+             "_auto_enable:=true", "_max_torque_rate:=1000000.0",
+             "_command_source:=walker_driver_latency_bench"},  // this node stands in for it
             tmp + "/driver.log");
 
   ros::init(argc, argv, "walker_driver_latency_bench", ros::init_options::NoSigintHandler);

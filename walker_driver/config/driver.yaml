@@ -14,7 +14,15 @@ request_attempts: 10     # [1, 100]: Enable frames before the enable service giv
 max_torque: 9.0          # N m at the hip, (0, reject_torque]: commands are saturated here
 max_torque_rate: 500.0   # N m/s, (0, 1e6]: the torque sent changes at most this fast
 reject_torque: 50.0      # N m, (0, 1000]: a command beyond it is treated as garbage: zero, counted
-auto_enable: false       # enable by itself once per connection (never after a fault)
+auto_enable: false       # enable by itself when a controller publishes (never after a fault
+                         # other than the watchdog's, an e-stop or ~disable: then only ~enable)
+
+# Commands (walker/hip_torque)
+command_source: walker_control  # the only publisher obeyed (its node name, resolved in the
+                         # driver's namespace; or a list of names); others are rejected and
+                         # counted. '' obeys every publisher: unsafe (any rostopic pub drives the hip)
+max_command_stamp_age: 1.0    # s, (0, 3600]: a command stamped longer ago is rejected (counted, not applied)
+max_command_stamp_ahead: 0.1  # s, [0, 3600]: a command stamped further ahead is rejected (the same)
 
 # Units (protocol.md 8)
 gear_ratio: 10.0             # motor turns per hip turn

@@ -7,7 +7,7 @@
 <launch>
   <arg name="port" default="/dev/ttyUSB0" doc="the serial device, or a symlink to it (the emulator's link)"/>
   <arg name="baud" default="921600" doc="8N1 baud rate; the device's firmware must agree"/>
-  <arg name="auto_enable" default="false" doc="enable by itself once per connection (never after a fault)"/>
+  <arg name="auto_enable" default="false" doc="enable by itself when a controller publishes (never after a fault other than the watchdog, an e-stop or ~disable: then only ~enable)"/>
   <arg name="config" default="$(find walker_driver)/config/driver.yaml" doc="the parameter file"/>
   <arg name="required" default="true" doc="stop the whole launch when the driver exits"/>
   <arg name="launch_prefix" default="" doc="a command prefix, e.g. walker_driver/scripts/rt_exec 40: the driver at SCHED_FIFO 40"/>

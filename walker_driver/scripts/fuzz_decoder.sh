@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer target of the walker_driver protocol decoder with clang++
-# (-fsanitize=fuzzer,address,undefined) and runs it.
+# Builds a libFuzzer target of the walker suite with clang++ (-fsanitize=fuzzer,address,undefined)
+# and runs it: the walker_driver protocol decoder (fuzz/fuzz_decoder.cpp), or the ROS messages
+# the nodes accept (fuzz/fuzz_messages.cpp: HipTorque, JointState, Reset requests, reconfigure
+# values through the simulator's and the controller's checks).
 #
 #   fuzz_decoder.sh [SECONDS] [options] [-- extra libFuzzer arguments]
 #
 #   SECONDS          how long to fuzz (default 60)
+#   --target T       decoder (default) or messages
+#   --devel-include D  messages: the devel space's include directory (the generated messages)
 #   --runs N         stop after N executions instead (the test uses this)
 #   --seed N         libFuzzer's random seed (default: random)
 #   --dir DIR        build and corpus directory (default /tmp/walker_driver_fuzz)
@@ -24,6 +28,8 @@ seed=""
 dir="/tmp/walker_driver_fuzz"
 cxx="${CXX_FUZZ:-clang++}"
 fresh=0
+target=decoder
+devel_include=""
 build_only=0
 junit=""
 extra=()
@@ -31,6 +37,8 @@ extra=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --runs) runs="$2"; shift 2 ;;
+    --target) target="$2"; shift 2 ;;
+    --devel-include) devel_include="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
     --dir) dir="$2"; shift 2 ;;
     --cxx) cxx="$2"; shift 2 ;;
@@ -38,20 +46,55 @@ while [[ $# -gt 0 ]]; do
     --build-only) build_only=1; shift ;;
     --junit) junit="$2"; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "${BASH_SOURCE[0]}"; exit 0 ;;
     [0-9]*) seconds="$1"; shift ;;
     *) echo "fuzz_decoder.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
 
-sources=(
-  "${pkg_dir}/src/cobs.cpp"
-  "${pkg_dir}/src/crc16.cpp"
-  "${pkg_dir}/src/decoder.cpp"
-  "${pkg_dir}/src/protocol.cpp"
-)
-headers=("${pkg_dir}"/include/walker_driver/*.h)
-fuzzer="${dir}/fuzz_decoder"
+root_dir="$(cd "${pkg_dir}/.." && pwd)"
+case "${target}" in
+  decoder)
+    sources=(
+      "${pkg_dir}/src/cobs.cpp"
+      "${pkg_dir}/src/crc16.cpp"
+      "${pkg_dir}/src/decoder.cpp"
+      "${pkg_dir}/src/protocol.cpp"
+    )
+    headers=("${pkg_dir}"/include/walker_driver/*.h "${pkg_dir}/fuzz/make_seed_corpus.cpp"
+             "${pkg_dir}/test/example_frames.h")
+    flags=(-I"${pkg_dir}/include")
+    libs=()
+    max_len=512
+    ;;
+  messages)
+    if [[ -z "${devel_include}" || ! -d "${devel_include}/walker_msgs" ]]; then
+      echo "fuzz_decoder.sh: --target messages needs --devel-include DIR (the generated walker_msgs headers)" >&2
+      exit 2
+    fi
+    sources=(
+      "${root_dir}/walker_control/src/self_excitation_law.cpp"
+      "${root_dir}/walker_control/src/xml_limits.cpp"
+      "${root_dir}/walker_control/src/ros/controller_logic.cpp"
+      "${root_dir}/walker_control/src/ros/joint_state_reader.cpp"
+      "${root_dir}/walker_sim/src/nodes/command_checks.cpp"
+      "${root_dir}/walker_sim/src/state_checks.cpp"
+      "${root_dir}/walker_sim/src/walker_model.cpp"
+      "${root_dir}/walker_sim/src/parameters.cpp"
+      "${root_dir}/walker_sim/src/simulator.cpp"
+      "${root_dir}/walker_sim/src/torque_source.cpp"
+    )
+    headers=("${root_dir}"/walker_control/include/walker_control/*.h
+             "${root_dir}"/walker_control/include/walker_control/ros/*.h
+             "${root_dir}"/walker_sim/include/walker_sim/*.h "${root_dir}"/walker_sim/include/walker_sim/ros/*.h)
+    flags=(-I"${root_dir}/walker_control/include" -I"${root_dir}/walker_sim/include"
+           -I"${devel_include}" -I/usr/include/eigen3)
+    libs=(-lrostime -lroscpp_serialization -lurdfdom_model)
+    max_len=1024
+    ;;
+  *) echo "fuzz_decoder.sh: unknown --target '${target}' (decoder or messages)" >&2; exit 2 ;;
+esac
+fuzzer="${dir}/fuzz_${target}"
 seeder="${dir}/make_seed_corpus"
 mkdir -p "${dir}"
 
@@ -71,24 +114,27 @@ needs_build() {
   return 1
 }
 
-all_inputs=("${sources[@]}" "${headers[@]}" "${pkg_dir}/fuzz/fuzz_decoder.cpp"
-            "${pkg_dir}/fuzz/make_seed_corpus.cpp" "${pkg_dir}/test/example_frames.h"
-            "${BASH_SOURCE[0]}")
+all_inputs=("${sources[@]}" "${headers[@]}" "${pkg_dir}/fuzz/fuzz_${target}.cpp" "${BASH_SOURCE[0]}")
 if needs_build "${fuzzer}" "${all_inputs[@]}"; then
   echo "fuzz_decoder.sh: building ${fuzzer}"
   "${cxx}" -std=c++17 -O1 -g -fno-omit-frame-pointer \
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-    -I"${pkg_dir}/include" "${sources[@]}" "${pkg_dir}/fuzz/fuzz_decoder.cpp" -o "${fuzzer}.tmp"
+    "${flags[@]}" "${sources[@]}" "${pkg_dir}/fuzz/fuzz_${target}.cpp" "${libs[@]+"${libs[@]}"}" \
+    -o "${fuzzer}.tmp"
   mv "${fuzzer}.tmp" "${fuzzer}"
-fi
-if needs_build "${seeder}" "${all_inputs[@]}"; then
-  "${cxx}" -std=c++17 -O1 -I"${pkg_dir}/include" "${sources[@]}" \
-    "${pkg_dir}/fuzz/make_seed_corpus.cpp" -o "${seeder}.tmp"
-  mv "${seeder}.tmp" "${seeder}"
 fi
 rm -rf "${dir}/seeds"
 mkdir -p "${dir}/seeds"
-"${seeder}" "${dir}/seeds"
+if [[ ${target} == decoder ]]; then
+  if needs_build "${seeder}" "${all_inputs[@]}"; then
+    "${cxx}" -std=c++17 -O1 "${flags[@]}" "${sources[@]}" \
+      "${pkg_dir}/fuzz/make_seed_corpus.cpp" -o "${seeder}.tmp"
+    mv "${seeder}.tmp" "${seeder}"
+  fi
+  "${seeder}" "${dir}/seeds"
+else
+  WALKER_FUZZ_SEEDS="${dir}/seeds" "${fuzzer}"
+fi
 [[ ${build_only} -eq 1 ]] && exit 0
 
 if [[ ${fresh} -eq 1 ]]; then
@@ -96,7 +142,7 @@ if [[ ${fresh} -eq 1 ]]; then
 fi
 mkdir -p "${dir}/corpus" "${dir}/artifacts"
 
-args=(-print_final_stats=1 -artifact_prefix="${dir}/artifacts/" -max_len=512)
+args=(-print_final_stats=1 -artifact_prefix="${dir}/artifacts/" -max_len="${max_len}")
 if [[ -n "${runs}" ]]; then
   args+=(-runs="${runs}" -max_total_time=300)
 else
@@ -127,8 +173,8 @@ if [[ ${rc} -eq 0 ]]; then
 else
   verdict="FAILED (exit ${rc})"
 fi
-echo "fuzz_decoder: ${verdict}: ${execs:-?} execs in ${elapsed} s (${rate:-?} exec/s), corpus ${corpus_files} files, ${crashes} artifact(s) in ${dir}/artifacts"
-echo "fuzz_decoder: last status: ${last_status}"
+echo "fuzz_${target}: ${verdict}: ${execs:-?} execs in ${elapsed} s (${rate:-?} exec/s), corpus ${corpus_files} files, ${crashes} artifact(s) in ${dir}/artifacts"
+echo "fuzz_${target}: last status: ${last_status}"
 if [[ ${rc} -ne 0 ]]; then
   tail -n 40 "${log}"
 fi
@@ -140,8 +186,8 @@ if [[ -n "${junit}" ]]; then
     echo '<?xml version="1.0" encoding="UTF-8"?>'
     failures=0
     [[ ${rc} -ne 0 ]] && failures=1
-    echo "<testsuite name=\"walker_driver_fuzz_decoder\" tests=\"1\" failures=\"${failures}\" errors=\"0\" time=\"${elapsed}\">"
-    echo "  <testcase classname=\"walker_driver.fuzz\" name=\"decoder\" time=\"${elapsed}\">"
+    echo "<testsuite name=\"walker_driver_fuzz_${target}\" tests=\"1\" failures=\"${failures}\" errors=\"0\" time=\"${elapsed}\">"
+    echo "  <testcase classname=\"walker_driver.fuzz\" name=\"${target}\" time=\"${elapsed}\">"
     if [[ ${rc} -ne 0 ]]; then
       echo "    <failure message=\"libFuzzer exited with ${rc}\">"
       tail -n 60 "${log}" | escape

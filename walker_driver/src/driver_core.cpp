@@ -214,6 +214,11 @@ void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_
   if ((fault || (s.status & status::kEstop)) && !request_.active) {
     want_enabled_ = false;  // a fault or the e-stop disabled the amplifier: it stays off
   }
+  if (s.status & status::kEstop) {
+    // The device's e-stop circuit is open: after its release torque comes back only by an
+    // explicit enable, never by auto_enable (as after the host's e-stop).
+    host_off_ = true;
+  }
   // The amplifier went off by itself (its watchdog, a fault, the e-stop, a reboot): the host no
   // longer wants it on, and auto_enable may try again (autoEnableDue() refuses e-stops and
   // faults other than the watchdog's).
@@ -337,6 +342,11 @@ void DriverCore::onCommand(double torque_nm, double now_s) {
   have_command_ = true;
   command_dirty_ = true;
   command_expired_ = false;
+}
+
+void DriverCore::onCommandStampRejected() {
+  ++counters_.commands;
+  ++counters_.commands_bad_stamp;
 }
 
 bool DriverCore::autoEnableDue(double now_s) const {
@@ -631,6 +641,7 @@ DriverSnapshot DriverCore::snapshot(double now_s) const {
   s.device_alive = device_alive_;
   s.want_enabled = want_enabled_;
   s.host_estop = host_estop_;
+  s.enable_required = host_off_;
   s.have_command = have_command_;
   s.command_fresh = commandFresh(now_s);
   s.request_pending = request_.active;

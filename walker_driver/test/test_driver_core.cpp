@@ -548,6 +548,84 @@ TEST(DriverCore, DeviceEstopCircuitRefusesEnable) {
   EXPECT_NE(why.find("e-stop"), std::string::npos) << why;
 }
 
+// Issue: with auto_enable the driver enabled again within a millisecond of the device's e-stop
+// release. After any e-stop, torque comes back only by an explicit enable.
+TEST(DriverCore, AutoEnableNeverReenablesAfterTheDeviceEstopIsReleased) {
+  DriverConfig c;
+  c.auto_enable = true;
+  Harness h(c);
+  h.autoEnable();
+  h.command(2.0, 5);
+  ASSERT_EQ(h.core.state(), DriverState::kEnabled);
+  ASSERT_GT(h.lastCurrent(), 0);
+  // The e-stop circuit opens: the device drops its amplifier and reports kEstop.
+  h.device_status =
+      static_cast<std::uint16_t>((h.device_status | status::kEstop) & ~status::kEnabled);
+  h.command(2.0, 20);
+  EXPECT_EQ(h.core.state(), DriverState::kEstop);
+  // Released: the controller goes on publishing, the device is disabled and healthy.
+  h.device_status &= static_cast<std::uint16_t>(~status::kEstop);
+  const int enables = h.countSent(FrameType::kEnable);
+  const double released = h.t;
+  h.command(2.0, 2000);
+  EXPECT_EQ(h.countSent(FrameType::kEnable), enables) << "auto_enable enabled after the e-stop";
+  EXPECT_EQ(h.core.state(), DriverState::kConnectedDisabled);
+  EXPECT_TRUE(h.core.snapshot(h.t).enable_required);
+  for (const auto& f : h.sent) {  // no torque either: heartbeats only
+    if (f.first > released && f.second.type() == FrameType::kTorqueCommand) {
+      ADD_FAILURE() << "a TorqueCommand at t = " << f.first;
+      break;
+    }
+  }
+  // Nor after a reconnection.
+  h.core.onPortOpened(h.t);
+  h.command(2.0, 200);
+  EXPECT_EQ(h.countSent(FrameType::kEnable), enables);
+  // The operator's enable brings torque back.
+  std::string why;
+  const std::uint32_t id = h.core.requestEnable(h.t, &why);
+  ASSERT_NE(id, 0u) << why;
+  h.pump();
+  ASSERT_EQ(h.countSent(FrameType::kEnable), enables + 1);
+  h.device_status |= status::kEnabled;
+  h.ack(h.lastSent(FrameType::kEnable)->seq, FrameType::kEnable);
+  EXPECT_EQ(h.core.requestStatus(id).outcome, RequestOutcome::kSucceeded);
+  h.command(2.0, 10);
+  EXPECT_EQ(h.core.state(), DriverState::kEnabled);
+  EXPECT_FALSE(h.core.snapshot(h.t).enable_required);
+  EXPECT_GT(h.lastCurrent(), 0);
+}
+
+// A command the node refused for its stamp is counted and never applied; it is no sign of the
+// controller's life either: the last accepted torque holds until its command timeout, then zero.
+TEST(DriverCore, CommandWithARejectedStampIsCountedAndNotApplied) {
+  DriverConfig c;
+  c.max_torque_rate_nm_per_s = 1e6;  // no ramp here
+  Harness h(c);
+  h.enable();
+  h.command(1.5, 5);
+  const double t_last = h.t;  // the last accepted command
+  h.core.onCommand(1.5, t_last);
+  h.pump();
+  const int held = h.lastCurrent();
+  ASSERT_EQ(held, 500);
+  const std::uint64_t commands = h.core.counters().commands;
+  for (int i = 0; i < 30; ++i) {  // only rejected commands from now on, one per 1 ms
+    h.core.onCommandStampRejected();
+    h.run(0.001);
+    const double since = h.t - t_last;
+    if (since < kDefaultCommandTimeoutS - kCommandLinkMarginS - 1e-9) {
+      ASSERT_EQ(h.lastCurrent(), held) << since;  // the last accepted torque, not a new one
+    }
+  }
+  EXPECT_EQ(h.lastCurrent(), 0);  // the command timeout came, as without any command
+  EXPECT_EQ(h.core.counters().command_timeouts, 1u);
+  EXPECT_EQ(h.core.counters().commands_bad_stamp, 30u);
+  EXPECT_EQ(h.core.counters().commands, commands + 30);
+  EXPECT_EQ(h.core.counters().commands_nan, 0u);
+  EXPECT_FALSE(h.core.snapshot(h.t).command_fresh);
+}
+
 TEST(DriverCore, AutoEnableWhenAControllerIsThereButNeverAgainstTheOperator) {
   DriverConfig c;
   c.auto_enable = true;

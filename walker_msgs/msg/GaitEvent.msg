@@ -15,6 +15,8 @@ uint8 SWING_KNEE_UNLOAD=7   # in phase 2, the locked swing knee's stopper torque
 uint8 FOOT_DID_NOT_LIFT=8   # at heel strike, the trailing foot's velocity did not point up
 uint8 STEP_TIMEOUT=9        # a step took longer than the simulator's limit
 uint8 SWING_KNEE_RELOAD=10  # in phase 2, the locked swing knee's stopper is loaded again
+uint8 INTEGRATION_FAILED=11 # the integrated state left what the model can integrate (non-finite,
+                            # absurd rates or energy): the walker stops there, like a fall
 
 uint8 type                  # one of the constants above
 uint8 stance_leg            # WalkerState.LEG_INNER or LEG_OUTER: stance leg BEFORE the event

@@ -8,6 +8,7 @@ find_package(pluginlib REQUIRED)
 add_library(walker_sim_nodelet
   src/nodes/sim_nodelet.cpp
   src/nodes/sim_options.cpp
+  src/nodes/command_checks.cpp
   src/nodes/ros_messages.cpp
   src/nodes/gait_markers.cpp
   src/nodes/world_geometry.cpp
@@ -78,7 +79,30 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t
       lockstep_walk lockstep_walk_nodelets lockstep_determinism estimate_walk estimate_walk_k6
       realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls duration_ends
-      bag_record rviz_screenshot)
+      bag_record rviz_screenshot
+      hostile_stamp second_publisher plant_torque_limit reconfigure_refused absurd_reset)
     add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
   endforeach()
+  # walker_launch's walker_roslaunch (and walker_demo) exit with a failed required node's status.
+  add_rostest(test/ros/required_exit.test)
+  # The network exposure of walker_demo (it runs walker_launch's walker_bound).
+  add_rostest(test/ros/demo_loopback.test)
+  add_rostest(test/ros/demo_netns.test)
+
+  # Python unittests without a rostest master (rosunit writes their JUnit results):
+  # bad_model (model:= that is not a walker model: one line, no master), master_restart (its
+  # own master, killed and started again: the nodes say so and register again).
+  foreach(_test bad_model:180 master_restart:420)
+    string(REPLACE ":" ";" _test "${_test}")
+    list(GET _test 0 _name)
+    list(GET _test 1 _limit)
+    set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-${_name}.xml")
+    catkin_run_tests_target(rosunit ${_name} rosunit-${_name}.xml
+      COMMAND "timeout --signal=TERM --kill-after=30 ${_limit} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_${_name}.py --gtest_output=xml:${_xml}")
+  endforeach()
+  # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
+  # bag_report_errors (walker_bag_report on bad bags and outputs; ~20 s).
+  set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-bag_report_errors.xml")
+  catkin_run_tests_target(rosunit bag_report_errors rosunit-bag_report_errors.xml
+    COMMAND "timeout --signal=TERM --kill-after=30 180 ${CMAKE_CURRENT_SOURCE_DIR}/test/scripts/test_bag_report_errors.py --gtest_output=xml:${_xml}")
 endif()

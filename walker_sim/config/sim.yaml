@@ -7,6 +7,10 @@ control_period: 0.001        # s, [1e-5, 0.05]: lockstep simulated time per stat
 integration_step: 0.00025    # s, RK4 step; must divide the tick (events are located exactly inside it)
 command_timeout: 0.02        # s, (0, 10]: realtime: a command is held at most this long, then zero torque
 max_hip_torque: 50.0         # N m: commands beyond it are rejected (and counted)
+hip_torque_limit: 20.0       # N m, (0, max_hip_torque]: the simulated motor saturates here (the plant's own limit)
+command_source: walker_control  # node names (space/comma-separated, resolved in the node's namespace) obeyed; "": any
+max_stamp_ahead: 1.0         # s: realtime: a command stamped further ahead of the clock is rejected (counted)
+max_stamp_age: 10.0          # s: realtime: a command stamped longer ago is rejected (counted)
 wait_for_command: true       # realtime: hold the start pose until the first command arrives
 lockstep_command_wait: 5.0   # s (wall): lockstep: no answer within this -> error and stop
 lockstep_resend: 0.25        # s (wall): lockstep: send the state again after this long without an answer

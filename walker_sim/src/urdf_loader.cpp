@@ -5,8 +5,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <fstream>
 #include <sstream>
+
+#include "walker_control/xml_limits.h"
 
 namespace walker_sim {
 namespace {
@@ -132,6 +133,11 @@ void readKnee(const urdf::JointConstSharedPtr& knee, LegParameters* leg) {
 }  // namespace
 
 WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml) {
+  // Size, depth and text before urdfdom sees it: its XML parser recurses once per element level
+  // (a robot_description nested ~40,000 deep overflows the stack) and reads past the end of
+  // truncated text.
+  const std::string refused = walker_control::checkXmlText(urdf_xml);
+  if (!refused.empty()) throw UrdfError(refused);
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
   if (!model) throw UrdfError("robot description is not a valid URDF (urdfdom could not parse it)");
   const urdf::ModelInterface& m = *model;
@@ -170,11 +176,14 @@ WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml) {
 }
 
 WalkerParameters loadWalkerFromUrdfFile(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw UrdfError("cannot open URDF file '" + path + "'");
-  std::stringstream text;
-  text << file.rdbuf();
-  return loadWalkerFromUrdfString(text.str());
+  std::string text;
+  const std::string why = walker_control::readTextFile(path, walker_control::kXmlMaxBytes, &text);
+  if (!why.empty()) throw UrdfError("URDF file '" + path + "': " + why);
+  try {
+    return loadWalkerFromUrdfString(text);
+  } catch (const UrdfError& e) {
+    throw UrdfError("URDF file '" + path + "': " + e.what());
+  }
 }
 
 }  // namespace walker_sim

@@ -2,6 +2,10 @@
 // link or joint.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -109,8 +113,60 @@ TEST(UrdfLoader, RefusesNonPhysicalInertials) {
       << refusal(not_definite);
   const std::string triangle = edit(xml, anchor, "izz=\"", "izz=\"9");
   EXPECT_NE(refusal(triangle).find("triangle inequality"), std::string::npos) << refusal(triangle);
+  // Truncated text never reaches urdfdom (TinyXML would read past its end).
   EXPECT_EQ(refusal("<robot"),
+            "not well-formed XML at line 1, column 1: start tag <robot not closed");
+  EXPECT_EQ(refusal("<robot name=\"w\"/>"),
             "robot description is not a valid URDF (urdfdom could not parse it)");
+}
+
+// A robot_description nested 100000 deep overflowed the stack in urdfdom's XML parser (the
+// simulator node and the driver crashed with SIGSEGV on it); now it is refused with UrdfError,
+// which the nodes report as a fatal error naming the parameter.
+TEST(UrdfLoader, RefusesDeepNestingWithoutCrashing) {
+  std::string deep = "<robot name=\"w\">";
+  for (int i = 0; i < 100000; ++i) deep += "<a>";
+  for (int i = 0; i < 100000; ++i) deep += "</a>";
+  deep += "</robot>";
+  EXPECT_EQ(refusal(deep), "XML nested 100001 deep (at most 64 allowed; level 65 at line 1)");
+  // The same levels hidden from a plain tag count behind an entity TinyXML reads up to ';'.
+  const std::string hidden = "<robot name=\"w\">&#<!--#65;" + deep + "--></robot>";
+  EXPECT_NE(refusal(hidden), "");
+  // Within the limit it goes on to urdfdom as before.
+  const std::string xml = readFile(urdfPath("walker_uniform.urdf"));
+  EXPECT_EQ(
+      refusal(edit(xml, "<robot", ">", "><!-- padding: " + std::string(500000, '-') + " -->")), "");
+  EXPECT_EQ(refusal(edit(xml, "<robot", ">", "><!--" + std::string(1 << 20, ' ') + "-->")),
+            std::to_string(xml.size() + (1 << 20) + 7) + " bytes (at most 1048576 allowed)");
+}
+
+TEST(UrdfLoader, RefusesFilesThatAreNotSmallRegularFiles) {
+  auto fileRefusal = [](const std::string& path) {
+    try {
+      loadWalkerFromUrdfFile(path);
+    } catch (const UrdfError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  // /dev/zero: the old reader read it forever, its memory growing without limit.
+  EXPECT_EQ(fileRefusal("/dev/zero"),
+            "URDF file '/dev/zero': not a regular file (a character device)");
+  EXPECT_EQ(fileRefusal("/tmp"), "URDF file '/tmp': not a regular file (a directory)");
+  EXPECT_EQ(fileRefusal("/nonexistent/walker.urdf"),
+            "URDF file '/nonexistent/walker.urdf': No such file or directory");
+  char dir[] = "/tmp/walker_urdf_loader_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string big = std::string(dir) + "/big.urdf";
+  {
+    const std::string xml = readFile(urdfPath("walker_uniform.urdf"));
+    std::ofstream f(big);
+    f << edit(xml, "<robot", ">", "><!--" + std::string(2 << 20, ' ') + "-->");
+  }
+  EXPECT_EQ(fileRefusal(big),
+            "URDF file '" + big + "': larger than 1048576 bytes (at most 1048576 allowed)");
+  std::remove(big.c_str());
+  rmdir(dir);
 }
 
 }  // namespace walker_sim::test

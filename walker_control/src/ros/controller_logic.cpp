@@ -5,9 +5,14 @@
 #include <cmath>
 #include <sstream>
 
+#include "walker_control/xml_limits.h"
+
 namespace walker_control {
 std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
                                  double* outer_rad) {
+  // Size, depth and text first: urdfdom's XML parser overflows the stack on deep nesting.
+  const std::string refused = checkXmlText(urdf_xml);
+  if (!refused.empty()) return refused;
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
   if (!model) return "the URDF does not parse";
   const char* names[2] = {kInnerKneeJoint, kOuterKneeJoint};
@@ -27,6 +32,19 @@ std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
     *out[i] = joint->limits->lower;
   }
   return "";
+}
+
+std::string checkTunables(double k_nm_per_rad, double max_torque_nm) {
+  std::ostringstream s;
+  if (!(std::isfinite(k_nm_per_rad) && k_nm_per_rad >= kMinGainNmPerRad &&
+        k_nm_per_rad <= kMaxGainNmPerRad))
+    s << "k = " << k_nm_per_rad << " is out of range: allowed [" << kMinGainNmPerRad << ", "
+      << kMaxGainNmPerRad << "] N m/rad";
+  if (!(std::isfinite(max_torque_nm) && max_torque_nm > kMinMaxTorqueNm &&
+        max_torque_nm <= kMaxMaxTorqueNm))
+    s << (s.tellp() > 0 ? "; " : "") << "max_torque = " << max_torque_nm
+      << " is out of range: allowed (" << kMinMaxTorqueNm << ", " << kMaxMaxTorqueNm << "] N m";
+  return s.str();
 }
 
 ControllerLogic::ControllerLogic(const ControllerOptions& options)
@@ -53,6 +71,18 @@ bool ControllerLogic::compute(double true_theta3_rad, HipCommand* command) {
   answered_stamp_ = last_stamp_;
   ++counters_.commands;
   return true;
+}
+
+bool ControllerLogic::onJointState(const sensor_msgs::JointState& msg, const ros::Time& now,
+                                   HipCommand* command, std::string* why) {
+  const StampVerdict verdict = checkStamp(msg.header.stamp, now, options_.stamp_window);
+  if (!stampAccepted(verdict)) {
+    ++counters_.rejected[static_cast<int>(JointStateError::kStampOutOfRange)];
+    if (why)
+      *why = "JointState " + describeStamp(msg.header.stamp, now, options_.stamp_window, verdict);
+    return false;
+  }
+  return onJointState(msg, command, why);
 }
 
 bool ControllerLogic::onJointState(const sensor_msgs::JointState& msg, HipCommand* command,

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "walker_control/ros/master_watch.h"
 #include "walker_control/ros/param_checks.h"
 
 namespace walker_control {
@@ -21,12 +22,17 @@ ControllerNodelet::~ControllerNodelet() {
 bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* error) {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   ParamChecker p(pnh);
-  options->law.gain_nm_per_rad = p.number("k", 6.0, 0.0, 15.0, "N m/rad");
-  options->law.max_torque_nm = p.number("max_torque", 20.0, 0.0, 100.0, "N m", ParamChecker::kOpen);
+  options->law.gain_nm_per_rad = p.number("k", 6.0, kMinGainNmPerRad, kMaxGainNmPerRad, "N m/rad");
+  options->law.max_torque_nm =
+      p.number("max_torque", 20.0, kMinMaxTorqueNm, kMaxMaxTorqueNm, "N m", ParamChecker::kOpen);
   const std::string source = p.choice("theta3_source", "estimate", {"estimate", "ground_truth"});
   options->law.theta3_source =
       source == "ground_truth" ? Theta3Source::kGroundTruth : Theta3Source::kEstimate;
   state_timeout_s_ = p.number("state_timeout", 0.05, 0.0, 10.0, "s", ParamChecker::kOpen);
+  options->stamp_window.max_ahead_s =
+      p.number("max_stamp_ahead", 10.0, 0.0, 3600.0, "s", ParamChecker::kOpen);
+  options->stamp_window.max_age_s =
+      p.number("max_stamp_age", 60.0, 0.0, 1e6, "s", ParamChecker::kOpen);
   options->phase.free_above_rad =
       p.number("knee_free_above", 0.02, 0.0, 0.5, "rad", ParamChecker::kOpen);
   options->phase.locked_below_rad = p.number("knee_locked_below", 0.005, 0.0, 0.5, "rad",
@@ -93,6 +99,7 @@ void ControllerNodelet::onInit() {
                                          &ControllerNodelet::watchdog, this);
   diagnostics_timer_ = nh.createSteadyTimer(
       ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->force_update(); });
+  MasterWatch::instance();  // reports a lost master, registers again
 
   NODELET_INFO(
       "walker_control: k = %.3f N m/rad, max torque %.2f N m, theta3 from %s, knee stoppers "
@@ -116,7 +123,7 @@ void ControllerNodelet::jointStateCallback(const sensor_msgs::JointState::ConstP
   bool due;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    due = logic_->onJointState(*msg, &command, &why);
+    due = logic_->onJointState(*msg, ros::Time::now(), &command, &why);
     if (why.empty()) {
       last_state_time_ = ros::SteadyTime::now();
       if (stale_) NODELET_INFO("walker_control: joint states are back");
@@ -145,6 +152,20 @@ void ControllerNodelet::walkerStateCallback(const walker_msgs::WalkerState::Cons
 
 void ControllerNodelet::reconfigure(ControllerConfig& config, uint32_t) {
   std::lock_guard<std::mutex> lock(mutex_);
+  const std::string why = checkTunables(config.k, config.max_torque);
+  if (!why.empty()) {
+    // Refused whole: the old values stay, and the server reports them back as the config.
+    const SelfExcitationConfig& law = logic_->law().config();
+    ++reconfigure_refusals_;
+    last_refusal_ = why;
+    last_refusal_time_ = ros::SteadyTime::now();
+    NODELET_ERROR(
+        "walker_control: reconfigure refused (%s): k stays %.3f N m/rad, max torque %.2f N m",
+        why.c_str(), law.gain_nm_per_rad, law.max_torque_nm);
+    config.k = law.gain_nm_per_rad;
+    config.max_torque = law.max_torque_nm;
+    return;
+  }
   logic_->setGain(config.k);
   logic_->setMaxTorque(config.max_torque);
   NODELET_INFO("walker_control: k = %.3f N m/rad, max torque %.2f N m", config.k,
@@ -182,6 +203,10 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for joint states");
   else if (rejected > last_rejected_)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "rejecting malformed inputs");
+  else if (reconfigure_refusals_ > 0 &&
+           (ros::SteadyTime::now() - last_refusal_time_).toSec() < kRefusalShownS)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "reconfigure refused: " + last_refusal_);
   else
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
   last_rejected_ = rejected;
@@ -202,6 +227,8 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   status.add("rejected: walker state", c.rejected_walker_states);
   status.add("unpaired joint states (ground truth)", c.unpaired);
   status.add("stale episodes", stale_count_);
+  status.add("reconfigure refusals", reconfigure_refusals_);
+  status.add("last reconfigure refusal", last_refusal_.empty() ? "none" : last_refusal_);
 }
 
 }  // namespace walker_control

@@ -18,6 +18,8 @@ const char* jointStateErrorName(JointStateError error) {
       return "size mismatch";
     case JointStateError::kNonFinite:
       return "non-finite value";
+    case JointStateError::kStampOutOfRange:
+      return "stamp out of range";
     case JointStateError::kCount:
       break;
   }

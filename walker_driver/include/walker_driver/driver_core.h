@@ -99,8 +99,9 @@ struct DriverConfig {
   // Send Enable by itself when the device is disabled, no e-stop is latched and a controller is
   // there (a fresh command): once, and again whenever the device went off by itself (a device
   // timeout, a reconnection, its watchdog, a reboot), never against the operator's disable or
-  // e-stop (until the next enable). It also clears a command_timeout fault (the device's
-  // watchdog: a link hiccup whose cause is gone), never another fault.
+  // e-stop (until the next enable), never after the device's e-stop (its circuit opened: after
+  // its release only an explicit enable brings torque back). It also clears a command_timeout
+  // fault (the device's watchdog: a link hiccup whose cause is gone), never another fault.
   bool auto_enable = false;
 
   // Empty when valid, else one line naming the first bad field and its allowed range.
@@ -126,6 +127,7 @@ struct DriverCounters {
   std::uint64_t commands = 0;               // HipTorque commands received
   std::uint64_t commands_nan = 0;           // NaN or infinite: replaced by zero
   std::uint64_t commands_out_of_range = 0;  // |torque| > reject_torque: replaced by zero
+  std::uint64_t commands_bad_stamp = 0;     // stamp out of its window: not applied (dropped)
   std::uint64_t commands_clamped = 0;       // saturated at max_torque
   std::uint64_t commands_rate_limited = 0;  // frames whose torque the rate limit held back
   std::uint64_t command_timeouts = 0;  // episodes: no command for command_timeout while enabled
@@ -145,8 +147,9 @@ struct DriverSnapshot {
   bool device_alive = false;
   bool want_enabled = false;
   bool host_estop = false;
-  bool have_command = false;   // a command arrived since the start
-  bool command_fresh = false;  // the newest command is younger than the timeout
+  bool enable_required = false;  // after an e-stop (or ~disable): only an enable restores torque
+  bool have_command = false;     // a command arrived since the start
+  bool command_fresh = false;    // the newest command is younger than the timeout
   bool request_pending = false;
   std::uint16_t device_status = 0;
   std::uint16_t device_faults = 0;
@@ -190,6 +193,10 @@ class DriverCore {
 
   // ---- Commands (walker_msgs/HipTorque.torque_nm, N m on the inner leg about `hip`).
   void onCommand(double torque_nm, double now_s);
+  // A command the node refused for its stamp (out of the window, malformed): counted, never
+  // applied, and not a sign of the controller's life: the torque of the last accepted command
+  // holds until its command timeout, then zero.
+  void onCommandStampRejected();
 
   // The wire bytes due now (TorqueCommand, Enable/Disable, Heartbeat); call after onBytes,
   // after onCommand and whenever nextWakeup() has come. capacity >= kPollBufferSize.
@@ -283,7 +290,9 @@ class DriverCore {
   // host intent
   bool want_enabled_ = false;
   bool host_estop_ = false;
-  bool host_off_ = false;  // the operator disabled (or e-stopped): no auto_enable until an enable
+  // The operator disabled, or an e-stop (the host's or the device's circuit) opened: no
+  // auto_enable until an explicit enable (requestEnable).
+  bool host_off_ = false;
   Request request_;
   std::uint32_t next_request_id_ = 0;
   std::array<std::pair<std::uint32_t, RequestStatus>, 8> history_{};  // the latest requests

@@ -9,6 +9,12 @@
 // I/O thread through a mailbox (a mutex-guarded queue and an eventfd that wakes the I/O thread's
 // ppoll), so the core is never shared; diagnostics run on the global queue and ask the I/O thread
 // for a snapshot.
+//
+// Commands are obeyed from one source (command_source, by default the controller: walker_control
+// resolved in the driver's namespace; walker_control/ros/command_source.h), the others are
+// rejected and counted; a command's stamp is judged with total arithmetic
+// (walker_control/ros/stamp_checks.h: no ros::Duration, which throws beyond 32-bit seconds), and
+// one out of its window is counted and never applied.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <poll.h>
 #include <pthread.h>
@@ -20,7 +26,10 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 #include <walker_control/ros/callback_queues.h>
+#include <walker_control/ros/command_source.h>
+#include <walker_control/ros/master_watch.h>
 #include <walker_control/ros/param_checks.h>
+#include <walker_control/ros/stamp_checks.h>
 #include <walker_msgs/HipTorque.h>
 
 #include <atomic>
@@ -92,13 +101,66 @@ std::string ms(double seconds) {
 
 }  // namespace
 
+// A command's stamp (the JointState stamp the controller answers: this driver's own clock) may
+// lie at most this far before / after the driver's clock when the command arrives.
+constexpr double kDefaultMaxCommandStampAgeS = 1.0;
+constexpr double kDefaultMaxCommandStampAheadS = 0.1;
+
 struct NodeOptions {
   std::string port;
   int baud = protocol::kDefaultBaudRate;
   double reconnect_period_s = 0.5;
   bool publish_outer_knee_right = true;
+  // The caller ids obeyed on walker/hip_torque; empty: every publisher (unsafe).
+  std::vector<std::string> command_sources;
+  walker_control::StampWindow command_stamp_window;
   DriverConfig core;
 };
+
+// command_source: a node name, a list of node names (resolved in the driver's namespace, as
+// caller ids are full names), or '' for every publisher. Default: walker_control.
+std::vector<std::string> loadCommandSources(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
+                                            walker_control::ParamChecker* p) {
+  const std::string kName = "command_source";
+  std::vector<std::string> names;
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.hasParam(kName)) {
+    names.push_back("walker_control");
+  } else if (pnh.getParam(kName, v)) {
+    const char* kUse = "must be a node name, a list of node names, or '' (every publisher)";
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+      const std::string x = static_cast<std::string>(v);
+      if (!x.empty()) {
+        names.push_back(x);
+      }
+    } else if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) {
+      if (v.size() == 0) {
+        p->fail(kName,
+                "is an empty list, which would obey no publisher: name the controller, or "
+                "'' for every publisher");
+      }
+      for (int i = 0; i < v.size(); ++i) {
+        if (v[i].getType() != XmlRpc::XmlRpcValue::TypeString ||
+            static_cast<std::string>(v[i]).empty()) {
+          p->fail(kName, std::string("[") + std::to_string(i) + "] " + kUse);
+        } else {
+          names.push_back(static_cast<std::string>(v[i]));
+        }
+      }
+    } else {
+      p->fail(kName, kUse);
+    }
+  }
+  std::vector<std::string> resolved;
+  for (const auto& n : names) {
+    try {
+      resolved.push_back(nh.resolveName(n));
+    } catch (const ros::InvalidNameException& e) {
+      p->fail(kName, "names '" + n + "', which is not a valid node name: " + e.what());
+    }
+  }
+  return resolved;
+}
 
 // Reads and checks every private parameter (walker_control::ParamChecker: the resolved name,
 // the value and the allowed range for each bad one). False: *error has one line per problem.
@@ -116,6 +178,11 @@ bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std:
   }
   o->reconnect_period_s = p.number("reconnect_period", 0.5, 0.01, 60.0, "s");
   o->publish_outer_knee_right = p.boolean("publish_outer_knee_right", true);
+  o->command_sources = loadCommandSources(nh, pnh, &p);
+  o->command_stamp_window.max_age_s = p.number("max_command_stamp_age", kDefaultMaxCommandStampAgeS,
+                                               0.0, 3600.0, "s", ParamChecker::kOpen);
+  o->command_stamp_window.max_ahead_s =
+      p.number("max_command_stamp_ahead", kDefaultMaxCommandStampAheadS, 0.0, 3600.0, "s");
 
   DriverConfig& c = o->core;
   c.command_timeout_s = p.number("command_timeout", kDefaultCommandTimeoutS, kCommandLinkMarginS,
@@ -198,6 +265,9 @@ bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std:
     }
   }
   for (const auto& name : p.unknownParameters()) {
+    if (name == pnh.resolveName("command_source")) {
+      continue;  // read by loadCommandSources (a string or a list)
+    }
     ROS_WARN("walker_driver: unknown parameter %s (ignored; a typo?)", name.c_str());
   }
   *error = p.errorText();
@@ -207,7 +277,12 @@ bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std:
 class DriverNode {
  public:
   DriverNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeOptions& options)
-      : nh_(nh), pnh_(pnh), options_(options), core_(options.core), updater_(nh, pnh) {}
+      : nh_(nh),
+        pnh_(pnh),
+        options_(options),
+        core_(options.core),
+        updater_(nh, pnh),
+        source_gate_(options.command_sources) {}
 
   ~DriverNode() { stop(); }
 
@@ -226,10 +301,11 @@ class DriverNode {
     joint_msg_.effort.resize(joint_msg_.name.size());
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
 
-    ros::SubscribeOptions so = ros::SubscribeOptions::create<walker_msgs::HipTorque>(
-        "walker/hip_torque", 10,
-        [this](const walker_msgs::HipTorque::ConstPtr& m) { onCommand(m); }, ros::VoidPtr(),
-        &command_queue_);
+    // A MessageEvent callback: the publisher's caller id decides whether the command is obeyed.
+    ros::SubscribeOptions so;
+    so.initByFullCallbackType<const CommandEvent&>("walker/hip_torque", 10,
+                                                   [this](const CommandEvent& e) { onCommand(e); });
+    so.callback_queue = &command_queue_;
     so.transport_hints = ros::TransportHints().tcpNoDelay();
     command_sub_ = nh_.subscribe(so);
 
@@ -273,6 +349,18 @@ class DriverNode {
         options_.core.device_timeout_s, options_.core.max_torque_nm,
         options_.core.max_torque_rate_nm_per_s, options_.core.units.gear_ratio,
         options_.core.units.torque_constant_nm_per_a, options_.core.auto_enable ? "on" : "off");
+    if (options_.command_sources.empty()) {
+      ROS_WARN(
+          "walker_driver: %s is '': commands from EVERY publisher of %s are obeyed (unsafe: a "
+          "second publisher drives the hip)",
+          pnh_.resolveName("command_source").c_str(), command_sub_.getTopic().c_str());
+    } else {
+      ROS_INFO(
+          "walker_driver: obeying %s from %s only; command stamps from %.3f s old to %.3f s "
+          "ahead",
+          command_sub_.getTopic().c_str(), source_gate_.allowedText().c_str(),
+          options_.command_stamp_window.max_age_s, options_.command_stamp_window.max_ahead_s);
+    }
     return true;
   }
 
@@ -290,9 +378,12 @@ class DriverNode {
   }
 
  private:
+  using CommandEvent = ros::MessageEvent<walker_msgs::HipTorque const>;
+
   struct PendingCommand {
     double torque_nm;
     double received_s;
+    bool stamp_rejected;  // counted by the core, not applied
   };
 
   void wake() {
@@ -319,18 +410,50 @@ class DriverNode {
     return result.get();
   }
 
-  void onCommand(const walker_msgs::HipTorque::ConstPtr& msg) {
+  // roscpp's poll thread (inline). Only the command source is obeyed; a stamp out of its
+  // window (or malformed) is counted and not applied. Never throws: the stamp arithmetic is on
+  // 64-bit nanoseconds (stamp_checks.h), not ros::Duration.
+  void onCommand(const CommandEvent& event) {
     const double now = steadyNow();
     const ros::Time ros_now = ros::Time::now();
+    const walker_msgs::HipTorque::ConstPtr msg = event.getConstMessage();
+    const std::string& source = event.getPublisherName();
+    double age_s = 0.0;
+    const walker_control::StampVerdict verdict = walker_control::checkStamp(
+        msg->header.stamp, ros_now, options_.command_stamp_window, &age_s);
+    bool foreign = false;
+    bool bad_stamp = false;
+    std::uint64_t foreign_count = 0;
     {
       std::lock_guard<std::mutex> lock(mailbox_mutex_);
-      commands_.push_back({msg->torque_nm, now});
-      if (!msg->header.stamp.isZero()) {
-        const double loop = (ros_now - msg->header.stamp).toSec();
-        if (loop >= 0.0 && loop < 1.0) {
-          controller_loop_.add(loop);  // JointState stamp (frame arrival) -> command arrival
+      if (!source_gate_.accept(source)) {
+        foreign = true;
+        foreign_count = source_gate_.rejected();
+      } else if (!walker_control::stampAccepted(verdict)) {
+        bad_stamp = true;
+        commands_.push_back({0.0, now, true});
+      } else {
+        commands_.push_back({msg->torque_nm, now, false});
+        if (verdict == walker_control::StampVerdict::kInWindow && age_s >= 0.0 && age_s < 1.0) {
+          controller_loop_.add(age_s);  // JointState stamp (frame arrival) -> command arrival
         }
       }
+    }
+    if (foreign) {
+      ROS_WARN_THROTTLE(1.0,
+                        "walker_driver: rejected a %s command from %s (obeying only %s: "
+                        "~command_source); %llu rejected so far",
+                        command_sub_.getTopic().c_str(), source.c_str(),
+                        source_gate_.allowedText().c_str(),
+                        static_cast<unsigned long long>(foreign_count));
+      return;
+    }
+    if (bad_stamp) {
+      ROS_WARN_THROTTLE(1.0, "walker_driver: rejected a %s command from %s (not applied): %s",
+                        command_sub_.getTopic().c_str(), source.c_str(),
+                        walker_control::describeStamp(msg->header.stamp, ros_now,
+                                                      options_.command_stamp_window, verdict)
+                            .c_str());
     }
     wake();
   }
@@ -340,7 +463,11 @@ class DriverNode {
     {
       std::lock_guard<std::mutex> lock(mailbox_mutex_);
       for (const auto& c : commands_) {
-        core_.onCommand(c.torque_nm, c.received_s);
+        if (c.stamp_rejected) {
+          core_.onCommandStampRejected();
+        } else {
+          core_.onCommand(c.torque_nm, c.received_s);
+        }
       }
       commands_.clear();
       jobs.swap(jobs_);
@@ -630,16 +757,47 @@ class DriverNode {
         }
         break;
       case DriverState::kConnectedDisabled:
-        st.summary(DiagnosticStatus::OK, s.request_pending ? "connected, disabled (request pending)"
-                                                           : "connected, disabled (~enable)");
+        st.summary(DiagnosticStatus::OK,
+                   s.request_pending ? "connected, disabled (request pending)"
+                   : s.enable_required && options_.core.auto_enable
+                       ? "connected, disabled (~enable: after an e-stop or ~disable auto_enable "
+                         "waits for it)"
+                       : "connected, disabled (~enable)");
         break;
     }
     if (c.commands_nan + c.commands_out_of_range > last_rejected_) {
       st.mergeSummary(DiagnosticStatus::WARN, "rejected NaN or out-of-range commands (zeroed)");
     }
     last_rejected_ = c.commands_nan + c.commands_out_of_range;
+    if (c.commands_bad_stamp > last_bad_stamps_) {
+      st.mergeSummary(DiagnosticStatus::WARN,
+                      "rejected commands with a stamp out of range (not applied)");
+    }
+    last_bad_stamps_ = c.commands_bad_stamp;
+    // The command source: a second publisher, and commands from a foreign one.
+    const std::uint32_t publishers = command_sub_.getNumPublishers();
+    std::uint64_t foreign = 0;
+    std::string last_foreign;
+    {
+      std::lock_guard<std::mutex> lock(mailbox_mutex_);
+      foreign = source_gate_.rejected();
+      last_foreign = source_gate_.lastForeignSource();
+    }
+    if (publishers > 1) {
+      st.mergeSummary(DiagnosticStatus::WARN, std::to_string(publishers) + " publishers on " +
+                                                  command_sub_.getTopic() + " (obeying only " +
+                                                  source_gate_.allowedText() + ")");
+      ROS_WARN_THROTTLE(10.0, "walker_driver: %u publishers on %s (obeying only %s)", publishers,
+                        command_sub_.getTopic().c_str(), source_gate_.allowedText().c_str());
+    }
+    if (foreign > last_foreign_) {
+      st.mergeSummary(DiagnosticStatus::WARN,
+                      "rejected commands from a foreign source (" + last_foreign + ")");
+    }
+    last_foreign_ = foreign;
     st.add("state", stateName(s.state));
     st.add("host e-stop latched", s.host_estop);
+    st.add("enable required (after an e-stop or disable)", s.enable_required);
     st.add("device status", statusNames(s.device_status));
     st.add("device faults", faultNames(s.device_faults));
     st.add("command fresh", s.command_fresh);
@@ -648,6 +806,13 @@ class DriverNode {
     st.add("commands received", c.commands);
     st.add("commands rejected: NaN", c.commands_nan);
     st.add("commands rejected: out of range", c.commands_out_of_range);
+    st.add("commands rejected: stamp out of range", c.commands_bad_stamp);
+    st.add("commands rejected: foreign source", foreign);
+    st.add("last foreign source", last_foreign.empty() ? std::string("none") : last_foreign);
+    st.add("command source", source_gate_.allowedText());
+    st.add("command publishers", publishers);
+    st.add("max command stamp age (s)", options_.command_stamp_window.max_age_s);
+    st.add("max command stamp ahead (s)", options_.command_stamp_window.max_ahead_s);
     st.add("commands clamped at max_torque", c.commands_clamped);
     st.add("torque frames rate-limited", c.commands_rate_limited);
     st.add("max torque (N m)", options_.core.max_torque_nm);
@@ -754,15 +919,18 @@ class DriverNode {
   std::atomic<std::uint64_t> tx_overflows_{0};
   int event_fd_ = -1;
 
-  std::mutex mailbox_mutex_;  // guards the three below
+  std::mutex mailbox_mutex_;  // guards the five below
   std::vector<PendingCommand> commands_;
   std::vector<std::function<void(double)>> jobs_;
   std::string port_error_;
   LatencyWindow controller_loop_;
+  walker_control::CommandSourceGate source_gate_;  // its allowed list is constant
 
   // diagnostics thread only
   protocol::DecoderStats last_link_;
   std::uint64_t last_rejected_ = 0;
+  std::uint64_t last_bad_stamps_ = 0;
+  std::uint64_t last_foreign_ = 0;
 };
 
 }  // namespace walker_driver
@@ -782,6 +950,7 @@ int main(int argc, char** argv) {
     ROS_FATAL("walker_driver: %s", error.c_str());
     return 1;
   }
+  walker_control::MasterWatch::instance();  // reports a lost master, registers again
   ros::spin();
   node.stop();
   return 0;

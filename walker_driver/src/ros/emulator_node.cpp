@@ -16,6 +16,7 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <unistd.h>
+#include <walker_control/ros/master_watch.h>
 #include <walker_control/ros/param_checks.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/WalkerState.h>
@@ -655,6 +656,7 @@ int main(int argc, char** argv) {
       ROS_FATAL("walker_emulator: %s", error.c_str());
       return 1;
     }
+    walker_control::MasterWatch::instance();  // reports a lost master, registers again
     ros::spin();
     node.stop();
   } catch (const std::exception& e) {

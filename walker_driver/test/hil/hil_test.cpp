@@ -23,6 +23,7 @@
 #include <walker_msgs/WalkerState.h>
 #include <xmlrpcpp/XmlRpc.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -30,6 +31,8 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -163,6 +166,19 @@ class Observer {
   }
 
   std::vector<ros::Subscriber> subs_;
+};
+
+// Runs f when the scope ends, also on an ASSERT's early return (callbacks that capture a test's
+// locals, a thread to join).
+class ScopeExit {
+ public:
+  explicit ScopeExit(std::function<void()> f) : f_(std::move(f)) {}
+  ~ScopeExit() { f_(); }
+  ScopeExit(const ScopeExit&) = delete;
+  ScopeExit& operator=(const ScopeExit&) = delete;
+
+ private:
+  std::function<void()> f_;
 };
 
 const char* kDriver = "walker_driver";
@@ -493,6 +509,212 @@ TEST_F(Hil, Services) {
   EXPECT_LT(std::fabs(obs_.last_hip_position), 0.05);
 }
 
+// A HipTorque stamped 4e9 s (beyond what ros::Duration holds from now: the driver computed now -
+// stamp with it, which threw out of the callback and ended the process), one with nsec >= 1e9
+// and one from 1970: the driver stays alive, rejects and counts them (not applied), and the walk
+// goes on. hil_hostile_stamp.test lets this node publish commands (command_source), so that the
+// stamp check, not the source gate, is what rejects them.
+TEST_F(Hil, HostileStamp) {
+  waitEnabled();
+  walk(2, 30.0);
+  const int pid = pidOfNode("/walker_driver");
+  ASSERT_GT(pid, 0);
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 10);
+  ASSERT_TRUE(obs_.waitFor(10.0, [&] { return pub.getNumSubscribers() >= 1; }))
+      << "the driver does not subscribe to this node's commands";
+  double received0;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    received0 = obs_.number(kDriver, "safety", "commands received");
+    EXPECT_EQ(obs_.number(kDriver, "safety", "commands rejected: stamp out of range"), 0.0);
+  }
+  walker_msgs::HipTorque m;
+  m.torque_nm = 5.0;
+  m.header.stamp.sec = 4000000000u;  // ~2096: now - stamp is beyond 32-bit seconds
+  pub.publish(m);
+  m.header.stamp = ros::Time::now();
+  m.header.stamp.nsec = 1500000000u;  // malformed
+  pub.publish(m);
+  m.header.stamp = ros::Time(1, 0);  // 1970
+  pub.publish(m);
+  ASSERT_TRUE(obs_.waitFor(5.0,
+                           [this] {
+                             return obs_.number(kDriver, "safety",
+                                                "commands rejected: stamp out of range") >= 3.0;
+                           }))
+      << "driver: " << obs_.describe(kDriver, "safety");
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    EXPECT_EQ(obs_.number(kDriver, "safety", "commands rejected: stamp out of range"), 3.0);
+    EXPECT_EQ(obs_.number(kDriver, "safety", "commands rejected: foreign source"), 0.0);
+    EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
+    EXPECT_TRUE(obs_.messageHas(kDriver, "safety", "stamp out of range"))
+        << obs_.describe(kDriver, "safety");
+    EXPECT_GT(obs_.number(kDriver, "safety", "commands received"), received0);
+  }
+  // Alive (the same process), publishing, and the controller's commands still drive the walk.
+  EXPECT_EQ(pidOfNode("/walker_driver"), pid);
+  std::uint64_t joint_states0;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    joint_states0 = obs_.joint_states;
+  }
+  walk(3, 30.0);
+  std::lock_guard<std::mutex> lock(obs_.m);
+  EXPECT_GT(obs_.joint_states, joint_states0 + 1000);
+}
+
+// A second publisher of walker/hip_torque at 1 kHz with 40 N m beside the controller: the driver
+// obeys only the controller (command_source), so the device's current never reflects it; the
+// rejected commands are counted and the diagnostics report the second publisher.
+TEST_F(Hil, SecondPublisher) {
+  waitEnabled();
+  walk(2, 30.0);
+  constexpr double kForeignNm = 40.0;
+  const std::string self = ros::this_node::getName();
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 100);
+  // Subscribed by the driver and by this node's own observer.
+  ASSERT_TRUE(obs_.waitFor(10.0, [&] { return pub.getNumSubscribers() >= 2; }))
+      << "the driver does not subscribe to this node's commands";
+  double max_controller_nm = 0.0;  // from now on, the controller's commands
+  double max_applied_nm = 0.0;     // while the second publisher runs, the device's torque
+  std::uint64_t truths = 0;
+  std::atomic<bool> foreign_on{false};
+  std::atomic<std::uint64_t> published{0};
+  std::thread second;
+  const ScopeExit cleanup([&] {
+    foreign_on = false;
+    if (second.joinable()) second.join();
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_command = nullptr;
+    obs_.on_truth = nullptr;
+  });
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_command = [&](const walker_msgs::HipTorque& c, double) {
+      if (c.torque_nm != kForeignNm)
+        max_controller_nm = std::max(max_controller_nm, std::fabs(c.torque_nm));
+    };
+    obs_.on_truth = [&](const walker_msgs::WalkerState& t) {
+      if (!foreign_on) return;
+      max_applied_nm = std::max(max_applied_nm, std::fabs(t.hip_torque_nm));
+      ++truths;
+    };
+  }
+  // The device's torque is compared with the controller's commands from 0.1 s before the second
+  // publisher starts (the torque applied at its start answers commands sent just before).
+  std::uint64_t commands0;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    commands0 = obs_.commands;
+  }
+  ASSERT_TRUE(obs_.waitFor(5.0, [&] { return obs_.commands >= commands0 + 100; }))
+      << "the controller does not publish";
+  foreign_on = true;
+  second = std::thread([&] {
+    walker_msgs::HipTorque m;
+    m.torque_nm = kForeignNm;
+    auto next = std::chrono::steady_clock::now();
+    while (foreign_on && ros::ok()) {
+      m.header.stamp = ros::Time::now();  // in the window: only the source gate rejects it
+      pub.publish(m);
+      ++published;
+      next += std::chrono::milliseconds(1);  // 1 kHz pacing, not a synchronisation
+      std::this_thread::sleep_until(next);
+    }
+  });
+  walk(3, 30.0);  // the walk goes on beside it
+  const bool reported = obs_.waitFor(5.0, [&] {
+    return obs_.number(kDriver, "safety", "commands rejected: foreign source") >= 1000.0 &&
+           obs_.messageHas(kDriver, "safety", "publishers on");
+  });
+  foreign_on = false;
+  second.join();
+  std::lock_guard<std::mutex> lock(obs_.m);
+  ROS_INFO(
+      "hil: second publisher: %llu commands of %.0f N m; the device's torque at most %.3f N m, "
+      "the controller's commands at most %.3f N m (%llu ground-truth samples); driver: %s",
+      static_cast<unsigned long long>(published.load()), kForeignNm, max_applied_nm,
+      max_controller_nm, static_cast<unsigned long long>(truths),
+      obs_.describe(kDriver, "safety").c_str());
+  RecordProperty("max_applied_torque_mnm", static_cast<int>(std::lround(max_applied_nm * 1e3)));
+  RecordProperty("max_controller_torque_mnm",
+                 static_cast<int>(std::lround(max_controller_nm * 1e3)));
+  EXPECT_TRUE(reported) << obs_.describe(kDriver, "safety");
+  ASSERT_GT(truths, 200u);
+  ASSERT_LT(max_controller_nm, 8.0);  // below the driver's 9 N m clamp: the test can tell
+  EXPECT_LE(max_applied_nm, max_controller_nm + 0.01)
+      << "the device applied the second publisher's torque";
+  EXPECT_GE(obs_.number(kDriver, "safety", "command publishers"), 2.0);
+  EXPECT_EQ(obs_.value(kDriver, "safety", "last foreign source"), self);
+  EXPECT_EQ(obs_.status(kDriver, "safety")->level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
+}
+
+// The device's e-stop pressed and released while the controller publishes, with auto_enable:
+// the driver stays disabled with zero current (2 s here) until the operator's ~enable.
+TEST_F(Hil, EstopRelease) {
+  waitEnabled();
+  walk(1, 30.0);
+  ASSERT_TRUE(setBool("/walker_emulator/set_estop", true));
+  ASSERT_TRUE(obs_.waitFor(2.0, [this] {
+    return obs_.messageHas(kDriver, "safety", "e-stop circuit");
+  })) << obs_.describe(kDriver, "safety");
+  ASSERT_TRUE(obs_.waitFor(1.0, [this] { return obs_.last_truth.hip_torque_nm == 0.0; }));
+  // For 2 s after the release: the controller publishes, the device's current stays zero and
+  // the driver never enables.
+  double released = -1.0;  // guarded by obs_.m
+  std::uint64_t commands0;
+  int nonzero = 0;
+  double first_nonzero_s = -1.0;
+  const ScopeExit cleanup([this] {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = nullptr;
+  });
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = [&](const walker_msgs::WalkerState& t) {
+      if (released >= 0.0 && t.hip_torque_nm != 0.0 && nonzero++ == 0) {
+        first_nonzero_s = wallNow() - released;
+      }
+    };
+  }
+  ASSERT_TRUE(setBool("/walker_emulator/set_estop", false));
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    released = wallNow();
+    commands0 = obs_.commands;
+  }
+  const bool broke = obs_.waitFor(
+      2.0, [&] { return nonzero > 0 || obs_.value(kDriver, "safety", "state") == "enabled"; });
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = nullptr;
+    EXPECT_FALSE(broke) << "after the release the driver is " << obs_.describe(kDriver, "safety")
+                        << " (" << wallNow() - released << " s after it); the device applied "
+                        << "torque " << first_nonzero_s << " s after it";
+    EXPECT_EQ(nonzero, 0);
+    EXPECT_GT(obs_.commands, commands0 + 500) << "the controller did not publish";
+    EXPECT_TRUE(obs_.messageHas(kDriver, "safety", "connected, disabled"))
+        << obs_.describe(kDriver, "safety");
+    EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "connected, disabled");
+    EXPECT_EQ(obs_.value(kDriver, "safety", "enable required (after an e-stop or disable)"),
+              "True");
+  }
+  // The operator's enable brings torque back: the walk starts again.
+  std::string message;
+  ASSERT_TRUE(call("/walker_driver/enable", &message)) << message;
+  waitEnabled(5.0);
+  ASSERT_TRUE(call("/walker_emulator/reset", &message)) << message;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.failures = 0;
+  }
+  walk(2, 30.0);
+}
+
 // Section 5 in emulation (docs/reproduction.md): the robot of walker.urdf (knee offsets 2 deg),
 // heel-strike factor 0.94, 0.8 deg slope, the eq.-(10) estimate. At k = 3 (Section 5.2's "near
 // 3.0") it walks; the mean of the last 10 steps (5 of each leg) against the paper's 1.9 s,
@@ -583,15 +805,19 @@ std::string siblingExecutable(const std::string& name) {
 // and the node exits with 1 instead of limping on.
 TEST(HilParameters, BadParametersStopTheNodesWithTheirNames) {
   std::string out;
-  const int code = runNode(siblingExecutable("walker_driver_node"),
-                           {"__name:=bad_driver", "_max_torque:=-1.0", "_baud:=12345",
-                            "_heartbeat_period:=0.05", "_command_timeout:=.nan"},
-                           &out);
+  const int code =
+      runNode(siblingExecutable("walker_driver_node"),
+              {"__name:=bad_driver", "_max_torque:=-1.0", "_baud:=12345", "_heartbeat_period:=0.05",
+               "_command_timeout:=.nan", "_command_source:=5", "_max_command_stamp_age:=0"},
+              &out);
   EXPECT_EQ(code, 1) << out;
   for (const char* name : {"/bad_driver/max_torque", "/bad_driver/baud",
                            "/bad_driver/heartbeat_period", "/bad_driver/command_timeout"}) {
     EXPECT_NE(out.find(name), std::string::npos) << name << " not named in:\n" << out;
   }
+  EXPECT_NE(out.find("/bad_driver/command_source must be a node name"), std::string::npos) << out;
+  EXPECT_NE(out.find("/bad_driver/max_command_stamp_age = 0 is out of range"), std::string::npos)
+      << out;
   EXPECT_NE(out.find("allowed (0, 0.01] s"), std::string::npos) << out;
   EXPECT_NE(out.find("921600"), std::string::npos) << out;  // the supported rates are listed
 

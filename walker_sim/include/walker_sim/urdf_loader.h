@@ -15,8 +15,12 @@ class UrdfError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Throw UrdfError naming the missing or non-physical link or joint.
+// Throw UrdfError naming the missing or non-physical link or joint. The text is checked first
+// (walker_control/xml_limits.h: at most 1 MiB, nested at most 64 deep, UTF-8 text without NUL,
+// well-formed): a text that breaks a limit throws UrdfError saying which, before urdfdom parses.
 WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml);
+// The same from a file: directories, devices, FIFOs and files over 1 MiB are refused unread;
+// the message names the file.
 WalkerParameters loadWalkerFromUrdfFile(const std::string& path);
 
 }  // namespace walker_sim

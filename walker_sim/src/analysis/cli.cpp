@@ -1,11 +1,60 @@
 #include "walker_sim/analysis/cli.h"
 
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 
 namespace walker_sim {
 namespace analysis {
+namespace {
+bool isDigit(char c) { return c >= '0' && c <= '9'; }
+
+// The position after the digits from i.
+size_t digits(const std::string& t, size_t i) {
+  while (i < t.size() && isDigit(t[i])) ++i;
+  return i;
+}
+
+// from_chars takes no '+'.
+const char* afterPlus(const std::string& t) { return t.data() + (!t.empty() && t[0] == '+'); }
+}  // namespace
+
+NumberParse parseDecimal(const std::string& t, double* x) {
+  size_t i = 0;
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  const size_t int_end = digits(t, i);
+  size_t end = int_end;
+  size_t fraction = 0;
+  if (end < t.size() && t[end] == '.') {
+    const size_t fraction_end = digits(t, end + 1);
+    fraction = fraction_end - end - 1;
+    end = fraction_end;
+  }
+  if (int_end == i && fraction == 0) return NumberParse::kMalformed;  // no digit at all
+  if (end < t.size() && (t[end] == 'e' || t[end] == 'E')) {
+    size_t e = end + 1;
+    if (e < t.size() && (t[e] == '+' || t[e] == '-')) ++e;
+    const size_t exponent_end = digits(t, e);
+    if (exponent_end == e) return NumberParse::kMalformed;
+    end = exponent_end;
+  }
+  if (end != t.size()) return NumberParse::kMalformed;  // hex, "nan", "inf", "1e3x", spaces
+  const auto r = std::from_chars(afterPlus(t), t.data() + t.size(), *x);
+  if (r.ec == std::errc::result_out_of_range) return NumberParse::kOutOfRange;
+  if (r.ec != std::errc() || r.ptr != t.data() + t.size()) return NumberParse::kMalformed;
+  return std::isfinite(*x) ? NumberParse::kOk : NumberParse::kOutOfRange;
+}
+
+NumberParse parseDecimalInteger(const std::string& t, long* x) {
+  size_t i = 0;
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  if (digits(t, i) == i || digits(t, i) != t.size()) return NumberParse::kMalformed;
+  const auto r = std::from_chars(afterPlus(t), t.data() + t.size(), *x);
+  if (r.ec == std::errc::result_out_of_range) return NumberParse::kOutOfRange;
+  if (r.ec != std::errc() || r.ptr != t.data() + t.size()) return NumberParse::kMalformed;
+  return NumberParse::kOk;
+}
+
 OptionParser::OptionParser(std::string program, std::string command, std::string summary)
     : program_(std::move(program)), command_(std::move(command)), summary_(std::move(summary)) {}
 
@@ -118,11 +167,12 @@ std::string OptionParser::text(const std::string& name, const std::string& fallb
 double OptionParser::number(const std::string& name, double fallback, double lo, double hi) const {
   if (!has(name)) return fallback;
   const std::string t = text(name);
-  char* end = nullptr;
-  const double x = std::strtod(t.c_str(), &end);
-  if (t.empty() || *end != '\0' || !std::isfinite(x))
-    throw UsageError("--" + name + ": expected a number, got '" + t + "'");
-  if (x < lo || x > hi) {
+  double x = 0.0;
+  const NumberParse parsed = parseDecimal(t, &x);
+  if (parsed == NumberParse::kMalformed)
+    throw UsageError("--" + name + ": expected a decimal number (like 6, -0.5 or 2.5e-3), got '" +
+                     t + "'");
+  if (parsed == NumberParse::kOutOfRange || x < lo || x > hi) {
     std::ostringstream m;
     m << "--" << name << ": " << t << " is out of range [" << lo << ", " << hi << "]";
     throw UsageError(m.str());
@@ -133,11 +183,11 @@ double OptionParser::number(const std::string& name, double fallback, double lo,
 long OptionParser::integer(const std::string& name, long fallback, long lo, long hi) const {
   if (!has(name)) return fallback;
   const std::string t = text(name);
-  char* end = nullptr;
-  const long x = std::strtol(t.c_str(), &end, 10);
-  if (t.empty() || *end != '\0')
-    throw UsageError("--" + name + ": expected an integer, got '" + t + "'");
-  if (x < lo || x > hi)
+  long x = 0;
+  const NumberParse parsed = parseDecimalInteger(t, &x);
+  if (parsed == NumberParse::kMalformed)
+    throw UsageError("--" + name + ": expected a decimal integer (like 50), got '" + t + "'");
+  if (parsed == NumberParse::kOutOfRange || x < lo || x > hi)
     throw UsageError("--" + name + ": " + t + " is out of range [" + std::to_string(lo) + ", " +
                      std::to_string(hi) + "]");
   return x;
@@ -147,16 +197,17 @@ std::vector<double> OptionParser::numbers(const std::string& name,
                                           const std::vector<double>& fallback) const {
   if (!has(name)) return fallback;
   std::vector<double> out;
-  std::stringstream in(text(name));
+  const std::string t = text(name);
+  std::stringstream in(t);
   std::string item;
   while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x))
-      throw UsageError("--" + name + ": expected comma-separated numbers, got '" + text(name) +
-                       "'");
+    double x = 0.0;
+    if (parseDecimal(item, &x) != NumberParse::kOk)
+      throw UsageError("--" + name + ": expected comma-separated decimal numbers, got '" + t + "'");
     out.push_back(x);
   }
+  if (!t.empty() && t.back() == ',')
+    throw UsageError("--" + name + ": expected comma-separated decimal numbers, got '" + t + "'");
   if (out.empty()) throw UsageError("--" + name + ": expected at least one number");
   return out;
 }

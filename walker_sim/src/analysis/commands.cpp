@@ -7,6 +7,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <new>
 #include <sstream>
 
 #include "walker_sim/analysis/cli.h"
@@ -22,6 +23,27 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = 180.0 / kPi;
 const char* kProgram = "walker_analysis";
+// A run holds every row it prints (basin cells, recorded steps, samples) in memory until it
+// prints them: measured, ~1.5 kB a basin cell with --csv and ~2.4 kB with --json, ~5-8 kB a
+// simulate sample. kMaxTableRows (10^6) rows a run therefore stay under ~8 GB; a grid that needs
+// more is refused before anything is computed (exit 2), naming the options to change.
+constexpr double kMaxRows = static_cast<double>(kMaxTableRows);
+// Histories that are only measured, not printed (swing-sim's small cycle): ~80 bytes a sample.
+constexpr double kMaxUnprintedSamples = 1e7;
+
+std::string count(double n) {
+  std::ostringstream out;
+  out.precision(15);
+  out << n;
+  return out.str();
+}
+
+// Refuses a run that would hold more than `limit` rows.
+void requireRows(double rows, double limit, const std::string& what, const std::string& fix) {
+  if (!(rows <= limit))
+    throw UsageError(what + " gives " + count(rows) + " rows, at most " + count(limit) +
+                     " a run (each stays in memory until printed): " + fix);
+}
 
 // ------------------------------------------------------------------ shared options
 void addModelOptions(OptionParser& p) {
@@ -290,6 +312,23 @@ Report swingSim(const OptionParser& p) {
   const double k_small = p.number("small-k", 1.6);
   const double sample = p.number("sample-period", 0.005, 1e-4, 1.0);
   const double tol = p.number("tolerance", 1e-10, 1e-14, 1e-3);
+  {
+    const double figures = which == "all" ? 2.0 : (which == "small" ? 0.0 : 1.0);
+    const double per_figure = std::floor(p.number("duration", 10.0, 0.1, 1e5) / sample) + 1.0;
+    const bool small = which == "all" || which == "small";
+    const double small_samples =
+        small ? std::floor(p.number("small-duration", 5000.0, 1.0, 1e6) / std::max(sample, 0.01)) +
+                    1.0
+              : 0.0;
+    const std::string at = " at --sample-period " + p.text("sample-period", "0.005");
+    requireRows(small_samples, kMaxUnprintedSamples,
+                "--small-duration " + p.text("small-duration", "5000") + at,
+                "use a shorter --small-duration");
+    requireRows(figures * per_figure + (p.flagSet("small-history") ? small_samples : 0.0), kMaxRows,
+                "--case " + which + ", --duration " + p.text("duration", "10") + at +
+                    (p.flagSet("small-history") ? " and --small-history" : ""),
+                "use a larger --sample-period or shorter durations");
+  }
   Report r;
   r.title = "Section 2: the self-excited swing leg (Figs. 3, 4) and the small limit cycle";
   Table hist("history", {"case", "t_s", "theta2_rad", "theta3_rad", "omega2_radps", "omega3_radps",
@@ -790,7 +829,14 @@ Report bifurcation(const OptionParser& p) {
   o.shard = parseShard(p.text("shard", "0/1"));
   o.threads = threadsOf(p);
   o.progress = progressOf(p);
-  sweepGrid(o.from, o.to, o.step);
+  {
+    const size_t n = sweepGrid(o.from, o.to, o.step).size();
+    requireRows(static_cast<double>(o.shard.end(n) - o.shard.begin(n)) * o.record_steps, kMaxRows,
+                std::to_string(o.shard.end(n) - o.shard.begin(n)) +
+                    " values of k (--from, --to, --step) x --record " +
+                    std::to_string(o.record_steps),
+                "use a larger --step, a smaller --record or --shard i/n");
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<OrbitPoint> points = runOrbitDiagram(model, o);
   const double elapsed =
@@ -932,6 +978,11 @@ Report simulate(const OptionParser& p) {
   const int steps = static_cast<int>(p.integer("steps", 10, 0, 1000000));
   const double duration = p.number("duration", 0.0, 0.0, 1e6);
   const double period = p.number("sample-period", 0.002, 1e-5, 10.0);
+  if (duration > 0.0)
+    requireRows(std::floor(duration / period) + 1.0, kMaxRows,
+                "--duration " + p.text("duration") + " at --sample-period " +
+                    p.text("sample-period", "0.002"),
+                "use a larger --sample-period or a shorter --duration");
   Simulator& sim = system.simulator();
   History h;
   h.table.bulk = true;
@@ -950,8 +1001,16 @@ Report simulate(const OptionParser& p) {
                 m.swingTipPosition(e.stance, e.theta_rad).y()});
   });
   sim.reset(start);
-  sim.onSample(period,
-               [&](const HybridState& s, const SampleExtras& e) { addSample(m, s, e, &h.table); });
+  sim.onSample(period, [&](const HybridState& s, const SampleExtras& e) {
+    // --steps: how many samples is known only as the walk goes.
+    if (static_cast<double>(h.table.rows.size()) >= kMaxRows)
+      throw UsageError("--steps " + std::to_string(steps) + " at --sample-period " +
+                       p.text("sample-period", "0.002") + " gives more than " + count(kMaxRows) +
+                       " rows, at most " + count(kMaxRows) +
+                       " a run (each stays in memory until printed): use a larger "
+                       "--sample-period or fewer --steps");
+    addSample(m, s, e, &h.table);
+  });
   if (duration > 0.0)
     sim.advanceTo(duration);
   else
@@ -1167,6 +1226,16 @@ Report basin(const OptionParser& p) {
   o.progress = progressOf(p);
   if (o.length_to < o.length_from) throw UsageError("--length-to must be >= --length-from");
   if (o.rate_to < o.rate_from) throw UsageError("--rate-to must be >= --rate-from");
+  {
+    const size_t points = o.length_count * o.rate_count;  // <= 10^10: no overflow
+    const double here = static_cast<double>(o.shard.end(points) - o.shard.begin(points));
+    requireRows(here, kMaxRows,
+                "--length-count " + std::to_string(o.length_count) + " x --rate-count " +
+                    std::to_string(o.rate_count) +
+                    (o.shard.count > 1 ? " (shard " + p.text("shard") + ")" : std::string()),
+                "use fewer points or split the grid with --shard i/n, n >= " +
+                    count(std::ceil(static_cast<double>(points) / kMaxRows)));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const BasinResult b = runBasin(model, o);
   const double elapsed =
@@ -1539,6 +1608,24 @@ CommandOutput runCommand(const std::string& name, const std::vector<std::string>
   throw UsageError("unknown command '" + name + "'\n\n" + toolHelp());
 }
 
+namespace {
+// The one-line message on stderr; with --json also one JSON object on stdout, so that a caller
+// that parses stdout always gets an object: {"error": ..., "exit_code": ..., "command": ...}.
+int failure(const std::string& name, const std::string& message, int exit_code, bool json) {
+  std::cerr << kProgram << " " << name << ": " << (exit_code == 1 ? "error: " : "") << message
+            << "\n";
+  if (json) {
+    Value v = Value::object();
+    v.set("error", message);
+    v.set("exit_code", exit_code);
+    v.set("command", name);
+    std::cout << toJson(v, 2) << "\n";
+    std::cout.flush();
+  }
+  return exit_code;
+}
+}  // namespace
+
 int walkerAnalysisMain(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
@@ -1547,24 +1634,27 @@ int walkerAnalysisMain(int argc, char** argv) {
   }
   const std::string name = args[0];
   args.erase(args.begin());
+  // Also when the options do not parse: --json anywhere asks for the error as JSON.
+  const bool json = std::find(args.begin(), args.end(), "--json") != args.end();
   try {
     const CommandOutput out = runCommand(name, args);
     if (out.help) {
       std::cout << out.help_text;
       return 0;
     }
-    std::cout << render(out.report, out.format, out.csv_header);
+    // Rendered whole before the first byte is written: a failure prints no partial table.
+    const std::string text = render(out.report, out.format, out.csv_header);
+    std::cout << text;
     std::cout.flush();
     return 0;
   } catch (const UsageError& e) {
-    std::cerr << kProgram << " " << name << ": " << e.what() << "\n";
-    return 2;
+    return failure(name, e.what(), 2, json);
   } catch (const std::invalid_argument& e) {
-    std::cerr << kProgram << " " << name << ": " << e.what() << "\n";
-    return 2;
+    return failure(name, e.what(), 2, json);
+  } catch (const std::bad_alloc&) {
+    return failure(name, "out of memory (ask for fewer points)", 1, json);
   } catch (const std::exception& e) {
-    std::cerr << kProgram << " " << name << ": error: " << e.what() << "\n";
-    return 1;
+    return failure(name, e.what(), 1, json);
   }
 }
 

@@ -1,12 +1,14 @@
 #include "walker_sim/analysis/model_options.h"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "walker_control/xml_limits.h"
 #include "walker_sim/urdf_loader.h"
 
 #ifndef WALKER_DESCRIPTION_SOURCE_DIR
@@ -22,9 +24,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
+// A regular file (stat only: opening a FIFO found there would block).
 bool exists(const std::string& path) {
-  std::ifstream f(path);
-  return f.good();
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
 void require(bool ok, const std::string& message) {
@@ -49,9 +52,14 @@ GaitModel buildModel(const ModelSpec& spec) {
   GaitModel m;
   bool robot_like = false;
   if (!spec.urdf_path.empty()) {
-    require(exists(spec.urdf_path), "--urdf: cannot read '" + spec.urdf_path + "'");
+    // Read through the limits (a regular file of at most 1 MiB: /dev/zero, a FIFO or a directory
+    // is refused unread), then checked and parsed; every message names the file.
+    std::string text;
+    const std::string unread =
+        walker_control::readTextFile(spec.urdf_path, walker_control::kXmlMaxBytes, &text);
+    require(unread.empty(), "--urdf " + spec.urdf_path + ": " + unread);
     try {
-      m.parameters = loadWalkerFromUrdfFile(spec.urdf_path);
+      m.parameters = loadWalkerFromUrdfString(text);
     } catch (const std::exception& e) {
       throw std::invalid_argument("--urdf " + spec.urdf_path + ": " + e.what());
     }

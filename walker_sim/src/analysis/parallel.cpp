@@ -9,6 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "walker_sim/analysis/cli.h"
+
 namespace walker_sim {
 namespace analysis {
 size_t defaultThreadCount() {
@@ -108,12 +110,10 @@ Shard parseShard(const std::string& text) {
                                 "'");
   };
   if (slash == std::string::npos) return fail();
-  char* end = nullptr;
   const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
-  const long i = std::strtol(a.c_str(), &end, 10);
-  if (a.empty() || *end != '\0') return fail();
-  const long n = std::strtol(b.c_str(), &end, 10);
-  if (b.empty() || *end != '\0' || n < 1 || i < 0 || i >= n) return fail();
+  long i = 0, n = 0;
+  if (parseDecimalInteger(a, &i) != NumberParse::kOk) return fail();
+  if (parseDecimalInteger(b, &n) != NumberParse::kOk || n < 1 || i < 0 || i >= n) return fail();
   Shard s;
   s.index = static_cast<size_t>(i);
   s.count = static_cast<size_t>(n);

@@ -89,6 +89,10 @@ void Table::add(std::vector<Value> row) {
   if (row.size() != columns.size())
     throw std::logic_error("table '" + name + "': row has " + std::to_string(row.size()) +
                            " cells for " + std::to_string(columns.size()) + " columns");
+  if (rows.size() >= kMaxTableRows)
+    throw std::length_error("table '" + name + "' would have more than " +
+                            std::to_string(kMaxTableRows) +
+                            " rows, the most one run holds in memory: ask for fewer points");
   rows.push_back(std::move(row));
 }
 

@@ -4,6 +4,7 @@
 #include <ros/network.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sys/prctl.h>
+#include <walker_control/ros/master_watch.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -14,6 +15,7 @@
 #include <stdexcept>
 
 #include "walker_sim/ros/ros_messages.h"
+#include "walker_sim/state_checks.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace walker_sim {
@@ -52,6 +54,18 @@ void SimNodelet::onInit() {
     throw std::runtime_error("walker_sim: " + error);
   }
   period_ns_ = options_.periodNs();
+  {
+    std::vector<std::string> sources;
+    for (const auto& name : options_.command_sources) sources.push_back(nh.resolveName(name));
+    // Inside a nodelet manager a nodelet's intra-process messages carry the manager's name.
+    if (!sources.empty() && ros::this_node::getName() != getName())
+      sources.push_back(ros::this_node::getName());
+    command_gate_ = walker_control::CommandSourceGate(sources);
+    command_checks_.reject_above_nm = options_.max_hip_torque_nm;
+    command_checks_.check_stamp = options_.mode == SimMode::kRealtime;
+    command_checks_.stamp_window.max_ahead_s = options_.max_stamp_ahead_s;
+    command_checks_.stamp_window.max_age_s = options_.max_stamp_age_s;
+  }
   busy_poll_ = std::chrono::duration_cast<SteadyClock::duration>(
       std::chrono::duration<double>(options_.busy_poll_s));
 
@@ -134,6 +148,7 @@ void SimNodelet::onInit() {
   updater_->add("simulation", this, &SimNodelet::diagnose);
   diagnostics_timer_ = nh.createSteadyTimer(
       ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->force_update(); });
+  walker_control::MasterWatch::instance();  // reports a lost master, registers again
 
   const WalkerParameters& p = model_->parameters();
   NODELET_INFO(
@@ -153,6 +168,13 @@ bool SimNodelet::resetTo(HybridState s, std::string* message) {
   s.time_s = tickSeconds(tick_);
   s.stance_foot_m = 0.0;
   s.step_index = 0;
+  {
+    const std::string why = whyNotIntegrable(*model_, s);
+    if (!why.empty()) {
+      *message = why;
+      return false;
+    }
+  }
   try {
     sim_->reset(s);
   } catch (const std::exception& e) {
@@ -169,6 +191,7 @@ bool SimNodelet::resetTo(HybridState s, std::string* message) {
   zero_next_tick_ = true;  // an answer to a state before the reset must not act after it
   command_buffer_.initRT(Command());
   steps_ = 0;
+  last_good_state_ = sim_->state();
   next_path_sample_s_ = s.time_s;
   markers_->clear();
   const HybridState& now = sim_->state();
@@ -182,6 +205,41 @@ bool SimNodelet::resetTo(HybridState s, std::string* message) {
   if (fallen_) m << "; the walker stops at once: " << fall_reason_;
   *message = m.str();
   return true;
+}
+
+void SimNodelet::integrationFailed(const std::string& why) {
+  const double t = tickSeconds(tick_);
+  const HybridState bad = sim_->state();
+  std::ostringstream bad_text;
+  bad_text << "theta = [" << bad.theta_rad.transpose() << "] rad, omega = ["
+           << bad.omega_radps.transpose() << "] rad/s";
+  try {
+    sim_->reset(last_good_state_);  // the walk stops where it last was integrable
+  } catch (const std::exception&) {
+  }
+  fallen_ = true;
+  ++falls_;
+  fall_time_s_ = t;
+  fall_reason_ = "integration failed";
+  auto msg = boost::make_shared<walker_msgs::GaitEvent>();
+  msg->header.frame_id = options_.world_frame;
+  msg->header.stamp = stampOf(tick_);
+  msg->type = walker_msgs::GaitEvent::INTEGRATION_FAILED;
+  msg->stance_leg = last_good_state_.stance == Leg::kInner ? walker_msgs::WalkerState::LEG_INNER
+                                                           : walker_msgs::WalkerState::LEG_OUTER;
+  msg->step_index = static_cast<std::uint32_t>(last_good_state_.step_index);
+  for (int i = 0; i < 3; ++i) {
+    msg->theta_rad[i] = last_good_state_.theta_rad[i];
+    msg->omega_before_radps[i] = msg->omega_after_radps[i] = last_good_state_.omega_radps[i];
+  }
+  msg->description = "integration failed at t = " + std::to_string(t) + " s: " + why +
+                     "; the walker stops at the last good state until reset";
+  pending_events_.push_back(msg);
+  NODELET_ERROR(
+      "walker_sim: integration failed at t = %.4f s (%s; %s): the walker stops at the "
+      "last integrable state until %s",
+      t, why.c_str(), bad_text.str().c_str(),
+      options_.auto_reset ? "the automatic reset" : "a reset");
 }
 
 void SimNodelet::onCoreEvent(const GaitEventRecord& r) {
@@ -249,11 +307,26 @@ void SimNodelet::advanceTick() {
       }
     }
   }
+  if (std::abs(torque) > options_.hip_torque_limit_nm) {
+    ++torque_saturated_ticks_;
+    torque = std::copysign(options_.hip_torque_limit_nm, torque);
+  }
   held_.set(torque);
 
   const bool frozen = paused_ || fallen_ || !started_;
   if (!frozen) {
-    sim_->advanceTo(t - core_offset_s_);
+    std::string failure;
+    try {
+      sim_->advanceTo(t - core_offset_s_);
+      failure = whyNotIntegrable(*model_, sim_->state());
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    if (!failure.empty()) {
+      integrationFailed(failure);
+    } else {
+      last_good_state_ = sim_->state();
+    }
     if (sim_->stopped() && !fallen_) {
       fallen_ = true;
       ++falls_;
@@ -337,21 +410,54 @@ void SimNodelet::publishTick() {
   if (marker_msg_) marker_pub_.publish(marker_msg_);
 }
 
-void SimNodelet::commandCallback(const walker_msgs::HipTorque::ConstPtr& msg) {
+void SimNodelet::commandCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event) {
   const SteadyClock::time_point now = SteadyClock::now();
-  if (!std::isfinite(msg->torque_nm)) {
-    ++commands_rejected_nan_;
-    NODELET_WARN_THROTTLE(1.0, "walker_sim: rejected a HipTorque with torque_nm = %f (%llu so far)",
-                          msg->torque_nm,
-                          static_cast<unsigned long long>(commands_rejected_nan_.load()));
-    return;
+  const walker_msgs::HipTorque::ConstPtr& msg = event.getConstMessage();
+  const ros::Time ros_now = options_.mode == SimMode::kRealtime ? ros::Time::now() : ros::Time();
+  CommandVerdict verdict;
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    verdict =
+        checkCommand(*msg, event.getPublisherName(), ros_now, command_checks_, &command_gate_);
+    if (verdict == CommandVerdict::kForeignSource) {
+      last_foreign_source_ = event.getPublisherName();
+      last_foreign_at_ = now;
+    }
   }
-  if (std::abs(msg->torque_nm) > options_.max_hip_torque_nm) {
-    ++commands_rejected_range_;
-    NODELET_WARN_THROTTLE(
-        1.0, "walker_sim: rejected a HipTorque of %.3f N m (limit ~max_hip_torque = %.3f N m)",
-        msg->torque_nm, options_.max_hip_torque_nm);
-    return;
+  switch (verdict) {
+    case CommandVerdict::kAccepted:
+      break;
+    case CommandVerdict::kNonFinite:
+      ++commands_rejected_nan_;
+      NODELET_WARN_THROTTLE(
+          1.0, "walker_sim: rejected a HipTorque with torque_nm = %f (%llu so far)", msg->torque_nm,
+          static_cast<unsigned long long>(commands_rejected_nan_.load()));
+      return;
+    case CommandVerdict::kOutOfRange:
+      ++commands_rejected_range_;
+      NODELET_WARN_THROTTLE(
+          1.0, "walker_sim: rejected a HipTorque of %.3f N m (limit ~max_hip_torque = %.3f N m)",
+          msg->torque_nm, options_.max_hip_torque_nm);
+      return;
+    case CommandVerdict::kStampOutOfRange:
+      ++commands_rejected_stamp_;
+      NODELET_WARN_THROTTLE(
+          1.0, "walker_sim: rejected a HipTorque from %s: %s (%llu so far)",
+          event.getPublisherName().c_str(),
+          walker_control::describeStamp(
+              msg->header.stamp, ros_now, command_checks_.stamp_window,
+              walker_control::checkStamp(msg->header.stamp, ros_now, command_checks_.stamp_window))
+              .c_str(),
+          static_cast<unsigned long long>(commands_rejected_stamp_.load()));
+      return;
+    case CommandVerdict::kForeignSource:
+      ++commands_rejected_source_;
+      NODELET_WARN_THROTTLE(1.0,
+                            "walker_sim: rejected a HipTorque from %s: the command source is %s "
+                            "(~command_source; %llu rejected so far)",
+                            event.getPublisherName().c_str(), command_gate_.allowedText().c_str(),
+                            static_cast<unsigned long long>(commands_rejected_source_.load()));
+      return;
   }
   if (options_.mode == SimMode::kLockstep) {
     // Runs on the loop thread (it serves this queue).
@@ -373,7 +479,7 @@ void SimNodelet::commandCallback(const walker_msgs::HipTorque::ConstPtr& msg) {
   command_buffer_.writeFromNonRT(c);
   ++commands_accepted_;
   if (msg->header.stamp.isZero()) return;
-  stamp_latency_.add((ros::Time::now() - msg->header.stamp).toSec());
+  stamp_latency_.add(walker_control::secondsBetween(ros_now, msg->header.stamp));
   // From the moment its state was published (not the tick's nominal time).
   const long long stamp_ns = static_cast<long long>(msg->header.stamp.toNSec());
   const long long tick = (stamp_ns - epoch_ns_.load()) / period_ns_;
@@ -706,6 +812,15 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
     diag_cycles_ = cycles;
     diag_time_ = now;
   }
+  const int publishers = static_cast<int>(command_sub_.getNumPublishers());
+  std::string foreign_source, allowed_sources;
+  bool foreign_recently = false;
+  {
+    std::lock_guard<std::mutex> lock(gate_mutex_);
+    foreign_source = last_foreign_source_;
+    allowed_sources = command_gate_.allowedText();
+    foreign_recently = !foreign_source.empty() && now - last_foreign_at_ < std::chrono::seconds(5);
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   const bool lockstep = options_.mode == SimMode::kLockstep;
   if (!stop_reason_.empty())
@@ -721,6 +836,11 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "paused");
   else if (!started_)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for the first HipTorque");
+  else if (publishers > 1 || foreign_recently)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   std::to_string(publishers) + " publishers on " + command_sub_.getTopic() +
+                       (foreign_source.empty() ? std::string()
+                                               : ": rejecting the commands of " + foreign_source));
   else
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "walking");
   const HybridState& s = sim_->state();
@@ -737,6 +857,13 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("commands rejected: non-finite", commands_rejected_nan_.load());
   status.add("commands rejected: out of range", commands_rejected_range_.load());
   status.add("commands ignored: stale stamp", commands_stale_.load());
+  status.add("commands rejected: stamp out of range", commands_rejected_stamp_.load());
+  status.add("commands rejected: not from the command source", commands_rejected_source_.load());
+  status.add("command source", allowed_sources);
+  status.add("command publishers", publishers);
+  status.add("last foreign command source", foreign_source.empty() ? "none" : foreign_source);
+  status.add("hip torque limit (N m)", options_.hip_torque_limit_nm);
+  status.add("ticks with the hip torque saturated", torque_saturated_ticks_);
   status.add("command timeouts", command_timeouts_);
   status.add("command timed out", command_timed_out_ ? "true" : "false");
   if (!lockstep) {

@@ -22,6 +22,24 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
   o->integration_step_s = p.number("integration_step", 0.00025, 1e-6, 0.005, "s");
   o->command_timeout_s = p.number("command_timeout", 0.02, 0.0, 10.0, "s", ParamChecker::kOpen);
   o->max_hip_torque_nm = p.number("max_hip_torque", 50.0, 0.0, 1000.0, "N m", ParamChecker::kOpen);
+  o->hip_torque_limit_nm =
+      p.number("hip_torque_limit", 20.0, 0.0, 1000.0, "N m", ParamChecker::kOpen);
+  {
+    // A space- or comma-separated list of node names; "" obeys any publisher.
+    const std::string sources = p.text("command_source", "walker_control");
+    o->command_sources.clear();
+    std::string name;
+    for (char c : sources + " ") {
+      if (c == ' ' || c == ',') {
+        if (!name.empty()) o->command_sources.push_back(name);
+        name.clear();
+      } else {
+        name += c;
+      }
+    }
+  }
+  o->max_stamp_ahead_s = p.number("max_stamp_ahead", 1.0, 0.0, 3600.0, "s", ParamChecker::kOpen);
+  o->max_stamp_age_s = p.number("max_stamp_age", 10.0, 0.0, 1e6, "s", ParamChecker::kOpen);
   o->lockstep_command_wait_s =
       p.number("lockstep_command_wait", 5.0, 0.0, 600.0, "s", ParamChecker::kOpen);
   o->startup_timeout_s = p.number("startup_timeout", 30.0, 0.0, 3600.0, "s", ParamChecker::kOpen);
@@ -67,6 +85,10 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
       p.fail("command_timeout", "= " + std::to_string(o->command_timeout_s) +
                                     " s is shorter than one publish period (" +
                                     std::to_string(tick) + " s)");
+    if (o->hip_torque_limit_nm > o->max_hip_torque_nm)
+      p.fail("hip_torque_limit", "= " + std::to_string(o->hip_torque_limit_nm) +
+                                     " N m must not exceed ~max_hip_torque (" +
+                                     std::to_string(o->max_hip_torque_nm) + " N m)");
     if (o->world_frame.empty() || o->base_frame.empty() || o->world_frame == o->base_frame)
       p.fail("world_frame", "and ~base_frame must be two different, non-empty frame names");
   }

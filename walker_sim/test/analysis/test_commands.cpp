@@ -2,10 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "walker_sim/analysis/cli.h"
@@ -250,5 +253,178 @@ TEST(Executable, PrintsJsonAndExitsTwoOnBadOptions) {
   EXPECT_TRUE(parseJson(out)["found"].asBool());
   const int status = std::system(WALKER_ANALYSIS_EXE " limit-cycle --k nine >/dev/null 2>&1");
   EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+namespace {
+class TempDir {
+ public:
+  TempDir() {
+    char pattern[] = "/tmp/walker_analysis_test_XXXXXX";
+    const char* made = mkdtemp(pattern);
+    EXPECT_NE(made, nullptr);
+    path_ = made ? made : "/tmp";
+  }
+  ~TempDir() { std::system(("rm -rf '" + path_ + "'").c_str()); }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+struct ToolRun {
+  int exit_code = -1;  // 128 + the signal when it died of one
+  std::string out, err;
+};
+
+// walker_analysis ARGS, its stdout and stderr.
+ToolRun runTool(const std::string& args) {
+  TempDir dir;
+  const std::string err_path = dir.file("stderr");
+  FILE* pipe =
+      popen((std::string(WALKER_ANALYSIS_EXE) + " " + args + " 2>" + err_path).c_str(), "r");
+  ToolRun r;
+  if (!pipe) return r;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof(buffer), pipe)) r.out.append(buffer, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream err(err_path);
+  std::stringstream text;
+  text << err.rdbuf();
+  r.err = text.str();
+  return r;
+}
+
+std::string nestedUrdf(int depth) {
+  std::string s = "<robot name=\"w\">";
+  for (int i = 0; i < depth; ++i) s += "<a>";
+  for (int i = 0; i < depth; ++i) s += "</a>";
+  return s + "</robot>";
+}
+}  // namespace
+
+// Each refused with one line naming the file and what is wrong, exit 2, and with --json one JSON
+// object on stdout. The old tool died of SIGSEGV on the deep file (urdfdom's parser overflowed
+// the stack) and read /dev/zero forever, its memory growing.
+TEST(Executable, RefusesDeepEndlessAndLargeUrdfFiles) {
+  TempDir dir;
+  const std::string deep = dir.file("deep.urdf");
+  {
+    std::ofstream f(deep);
+    f << nestedUrdf(100000);
+  }
+  ToolRun r = runTool("limit-cycle --urdf " + deep + " --json");
+  const std::string what =
+      "--urdf " + deep + ": XML nested 100001 deep (at most 64 allowed; level 65 at line 1)";
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err, "walker_analysis limit-cycle: " + what + "\n");
+  const Value error = parseJson(r.out);
+  EXPECT_EQ(error["error"].asString(), what);
+  EXPECT_EQ(error["exit_code"].asNumber(), 2);
+
+  r = runTool("limit-cycle --urdf /dev/zero");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "walker_analysis limit-cycle: --urdf /dev/zero: not a regular file (a character "
+            "device)\n");
+  EXPECT_EQ(r.out, "");
+  r = runTool("basin --urdf /tmp");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "walker_analysis basin: --urdf /tmp: not a regular file (a directory)\n");
+  const std::string big = dir.file("big.urdf");
+  {
+    std::ofstream f(big);
+    f << "<robot name=\"w\"><!--" << std::string(2 << 20, ' ') << "--></robot>";
+  }
+  r = runTool("limit-cycle --urdf " + big);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "walker_analysis limit-cycle: --urdf " + big +
+                       ": larger than 1048576 bytes (at most 1048576 allowed)\n");
+}
+
+// 10^5 x 10^5 cells would need ~24 TB: refused before anything is computed (the old tool found
+// the gait, then died of bad_alloc, exit 1).
+TEST(Executable, BasinRefusesAGridThatDoesNotFitInMemory) {
+  const ToolRun r = runTool("basin --length-count 100000 --rate-count 100000 --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "walker_analysis basin: --length-count 100000 x --rate-count 100000 gives 10000000000 "
+            "rows, at most 1000000 a run (each stays in memory until printed): use fewer points or "
+            "split the grid with --shard i/n, n >= 10000\n");
+  EXPECT_EQ(parseJson(r.out)["exit_code"].asNumber(), 2);
+  EXPECT_THROW(runCommand("basin", {"--length-count", "2000", "--rate-count", "1000"}), UsageError);
+  EXPECT_THROW(
+      runCommand("bifurcation", {"--from", "3", "--to", "9", "--step", "0.0001", "--record", "20"}),
+      UsageError);  // 60001 values x 20 recorded steps
+  EXPECT_THROW(runCommand("simulate", {"--duration", "1000", "--sample-period", "1e-5"}),
+               UsageError);
+  EXPECT_THROW(runCommand("swing-sim", {"--duration", "1e5", "--sample-period", "1e-4"}),
+               UsageError);
+  // The rows of one table are capped whatever the command: no bad_alloc.
+  Table t("t", {"x"});
+  t.rows.resize(kMaxTableRows);
+  EXPECT_THROW(t.add({1}), std::length_error);
+}
+
+// Option values are decimal: strtod read "0x10" as 16 and "1e3x" as an error only by luck.
+TEST(Commands, NumbersAreDecimalOnly) {
+  auto message = [](const std::string& cmd, const std::vector<std::string>& args) {
+    try {
+      runCommand(cmd, args);
+    } catch (const UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  for (const char* bad : {"0x10", "0X10", "0x1p3", "1e3x", "nan", "NAN", "inf", "-inf", "infinity",
+                          "", " 6", "6 ", "6,5", "e3", ".", "1e", "--6"})
+    EXPECT_EQ(
+        message("swing-linear", {"--k", bad}),
+        std::string("--k: expected a decimal number (like 6, -0.5 or 2.5e-3), got '") + bad + "'")
+        << bad;
+  EXPECT_EQ(message("swing-linear", {"--k", "1e400"}), "--k: 1e400 is out of range [-200, 200]");
+  for (const char* good : {"6", "+6", "6.", "0.6e1", ".6e1", "-6E0", "60e-1"})
+    EXPECT_EQ(message("swing-linear", {"--k", good}), "accepted") << good;
+  for (const char* bad : {"0x10", "1e3", "16.0", "+", "9999999999999999999999"})
+    EXPECT_NE(message("basin", {"--length-count", bad}).find("--length-count"), std::string::npos)
+        << bad;
+  EXPECT_EQ(message("basin", {"--length-count", "1e3"}),
+            "--length-count: expected a decimal integer (like 50), got '1e3'");
+  EXPECT_EQ(message("limit-cycle", {"--seed-step-length", "0.2,0x1"}),
+            "--seed-step-length: expected comma-separated decimal numbers, got '0.2,0x1'");
+  EXPECT_EQ(message("limit-cycle", {"--seed-step-length", "0.2,"}),
+            "--seed-step-length: expected comma-separated decimal numbers, got '0.2,'");
+  EXPECT_THROW(parseShard("0x1/4"), std::invalid_argument);
+  EXPECT_THROW(parseShard(" 1/4"), std::invalid_argument);
+  EXPECT_THROW(parseShard("1/+4x"), std::invalid_argument);
+}
+
+// --json: one JSON object on stdout whatever fails (the old tool printed nothing there).
+TEST(Executable, JsonErrorObjectOnFailure) {
+  ToolRun r = runTool("limit-cycle --k nine --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "walker_analysis limit-cycle: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+            "got 'nine'\n");
+  Value v = parseJson(r.out);
+  EXPECT_EQ(v["error"].asString(),
+            "--k: expected a decimal number (like 6, -0.5 or 2.5e-3), got 'nine'");
+  EXPECT_EQ(v["exit_code"].asNumber(), 2);
+  EXPECT_EQ(v["command"].asString(), "limit-cycle");
+  r = runTool("limit-cycle --json --kk 6");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(parseJson(r.out)["error"].asString(), "unknown option --kk (did you mean --k?)");
+  r = runTool("limit-cycle --json --csv");
+  EXPECT_EQ(parseJson(r.out)["error"].asString(), "--json and --csv exclude each other");
+  // A failure while computing: exit 1, the same object.
+  r = runTool("simulate --from-limit-cycle --k 0 --json");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  v = parseJson(r.out);
+  EXPECT_EQ(v["exit_code"].asNumber(), 1);
+  EXPECT_EQ(v["error"].asString().rfind("--from-limit-cycle: no limit cycle found", 0), 0u)
+      << v["error"].asString();
+  EXPECT_EQ(r.err, "walker_analysis simulate: error: " + v["error"].asString() + "\n");
+  // Without --json, stdout stays empty.
+  EXPECT_EQ(runTool("limit-cycle --k nine").out, "");
 }
 #endif

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """rostest node: the nodes check their parameters at start. A bad one stops the node (exit code
 1, within seconds, no hang) with an error that names the resolved parameter and what is allowed;
-a bad robot_description names the parameter and the missing joint."""
+a bad robot_description names the parameter and the missing joint (or the XML limit it breaks)."""
 import os
 import subprocess
 import sys
@@ -55,6 +55,11 @@ class BadParameters(unittest.TestCase):
         self.expect_refusal('walker_sim_node', 'bad_urdf', ['_robot_description_param:=broken_description'],
                             '/broken_description', 'inner_knee')
 
+    def test_sim_deep_description(self):
+        # Before the XML limits: killed by SIGSEGV (exit -11) in urdfdom's recursive parser.
+        self.expect_refusal('walker_sim_node', 'deep_urdf', ['_robot_description_param:=deep_description'],
+                            '/deep_description', 'XML nested 100001 deep (at most 64 allowed')
+
     def test_controller_gain(self):
         self.expect_refusal('walker_control_node', 'bad_k', ['_k:=50'],
                             'parameter /bad_k/k = 50 is out of range', '[0, 15] N m/rad')
@@ -70,6 +75,10 @@ class BadParameters(unittest.TestCase):
     def test_controller_broken_description(self):
         self.expect_refusal('walker_control_node', 'bad_ctrl_urdf', ['_robot_description_param:=broken_description'],
                             '/broken_description', 'inner_knee')
+
+    def test_controller_deep_description(self):
+        self.expect_refusal('walker_control_node', 'deep_ctrl_urdf', ['_robot_description_param:=deep_description'],
+                            '/deep_description', 'XML nested 100001 deep (at most 64 allowed')
 
 
 if __name__ == '__main__':

@@ -7,8 +7,10 @@
 #include <cmath>
 
 #include "walker_sim/analysis/gait.h"
+#include "walker_sim/ros/command_checks.h"
 #include "walker_sim/ros/ros_messages.h"
 #include "walker_sim/ros/world_geometry.h"
+#include "walker_sim/state_checks.h"
 #include "walker_sim/urdf_loader.h"
 
 using namespace walker_sim;
@@ -135,6 +137,53 @@ TEST(LimitCycle, StartsWithEitherLegStandingAreOnTheCycle) {
       EXPECT_NEAR(two.end.time_s, c.period_s, 1e-6);
     }
   }
+}
+
+TEST(CommandChecks, EachRejectionHasItsVerdict) {
+  CommandChecks checks;
+  checks.reject_above_nm = 50.0;
+  walker_control::CommandSourceGate gate({"/walker_control"});
+  const ros::Time now(1.7e9);
+  walker_msgs::HipTorque m;
+  m.header.stamp = ros::Time(1.7e9 - 0.001);
+  m.torque_nm = 3.0;
+  EXPECT_EQ(checkCommand(m, "/walker_control", now, checks, &gate), CommandVerdict::kAccepted);
+  EXPECT_EQ(checkCommand(m, "/intruder", now, checks, &gate), CommandVerdict::kForeignSource);
+  EXPECT_EQ(gate.rejected(), 1U);
+  m.header.stamp.sec = 4000000000U;  // the stamp that used to end the process
+  EXPECT_EQ(checkCommand(m, "/walker_control", now, checks, &gate),
+            CommandVerdict::kStampOutOfRange);
+  m.header.stamp = ros::Time();  // unstamped: accepted
+  EXPECT_EQ(checkCommand(m, "/walker_control", now, checks, &gate), CommandVerdict::kAccepted);
+  m.torque_nm = std::nan("");
+  EXPECT_EQ(checkCommand(m, "/walker_control", now, checks, &gate), CommandVerdict::kNonFinite);
+  m.torque_nm = 51.0;
+  EXPECT_EQ(checkCommand(m, "/walker_control", now, checks, &gate), CommandVerdict::kOutOfRange);
+  // Lockstep matches stamps instead of computing with them: any well-formed stamp passes here.
+  checks.check_stamp = false;
+  m.torque_nm = 1.0;
+  m.header.stamp.sec = 4000000000U;
+  EXPECT_EQ(checkCommand(m, "/walker_control", ros::Time(), checks, &gate),
+            CommandVerdict::kAccepted);
+  m.header.stamp.nsec = 1000000000U;
+  EXPECT_EQ(checkCommand(m, "/walker_control", ros::Time(), checks, &gate),
+            CommandVerdict::kStampOutOfRange);
+}
+
+TEST(StateChecks, AGaitStateIsIntegrableAndAbsurdOnesAreNot) {
+  const WalkerModel model(uniform());
+  const HybridState start = paperInitialState(model, 0.22, Leg::kInner);
+  EXPECT_EQ(whyNotIntegrable(model, start), "");
+  HybridState s = start;
+  s.omega_radps[1] = 1e150;
+  EXPECT_NE(whyNotIntegrable(model, s).find("omega_radps[1]"), std::string::npos);
+  s = start;
+  s.theta_rad[2] = std::nan("");
+  EXPECT_NE(whyNotIntegrable(model, s).find("non-finite"), std::string::npos);
+  EXPECT_FALSE(isFinite(s));
+  s = start;
+  s.omega_radps = Vector3(40.0, -40.0, 40.0);  // each rate allowed, the energy not
+  EXPECT_NE(whyNotIntegrable(model, s).find("kinetic energy"), std::string::npos);
 }
 
 int main(int argc, char** argv) {

@@ -13,13 +13,23 @@
 #include <string>
 
 #include "walker_control/ros/joint_state_reader.h"
+#include "walker_control/ros/stamp_checks.h"
 #include "walker_control/self_excitation_law.h"
 
 namespace walker_control {
 struct ControllerOptions {
   SelfExcitationConfig law;
   PhaseEstimatorConfig phase;
+  // A JointState whose stamp lies outside this window around the controller's clock is
+  // rejected (its stamp would be echoed in the command).
+  StampWindow stamp_window;
 };
+
+// The live-tunable values (dynamic_reconfigure) and the start parameters share these ranges.
+constexpr double kMinGainNmPerRad = 0.0, kMaxGainNmPerRad = 15.0;
+constexpr double kMinMaxTorqueNm = 0.0, kMaxMaxTorqueNm = 100.0;  // (min, max]
+// Empty when k and max_torque may be applied (finite, in range), else why not.
+std::string checkTunables(double k_nm_per_rad, double max_torque_nm);
 
 struct ControllerCounters {
   std::uint64_t joint_states = 0;   // accepted
@@ -44,7 +54,8 @@ struct HipCommand {
 };
 
 // Reads the knee stoppers (the lower limits of inner_knee and outer_knee) from a URDF string.
-// Returns an empty string, or why not (naming the joint).
+// Returns an empty string, or why not (naming the joint, or the limit of
+// walker_control/xml_limits.h the text breaks: it is checked before urdfdom parses it).
 std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad, double* outer_rad);
 
 class ControllerLogic {
@@ -54,6 +65,9 @@ class ControllerLogic {
   // Both return true when a command is due (filled in *command). On a rejected message they
   // return false and explain in *why (left untouched otherwise).
   bool onJointState(const sensor_msgs::JointState& msg, HipCommand* command, std::string* why);
+  // The same, with the stamp judged against now first (options().stamp_window).
+  bool onJointState(const sensor_msgs::JointState& msg, const ros::Time& now, HipCommand* command,
+                    std::string* why);
   bool onWalkerState(const walker_msgs::WalkerState& msg, HipCommand* command, std::string* why);
 
   void setGain(double k_nm_per_rad) { law_.setGain(k_nm_per_rad); }

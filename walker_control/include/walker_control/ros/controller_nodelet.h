@@ -11,10 +11,15 @@
 // Parameters (private, checked at start; an out-of-range value stops the node with its resolved
 // name and the allowed range):
 //   ~k                  N m/rad, [0, 15], default 6 (live: dynamic_reconfigure)
-//   ~max_torque         N m, (0, 100], default 20 (live: dynamic_reconfigure)
+//   ~max_torque         N m, (0, 100], default 20 (live: dynamic_reconfigure; a request that is
+//                       non-finite or out of range is refused whole, logged, shown in the
+//                       diagnostics, and the old values stay)
 //   ~theta3_source      estimate (eq. 10 from the joint angles, default) | ground_truth
 //   ~state_timeout      s (wall), (0, 10], default 0.05: no JointState for this long -> one
 //                       zero command (stamped with the last state's stamp) and a warning
+//   ~max_stamp_ahead    s, (0, 3600], default 10: a JointState stamped further ahead of the
+//                       controller's clock is rejected and counted (its stamp is echoed)
+//   ~max_stamp_age      s, (0, 1e6], default 60: a JointState stamped longer ago likewise
 //   ~knee_free_above    rad, (0, 0.5], default 0.02: the phase estimator's hysteresis
 //   ~knee_locked_below  rad, [0, knee_free_above), default 0.005
 //   /robot_description  the URDF: the knee stoppers are the lower limits of inner_knee and
@@ -59,6 +64,12 @@ class ControllerNodelet : public nodelet::Nodelet {
   bool stale_ = false;
   std::uint64_t stale_count_ = 0;
   std::uint64_t last_rejected_ = 0;
+  // dynamic_reconfigure requests refused (non-finite or out of range): the summary warns for
+  // kRefusalShownS after each.
+  static constexpr double kRefusalShownS = 10.0;
+  std::uint64_t reconfigure_refusals_ = 0;
+  std::string last_refusal_;
+  ros::SteadyTime last_refusal_time_;
 
   // The state subscriptions answer at once, on the delivering thread: no hand-over to a
   // spinner between the transport and the law.

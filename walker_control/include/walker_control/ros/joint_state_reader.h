@@ -18,9 +18,10 @@ constexpr const char* kOuterKneeJoint = "outer_knee";
 
 enum class JointStateError : int {
   kNone = 0,
-  kMissingJoint,  // hip, inner_knee or outer_knee not among the names
-  kSizeMismatch,  // position (or a non-empty velocity/effort) not as long as name
-  kNonFinite,     // NaN or infinity in a position or velocity of the three joints
+  kMissingJoint,     // hip, inner_knee or outer_knee not among the names
+  kSizeMismatch,     // position (or a non-empty velocity/effort) not as long as name
+  kNonFinite,        // NaN or infinity in a position or velocity of the three joints
+  kStampOutOfRange,  // header.stamp outside the window around the receiver's clock (stamp_checks.h)
   kCount
 };
 const char* jointStateErrorName(JointStateError error);

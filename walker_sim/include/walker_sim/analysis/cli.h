@@ -14,6 +14,14 @@ class UsageError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// Option values are decimal only: [+-]digits[.digits][e[+-]digits] for numbers ("1e3" and ".5"
+// too), [+-]digits for integers. Hex ("0x10"), "nan", "inf", trailing characters ("1e3x"),
+// white space and the empty string are kMalformed; a value beyond double's (or long's) range is
+// kOutOfRange.
+enum class NumberParse { kOk, kMalformed, kOutOfRange };
+NumberParse parseDecimal(const std::string& text, double* value);
+NumberParse parseDecimalInteger(const std::string& text, long* value);
+
 class OptionParser {
  public:
   OptionParser(std::string program, std::string command, std::string summary);

@@ -46,9 +46,13 @@ bool stderrIsTerminal();
 struct Shard {
   size_t index = 0;
   size_t count = 1;
-  // The contiguous part [begin, end) of n items this shard owns.
-  size_t begin(size_t n) const { return n * index / count; }
-  size_t end(size_t n) const { return n * (index + 1) / count; }
+  // The contiguous part [begin, end) of n items this shard owns (128-bit products: a grid of
+  // 10^10 points split into 10^9 shards does not overflow).
+  size_t begin(size_t n) const { return part(n, index); }
+  size_t end(size_t n) const { return part(n, index + 1); }
+  size_t part(size_t n, size_t i) const {
+    return static_cast<size_t>(static_cast<unsigned __int128>(n) * i / count);
+  }
 };
 // Parses "i/n" (0 <= i < n); throws std::invalid_argument naming --shard.
 Shard parseShard(const std::string& text);

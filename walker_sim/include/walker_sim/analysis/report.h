@@ -4,6 +4,7 @@
 // prints the report's primary table (or the flattened summary as one row when it has none).
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -73,6 +74,11 @@ class Value {
   Object object_;
 };
 
+// The most rows one table holds: a run keeps every row in memory until it prints them
+// (~1.5-8 kB each with the rendered text), so 10^6 stay under ~8 GB. The commands refuse bigger
+// grids up front; add() throws std::length_error past it, for whatever they cannot foresee.
+constexpr std::size_t kMaxTableRows = 1000000;
+
 struct Table {
   std::string name;
   std::vector<std::string> columns;
@@ -82,7 +88,7 @@ struct Table {
   Table() = default;
   Table(std::string table_name, std::vector<std::string> column_names)
       : name(std::move(table_name)), columns(std::move(column_names)) {}
-  void add(std::vector<Value> row);
+  void add(std::vector<Value> row);  // throws std::length_error beyond kMaxTableRows rows
 };
 
 struct Report {

@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "walker_sim/analysis/gait.h"
+#include "walker_sim/ros/command_checks.h"
 #include "walker_sim/ros/gait_markers.h"
 #include "walker_sim/ros/latency_stats.h"
 #include "walker_sim/ros/sim_options.h"
@@ -89,7 +90,10 @@ class SimNodelet : public nodelet::Nodelet {
   void onCoreStep(const StepRecord& record);
   std::string statusText() const;
 
-  void commandCallback(const walker_msgs::HipTorque::ConstPtr& msg);
+  void commandCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event);
+  // Under mutex_: the core's state after an advance left the integrable states (or threw): the
+  // walk stops at the last good state, as after a fall.
+  void integrationFailed(const std::string& why);
   bool resetService(walker_msgs::Reset::Request& req, walker_msgs::Reset::Response& res);
   bool pauseService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool resumeService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
@@ -159,6 +163,15 @@ class SimNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> commands_rejected_nan_{0};
   std::atomic<std::uint64_t> commands_rejected_range_{0};
   std::atomic<std::uint64_t> commands_stale_{0};
+  std::atomic<std::uint64_t> commands_rejected_stamp_{0};
+  std::atomic<std::uint64_t> commands_rejected_source_{0};
+  std::uint64_t torque_saturated_ticks_ = 0;  // ticks whose command the plant's limit cut
+  CommandChecks command_checks_;
+  std::mutex gate_mutex_;  // the gate: realtime commands may come on two threads (nodelets)
+  walker_control::CommandSourceGate command_gate_;
+  std::string last_foreign_source_;  // under gate_mutex_
+  SteadyClock::time_point last_foreign_at_{};
+  HybridState last_good_state_;  // the last state published from the core (integrable)
   std::atomic<std::uint64_t> lockstep_resends_{0};
   std::atomic<std::uint64_t> realtime_overruns_{0};
   std::atomic<std::uint64_t> realtime_late_ticks_{0};

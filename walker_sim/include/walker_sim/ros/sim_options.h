@@ -6,6 +6,7 @@
 #include <ros/node_handle.h>
 
 #include <string>
+#include <vector>
 
 #include "walker_sim/parameters.h"
 
@@ -17,11 +18,17 @@ enum class SimMode {
 
 struct SimNodeOptions {
   SimMode mode = SimMode::kRealtime;
-  double publish_rate_hz = 1000.0;       // realtime: state rate and physics tick
-  double control_period_s = 0.001;       // lockstep: simulated time per state/command cycle
-  double integration_step_s = 0.00025;   // RK4 step (events located exactly inside it)
-  double command_timeout_s = 0.02;       // realtime: a command is held at most this long
-  double max_hip_torque_nm = 50.0;       // commands beyond this are rejected
+  double publish_rate_hz = 1000.0;      // realtime: state rate and physics tick
+  double control_period_s = 0.001;      // lockstep: simulated time per state/command cycle
+  double integration_step_s = 0.00025;  // RK4 step (events located exactly inside it)
+  double command_timeout_s = 0.02;      // realtime: a command is held at most this long
+  double max_hip_torque_nm = 50.0;      // commands beyond this are rejected
+  double hip_torque_limit_nm = 20.0;    // the simulated motor's saturation (the plant's own)
+  // The caller ids whose commands are obeyed (names resolved in the node's namespace; a
+  // nodelet in a manager also obeys the manager's intra-process messages); empty: any.
+  std::vector<std::string> command_sources{"walker_control"};
+  double max_stamp_ahead_s = 1.0;        // realtime: a command stamped further ahead is rejected
+  double max_stamp_age_s = 10.0;         // realtime: a command stamped longer ago is rejected
   double lockstep_command_wait_s = 5.0;  // lockstep: wall time to wait for one command
   double startup_timeout_s = 30.0;       // lockstep: wall time to wait for the controller
   int start_subscribers = 1;             // lockstep: /joint_states subscribers needed to start

@@ -1,0 +1,149 @@
+// The limits on URDF text before urdfdom parses it, and the limited file reader.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "walker_control/xml_limits.h"
+
+using walker_control::checkXmlText;
+using walker_control::kXmlMaxBytes;
+using walker_control::readTextFile;
+using walker_control::XmlLimits;
+
+namespace {
+std::string nested(int depth, const std::string& inside = "") {
+  std::string s;
+  for (int i = 0; i < depth; ++i) s += "<a>";
+  s += inside;
+  for (int i = 0; i < depth; ++i) s += "</a>";
+  return s;
+}
+
+std::string descriptionFile(const std::string& name) {
+  const std::string here = __FILE__;  // .../walker_control/test/test_xml_limits.cpp
+  return here.substr(0, here.rfind("/walker_control/")) + "/walker_description/urdf/" + name;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    char pattern[] = "/tmp/walker_xml_limits_XXXXXX";
+    const char* made = mkdtemp(pattern);
+    EXPECT_NE(made, nullptr);
+    path_ = made ? made : "/tmp";
+  }
+  ~TempDir() { std::system(("rm -rf '" + path_ + "'").c_str()); }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+}  // namespace
+
+TEST(XmlLimits, AcceptsTheWalkersUrdfs) {
+  for (const char* name : {"walker.urdf", "walker_uniform.urdf"}) {
+    std::string text;
+    ASSERT_EQ(readTextFile(descriptionFile(name), kXmlMaxBytes, &text), "") << name;
+    EXPECT_GT(text.size(), 1000u);
+    EXPECT_EQ(checkXmlText(text), "") << name;
+  }
+  EXPECT_EQ(checkXmlText("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!DOCTYPE robot>\n"
+                         "<!-- a <comment> -->\n<robot name='w' x=\"a &amp; b &#65; &#x41;\">"
+                         "<link name=\"\xC3\xA9\"/>text &lt; <![CDATA[<not a tag>]]></robot>\n"),
+            "");
+  EXPECT_EQ(checkXmlText("\xEF\xBB\xBF<robot/>"), "");  // a leading byte-order mark
+}
+
+TEST(XmlLimits, RefusesDeepNestingWithoutRecursing) {
+  EXPECT_EQ(checkXmlText(nested(64)), "");
+  EXPECT_EQ(checkXmlText(nested(65)),
+            "XML nested 65 deep (at most 64 allowed; level 65 at line 1)");
+  // 100000 levels: TinyXML overflows an 8 MiB stack at ~40000; the scan neither recurses nor
+  // keeps more than 64 names.
+  EXPECT_EQ(checkXmlText(nested(100000)),
+            "XML nested 100000 deep (at most 64 allowed; level 65 at line 1)");
+  // The depth is reported even when the text is also broken further on.
+  EXPECT_EQ(checkXmlText(nested(100).substr(0, 300)).rfind("XML nested 100 deep", 0), 0u);
+  XmlLimits shallow;
+  shallow.max_depth = 2;
+  EXPECT_EQ(checkXmlText("<a><b/></a>", shallow), "");
+  EXPECT_NE(checkXmlText("<a><b><c/></b></a>", shallow), "");
+}
+
+TEST(XmlLimits, RefusesLargeAndNonText) {
+  const std::string big = "<a>" + std::string(kXmlMaxBytes, ' ') + "</a>";
+  EXPECT_EQ(checkXmlText(big), std::to_string(big.size()) + " bytes (at most 1048576 allowed)");
+  EXPECT_EQ(checkXmlText(std::string("<a>\0</a>", 8)), "a NUL byte at offset 3: not a text file");
+  EXPECT_EQ(checkXmlText("<a>\n\x01</a>"), "a control character 0x01 at line 2: not a text file");
+  EXPECT_EQ(checkXmlText("<a>\xFF</a>"), "not UTF-8 text (byte 0xff at line 1)");
+  EXPECT_EQ(checkXmlText("<a>\xC3</a>"), "not UTF-8 text (byte 0xc3 at line 1)");  // truncated
+  EXPECT_NE(checkXmlText("<a>\xED\xA0\x80</a>"), "");                              // a surrogate
+  EXPECT_NE(checkXmlText("<a>\xEF\xBB\xBF</a>").find("byte-order mark"), std::string::npos);
+  EXPECT_NE(checkXmlText("\xFF\xFE<\0a\0/\0>\0"), "");  // UTF-16
+}
+
+// What TinyXML would read differently from a plain tag count, or past the end of the text, is
+// refused: each of these would let a naive depth count miss the 100000 levels inside.
+TEST(XmlLimits, RefusesWhatTinyXmlReadsDifferently) {
+  const std::string deep = nested(100000);
+  auto refused = [](const std::string& xml) { return !checkXmlText(xml).empty(); };
+  // GetEntity takes "&#" up to the next ';': "&#<!--#65;" is one character to TinyXML.
+  EXPECT_TRUE(refused("<r>&#<!--#65;" + deep + "--></r>"));
+  EXPECT_TRUE(refused("<r a=\"&#\">" + deep + "#65;\"></r>"));
+  // The declaration reads a quoted version value up to its quote, whatever is between.
+  EXPECT_TRUE(refused("<?xml foo=\"a version='b\" ?><!-- ' > <r>" + deep + "</r> -->"));
+  EXPECT_TRUE(refused("<?xml foo=\"a version=\"?><r>" + deep + "</r>"));
+  // Truncated comment, CDATA, attribute value, tag: TinyXML steps past the terminating NUL.
+  for (const char* truncated : {"<r><!-- x", "<r><![CDATA[ x", "<r a=\"x", "<r", "<r>"})
+    EXPECT_TRUE(refused(truncated)) << truncated;
+  // Unquoted values, stray '<', text outside the root, mismatched tags.
+  for (const char* bad : {"<r a=1/>", "<r>< a/></r>", "x<r/>", "<r></s>", "<r/></r>", "", "  "})
+    EXPECT_TRUE(refused(bad)) << bad;
+  // A quoted '/>' or '-->' is part of the value, as TinyXML reads it: these nest.
+  EXPECT_EQ(checkXmlText("<a x=\"/>\"><a y='-->'/></a>"), "");
+  EXPECT_NE(checkXmlText(nested(1, std::string(65, ' ') + nested(64, "<b c=\"/>\">x</b>")))
+                .find("XML nested 66 deep"),
+            std::string::npos);
+  // Malformed text is named with its line and column.
+  EXPECT_EQ(checkXmlText("<robot>\n  <link></joint>\n</robot>"),
+            "not well-formed XML at line 2, column 9: </joint> closes <link>");
+}
+
+TEST(XmlLimits, ReadsOnlyRegularFilesUpToTheLimit) {
+  TempDir dir;
+  std::string text = "unchanged";
+  // /dev/zero never ends: refused unread (the old reader looped on it, its memory growing).
+  EXPECT_EQ(readTextFile("/dev/zero", kXmlMaxBytes, &text),
+            "not a regular file (a character device)");
+  EXPECT_EQ(text, "");
+  EXPECT_EQ(readTextFile("/tmp", kXmlMaxBytes, &text), "not a regular file (a directory)");
+  // A FIFO without a writer: refused without opening it (opening would block).
+  const std::string fifo = dir.file("fifo");
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(readTextFile(fifo, kXmlMaxBytes, &text), "not a regular file (a FIFO)");
+  EXPECT_EQ(readTextFile(dir.file("missing.urdf"), kXmlMaxBytes, &text),
+            "No such file or directory");
+  const std::string big = dir.file("big.urdf");
+  write(big, std::string(kXmlMaxBytes + 1, ' '));
+  EXPECT_EQ(readTextFile(big, kXmlMaxBytes, &text),
+            "larger than 1048576 bytes (at most 1048576 allowed)");
+  write(big, std::string(kXmlMaxBytes, ' '));  // exactly the limit: read
+  EXPECT_EQ(readTextFile(big, kXmlMaxBytes, &text), "");
+  EXPECT_EQ(text.size(), kXmlMaxBytes);
+  const std::string small = dir.file("small.urdf");
+  write(small, "<robot/>");
+  EXPECT_EQ(readTextFile(small, 8, &text), "");
+  EXPECT_EQ(text, "<robot/>");
+  EXPECT_EQ(readTextFile(small, 7, &text), "larger than 7 bytes (at most 7 allowed)");
+}

@@ -1,0 +1,51 @@
+#include "walker_sim/state_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace walker_sim {
+namespace {
+constexpr double kGravity_mps2 = 9.81;
+}
+
+bool isFinite(const HybridState& s) {
+  return s.theta_rad.allFinite() && s.omega_radps.allFinite() && std::isfinite(s.time_s) &&
+         std::isfinite(s.stance_foot_m);
+}
+
+std::string whyNotIntegrable(const WalkerModel& model, const HybridState& s,
+                             const StateLimits& limits) {
+  std::ostringstream why;
+  if (!isFinite(s)) {
+    why << "the state has non-finite entries: theta = [" << s.theta_rad.transpose()
+        << "] rad, omega = [" << s.omega_radps.transpose() << "] rad/s";
+    return why.str();
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(s.theta_rad[i]) <= limits.max_abs_angle_rad)) {
+      why << "theta_rad[" << i << "] = " << s.theta_rad[i]
+          << " is out of range: allowed |theta| <= " << limits.max_abs_angle_rad << " rad";
+      return why.str();
+    }
+    if (!(std::abs(s.omega_radps[i]) <= limits.max_abs_rate_radps)) {
+      why << "omega_radps[" << i << "] = " << s.omega_radps[i]
+          << " is out of range: allowed |omega| <= " << limits.max_abs_rate_radps
+          << " rad/s (a gait's rates are below about 5 rad/s)";
+      return why.str();
+    }
+  }
+  const WalkerParameters& p = model.parameters();
+  const double leg = std::max(p.leg(Leg::kInner).length_m(), p.leg(Leg::kOuter).length_m());
+  const double scale_j = model.totalMass() * kGravity_mps2 * leg;
+  const double kinetic_j = model.kineticEnergy(s.stance, s.theta_rad, s.omega_radps);
+  if (!(kinetic_j <= limits.max_kinetic_energy_factor * scale_j)) {
+    why << "kinetic energy " << kinetic_j << " J is beyond any gait: allowed at most "
+        << limits.max_kinetic_energy_factor
+        << " m g L = " << limits.max_kinetic_energy_factor * scale_j << " J";
+    return why.str();
+  }
+  return "";
+}
+
+}  // namespace walker_sim

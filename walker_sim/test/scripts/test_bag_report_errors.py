@@ -1,0 +1,253 @@
+#!/usr/bin/python3
+"""walker_bag_report on bad input files and outputs: each is one line on stderr naming the file and
+what is wrong (an unindexed bag: that `rosbag reindex` can repair it), a non-zero exit status,
+nothing on stdout but, with --json, one JSON object {"error", "file"}, and no plot, temporary file
+or directory left behind. The bags are made here with the rosbag API: a good one (2 s of
+/joint_states and /walker/hip_torque at 1 kHz), the same cut short, an empty file, a text file, a
+directory, a std_msgs/String on /joint_states, a JointState with fewer positions than names, and
+damaged copies of the good bag. No master, no node: rosunit runs it (catkin's run_tests)."""
+
+import contextlib
+import errno
+import importlib.machinery
+import io
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import types
+import unittest
+
+import rosbag
+import rospy
+import rosunit
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from walker_msgs.msg import HipTorque
+
+PKG = 'walker_sim'
+HERE = os.path.dirname(os.path.abspath(__file__))
+# WALKER_BAG_REPORT: another copy of the script to test (e.g. an older one, to see these fail).
+REPORT = os.environ.get('WALKER_BAG_REPORT', os.path.join(HERE, '..', '..', 'scripts', 'walker_bag_report'))
+PNGS = ('joint_angles.png', 'theta3_phase_plane.png', 'hip_torque.png', 'stick_figure.png')
+
+
+def joint_state(i, positions=3, frame_id=''):
+    m = JointState()
+    m.header.seq = i
+    m.header.stamp = rospy.Time(1, i * 1000000)
+    m.header.frame_id = frame_id
+    m.name = ['hip', 'inner_knee', 'outer_knee']
+    m.position = [0.1 * i, 0.2, -0.3][:positions]
+    m.velocity = [1.0, 0.0, -1.0]
+    m.effort = [0.5, 0.0, 0.0]
+    return m
+
+
+def write_bag(path, messages):
+    """messages: (topic, message) pairs, 1 ms apart from t = 1 s."""
+    with rosbag.Bag(path, 'w') as bag:
+        for k, (topic, msg) in enumerate(messages):
+            bag.write(topic, msg, rospy.Time(1, k * 1000000))
+
+
+def good_messages(n=2000, frame_id=lambda i: ''):
+    out = []
+    for i in range(n):
+        out.append(('/joint_states', joint_state(i, frame_id=frame_id(i))))
+        cmd = HipTorque(torque_nm=0.5)
+        cmd.header.stamp = rospy.Time(1, i * 1000000)
+        out.append(('/walker/hip_torque', cmd))
+    return out
+
+
+class BagReportErrors(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix='walker_bag_report_test_')
+        cls.good = os.path.join(cls.dir, 'good.bag')
+        write_bag(cls.good, good_messages())
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def run_report(self, *args):
+        p = subprocess.run([REPORT] + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           universal_newlines=True, timeout=120)
+        print('$ walker_bag_report %s -> %d\n%s%s' % (' '.join(args), p.returncode, p.stderr, p.stdout[:400]))
+        return p
+
+    def assert_fails(self, bag, *words, out_args=None, file=None):
+        """The report on bag fails as one line naming file (default: bag) and each of words, both
+        as text (nothing on stdout) and with --json (one JSON object on stdout); it writes nothing."""
+        file = file or bag
+        out = self.path('out_' + os.path.basename(bag))
+        args = out_args if out_args is not None else ['--out', out]
+        for as_json in (False, True):
+            p = self.run_report(bag, *(args + (['--json'] if as_json else [])))
+            self.assertNotEqual(p.returncode, 0)
+            self.assertNotIn('Traceback', p.stderr)
+            lines = p.stderr.splitlines()
+            self.assertEqual(len(lines), 1, p.stderr)
+            self.assertTrue(lines[0].startswith('walker_bag_report: %s: ' % file), lines[0])
+            for w in words:
+                self.assertIn(w, lines[0])
+            if as_json:
+                self.assertEqual(len(p.stdout.splitlines()), 1, p.stdout)
+                obj = json.loads(p.stdout)
+                self.assertEqual(obj['file'], file)
+                self.assertEqual('walker_bag_report: %s: %s' % (file, obj['error']), lines[0])
+            else:
+                self.assertEqual(p.stdout, '')
+        if out_args is None:
+            self.assertFalse(os.path.exists(out), 'the report left %s' % out)
+        return lines[0]
+
+    def test_good_bag_writes_four_plots_and_no_temporary_file(self):
+        out = self.path('good_report')
+        p = self.run_report(self.good, '--json', '--out', out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        m = json.loads(p.stdout)
+        self.assertEqual(m['joint_states'], 2000)
+        self.assertEqual(m['commands'], 2000)
+        self.assertEqual(sorted(os.listdir(out)), sorted(PNGS))
+        self.assertEqual(m['plots'], sorted(os.path.join(out, f) for f in PNGS))
+        for f in PNGS:
+            with open(os.path.join(out, f), 'rb') as png:
+                self.assertEqual(png.read(8), b'\x89PNG\r\n\x1a\n', f)
+
+    def test_per_message_decoding_gives_the_same_metrics(self):
+        # One header.frame_id that differs: the messages no longer share one layout, and the
+        # report decodes them one by one instead of as one array. The metrics are the same.
+        odd = self.path('odd_frame.bag')
+        write_bag(odd, good_messages(frame_id=lambda i: 'base_link' if i == 1000 else ''))
+        a = self.run_report(self.good, '--json', '--no-plots')
+        b = self.run_report(odd, '--json', '--no-plots')
+        self.assertEqual(a.returncode, 0, a.stderr)
+        self.assertEqual(b.returncode, 0, b.stderr)
+        self.assertEqual(json.loads(a.stdout), json.loads(b.stdout))
+
+    def test_empty_file(self):
+        bag = self.path('empty.bag')
+        open(bag, 'w').close()
+        self.assert_fails(bag, 'empty file')
+
+    def test_text_file(self):
+        bag = self.path('notes.bag')
+        with open(bag, 'w') as f:
+            f.write('this is not a bag\n' * 10)
+        self.assert_fails(bag, 'not a bag file')
+
+    def test_directory(self):
+        bag = self.path('dir.bag')
+        os.mkdir(bag)
+        self.assert_fails(bag, 'is a directory')
+
+    def test_truncated_bag(self):
+        with open(self.good, 'rb') as f:
+            data = f.read()
+        for name, size in (('cut_in_half.bag', len(data) // 2), ('cut_in_index.bag', len(data) - 100)):
+            bag = self.path(name)
+            with open(bag, 'wb') as f:
+                f.write(data[:size])
+            self.assert_fails(bag, 'unindexed bag', 'rosbag reindex %s' % bag)
+
+    def test_wrong_message_type(self):
+        bag = self.path('string_joint_states.bag')
+        write_bag(bag, [('/joint_states', String(data='hip 0.1'))] * 3)
+        line = self.assert_fails(bag, '/joint_states', 'message #1', 'bag time 1.000000 s', 'std_msgs/String',
+                                 'sensor_msgs/JointState')
+        self.assertNotIn('unexpected', line)
+
+    def test_fewer_positions_than_names(self):
+        bag = self.path('two_positions.bag')
+        messages = good_messages(n=100)
+        messages[2 * 40] = ('/joint_states', joint_state(40, positions=2))
+        write_bag(bag, messages)
+        # The 41st /joint_states message, written at 1 s + 80 ms.
+        self.assert_fails(bag, '/joint_states', 'message #41', 'bag time 1.080000 s', '2 positions for 3 names')
+
+    def test_unwritable_out(self):
+        # Tests run as root, whom file modes do not stop: /proc refuses a directory, and a path
+        # under a regular file cannot be one.
+        self.assert_fails(self.good, 'cannot make the output directory', out_args=['--out', '/proc/walker'],
+                          file='/proc/walker')
+        self.assertFalse(os.path.exists('/proc/walker'))
+        under_file = os.path.join(self.good, 'plots')
+        self.assert_fails(self.good, 'is a file, not a directory', out_args=['--out', under_file], file=under_file)
+
+    def test_no_half_written_plots(self):
+        # A plot's name taken by a directory: the report fails and leaves neither a PNG nor a
+        # temporary file in --out.
+        out = self.path('taken_report')
+        os.makedirs(os.path.join(out, 'hip_torque.png'))
+        self.assert_fails(self.good, 'is a directory', out_args=['--out', out],
+                          file=os.path.join(out, 'hip_torque.png'))
+        self.assertEqual(os.listdir(out), ['hip_torque.png'])
+
+    def test_plot_failing_half_way_leaves_nothing(self):
+        # The third plot cannot be written (a full disk): the two drawn before it are not left
+        # behind, nor any temporary file; the plots of an earlier report stay as they were.
+        loader = importlib.machinery.SourceFileLoader('walker_bag_report', REPORT)
+        report = types.ModuleType(loader.name)
+        loader.exec_module(report)
+        draw = report.plot_hip_torque
+
+        def full_disk(*args):
+            fig = draw(*args)
+
+            def savefig(*a, **kw):
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            fig.savefig = savefig
+            return fig
+        report.plot_hip_torque = full_disk
+        earlier = self.path('earlier_report')
+        os.mkdir(earlier)
+        with open(os.path.join(earlier, 'joint_angles.png'), 'w') as f:
+            f.write('an earlier plot')
+        for out, left in ((self.path('new_report'), None), (earlier, ['joint_angles.png'])):
+            stdout, stderr = io.StringIO(), io.StringIO()
+            with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(stderr):
+                status = report.main([self.good, '--out', out, '--json'])
+            print(stderr.getvalue())
+            self.assertEqual(status, 1)
+            self.assertEqual(stderr.getvalue(), 'walker_bag_report: %s: cannot be written: %s\n' % (
+                os.path.join(out, 'hip_torque.png'), os.strerror(errno.ENOSPC)))
+            self.assertEqual(json.loads(stdout.getvalue())['file'], os.path.join(out, 'hip_torque.png'))
+            if left is None:
+                self.assertFalse(os.path.exists(out))
+            else:
+                self.assertEqual(os.listdir(out), left)
+        with open(os.path.join(earlier, 'joint_angles.png')) as f:
+            self.assertEqual(f.read(), 'an earlier plot')
+
+    def test_damaged_bags(self):
+        # Bytes overwritten in the chunk, in a record header, in the index: each is either still
+        # a readable bag (the bytes were message data) or an error of one line that names it.
+        with open(self.good, 'rb') as f:
+            data = f.read()
+        n = len(data)
+        failed = 0
+        for k, (pos, fill) in enumerate(((n // 2, b'\xff'), (n // 2, b'\x00'), (n - 3000, b'\xff'),
+                                         (n - 400, b'\x00'), (n - 200, b'\xff'), (200, b'\x00'))):
+            bag = self.path('damaged_%d.bag' % k)
+            with open(bag, 'wb') as f:
+                f.write(data[:pos] + fill * 8 + data[pos + 8:])
+            p = self.run_report(bag, '--no-plots')
+            self.assertNotIn('Traceback', p.stderr)
+            if p.returncode != 0:
+                failed += 1
+                self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+                self.assertTrue(p.stderr.startswith('walker_bag_report: %s: ' % bag), p.stderr)
+                self.assertNotIn('unexpected', p.stderr)
+        self.assertGreater(failed, 0)
+
+
+if __name__ == '__main__':
+    rosunit.unitrun(PKG, 'bag_report_errors', BagReportErrors, sys.argv)
