@@ -5,6 +5,5 @@ max_torque: 20.0         # N m, saturation of the hip command
 theta3_source: estimate  # estimate: eq. (10) from the joint angles, as the robot must; ground_truth: walker/state
 state_timeout: 0.05      # s (wall): no joint state for this long -> zero command and a warning
 max_stamp_ahead: 10.0    # s: a joint state stamped further ahead of the clock is rejected (counted)
-max_stamp_age: 60.0      # s: a joint state stamped longer ago is rejected (counted)
 knee_free_above: 0.02    # rad above the stopper: the swing knee counts as free (hysteresis)
 knee_locked_below: 0.005 # rad above the stopper: the swing knee counts as locked again

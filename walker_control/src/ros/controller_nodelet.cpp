@@ -4,6 +4,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <boost/make_shared.hpp>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -31,8 +32,9 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
   state_timeout_s_ = p.number("state_timeout", 0.05, 0.0, 10.0, "s", ParamChecker::kOpen);
   options->stamp_window.max_ahead_s =
       p.number("max_stamp_ahead", 10.0, 0.0, 3600.0, "s", ParamChecker::kOpen);
-  options->stamp_window.max_age_s =
-      p.number("max_stamp_age", 60.0, 0.0, 1e6, "s", ParamChecker::kOpen);
+  // No age limit: a lockstep simulator without /clock (sim_time:=false) stamps its states from
+  // 1 s while this clock reads the wall time; an old stamp harms nobody downstream.
+  options->stamp_window.max_age_s = std::numeric_limits<double>::infinity();
   options->phase.free_above_rad =
       p.number("knee_free_above", 0.02, 0.0, 0.5, "rad", ParamChecker::kOpen);
   options->phase.locked_below_rad = p.number("knee_locked_below", 0.005, 0.0, 0.5, "rad",

@@ -19,7 +19,7 @@
 //                       zero command (stamped with the last state's stamp) and a warning
 //   ~max_stamp_ahead    s, (0, 3600], default 10: a JointState stamped further ahead of the
 //                       controller's clock is rejected and counted (its stamp is echoed)
-//   ~max_stamp_age      s, (0, 1e6], default 60: a JointState stamped longer ago likewise
+//                       (no age limit: a lockstep simulator without /clock stamps from 1 s)
 //   ~knee_free_above    rad, (0, 0.5], default 0.02: the phase estimator's hysteresis
 //   ~knee_locked_below  rad, [0, knee_free_above), default 0.005
 //   /robot_description  the URDF: the knee stoppers are the lower limits of inner_knee and
