@@ -24,8 +24,9 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 # The node-side headers (include/walker_control/ros/) use these; the law's header uses none.
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES walker_control_law
+  LIBRARIES walker_control_law walker_control_urdf
   CATKIN_DEPENDS dynamic_reconfigure nodelet roscpp sensor_msgs walker_msgs
+  DEPENDS urdfdom
 )
 
 # The ROS-free law: shared by the controller node, the simulator's tools and the tests.
@@ -33,7 +34,14 @@ add_library(walker_control_law src/self_excitation_law.cpp src/xml_limits.cpp)
 target_include_directories(walker_control_law PUBLIC include)
 target_compile_options(walker_control_law PRIVATE -Wall -Wextra)
 
-install(TARGETS walker_control_law
+# The knee stoppers of a URDF (urdfdom, no ROS): the controller and the driver's calibration pose.
+add_library(walker_control_urdf src/knee_stoppers.cpp)
+target_include_directories(walker_control_urdf PUBLIC include)
+target_include_directories(walker_control_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(walker_control_urdf walker_control_law ${urdfdom_LIBRARIES})
+target_compile_options(walker_control_urdf PRIVATE -Wall -Wextra)
+
+install(TARGETS walker_control_law walker_control_urdf
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -47,8 +55,8 @@ add_library(walker_control_nodelet
   src/ros/joint_state_reader.cpp
 )
 target_include_directories(walker_control_nodelet PUBLIC include)
-target_include_directories(walker_control_nodelet PRIVATE ${catkin_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(walker_control_nodelet walker_control_law ${catkin_LIBRARIES} ${urdfdom_LIBRARIES})
+target_include_directories(walker_control_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_control_nodelet walker_control_urdf walker_control_law ${catkin_LIBRARIES})
 target_compile_options(walker_control_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(walker_control_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 

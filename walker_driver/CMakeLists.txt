@@ -25,8 +25,10 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
   walker_control
   walker_msgs
-  walker_sim
 )
+# walker_sim (the simulator's core and its message library) on its own, so that catkin_LIBRARIES
+# (the driver node's) does not carry it: only the emulator and the tools that run the core link it.
+find_package(walker_sim REQUIRED)
 find_package(benchmark QUIET)
 find_package(Threads REQUIRED)
 
@@ -72,7 +74,7 @@ target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -Wpedantic -Ws
 
 # walker_driver_emulation: the robot behind the emulated device (walker_sim's core + encoders).
 add_library(${PROJECT_NAME}_emulation src/emulated_robot.cpp)
-target_include_directories(${PROJECT_NAME}_emulation PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_emulation PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_emulation ${PROJECT_NAME}_core ${walker_sim_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_emulation PRIVATE -Wall -Wextra -Wshadow)
 
@@ -84,15 +86,15 @@ target_compile_options(${PROJECT_NAME}_node PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
 
 add_executable(walker_emulator src/ros/emulator_node.cpp)
-target_include_directories(walker_emulator PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(walker_emulator ${PROJECT_NAME}_emulation ${catkin_LIBRARIES} Threads::Threads)
+target_include_directories(walker_emulator PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
+target_link_libraries(walker_emulator ${PROJECT_NAME}_emulation ${walker_sim_LIBRARIES} ${catkin_LIBRARIES} Threads::Threads)
 target_compile_options(walker_emulator PRIVATE -Wall -Wextra)
 add_dependencies(walker_emulator ${catkin_EXPORTED_TARGETS})
 
 # Section 5 on the core alone (no ROS): does the robot walk at k = 7 on 0.8 deg with the 0.94
 # heel-strike factor and the eq.-(10) estimate, and from which starts.
 add_executable(walker_section5_core tools/section5_core.cpp)
-target_include_directories(walker_section5_core PRIVATE ${catkin_INCLUDE_DIRS})
+target_include_directories(walker_section5_core PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
 target_link_libraries(walker_section5_core ${walker_sim_LIBRARIES})
 target_compile_definitions(walker_section5_core PRIVATE
   WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
@@ -156,10 +158,17 @@ if(CATKIN_ENABLE_TESTING)
 
   # Driver core + device + emulated robot in one process, no ROS: the whole chain.
   catkin_add_gtest(${PROJECT_NAME}_emulation_test test/gtest_main.cpp test/test_emulation_chain.cpp)
-  target_include_directories(${PROJECT_NAME}_emulation_test PRIVATE ${catkin_INCLUDE_DIRS})
+  target_include_directories(${PROJECT_NAME}_emulation_test PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_emulation_test ${PROJECT_NAME}_emulation)
   target_compile_definitions(${PROJECT_NAME}_emulation_test PRIVATE
     WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
+
+  # The nodes' parameter tables against config/*.yaml and README.md (no ROS, header-only).
+  catkin_add_gtest(${PROJECT_NAME}_param_tables_test test/gtest_main.cpp test/test_param_tables.cpp)
+  target_include_directories(${PROJECT_NAME}_param_tables_test PRIVATE ${catkin_INCLUDE_DIRS}
+    ${walker_sim_INCLUDE_DIRS})
+  target_compile_definitions(${PROJECT_NAME}_param_tables_test PRIVATE
+    WALKER_DRIVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
@@ -168,7 +177,7 @@ if(CATKIN_ENABLE_TESTING)
   # behaviour, each with its time limit).
   find_package(rostest REQUIRED)
   add_executable(${PROJECT_NAME}_hil_test test/hil/hil_test.cpp)
-  target_include_directories(${PROJECT_NAME}_hil_test PRIVATE ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
+  target_include_directories(${PROJECT_NAME}_hil_test PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_hil_test ${catkin_LIBRARIES} ${GTEST_LIBRARIES} Threads::Threads)
   add_dependencies(${PROJECT_NAME}_hil_test ${catkin_EXPORTED_TARGETS})
   add_dependencies(tests ${PROJECT_NAME}_hil_test)

@@ -26,7 +26,7 @@ find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES walker_sim_core walker_sim_urdf walker_sim_analysis
+  LIBRARIES walker_sim_core walker_sim_urdf walker_sim_analysis walker_sim_ros_messages
   CATKIN_DEPENDS walker_control walker_msgs roscpp nodelet sensor_msgs geometry_msgs
     visualization_msgs rosgraph_msgs std_srvs tf2_ros diagnostic_updater
   DEPENDS EIGEN3 urdfdom
@@ -39,6 +39,7 @@ add_library(walker_sim_core
   src/parameters.cpp
   src/walker_model.cpp
   src/simulator.cpp
+  src/simulator_impacts.cpp
   src/state_checks.cpp
   src/torque_source.cpp
 )
@@ -86,6 +87,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_urdf_loader.cpp
     test/test_kdl_dynamics.cpp
     test/test_no_allocation.cpp
+    test/test_events.cpp
     test/gtest_main.cpp
   )
   target_compile_definitions(test_walker_core PRIVATE WALKER_URDF_DIR="${WALKER_URDF_DIR}")

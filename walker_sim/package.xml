@@ -23,6 +23,8 @@
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>roslaunch</depend>
+  <!-- walker_analysis: reading JSON back (report.cpp); header-only -->
+  <build_depend>nlohmann-json-dev</build_depend>
   <exec_depend>walker_launch</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>

@@ -78,11 +78,7 @@ case "${target}" in
       "${root_dir}/walker_control/src/ros/controller_logic.cpp"
       "${root_dir}/walker_control/src/ros/joint_state_reader.cpp"
       "${root_dir}/walker_sim/src/nodes/command_checks.cpp"
-      "${root_dir}/walker_sim/src/state_checks.cpp"
-      "${root_dir}/walker_sim/src/walker_model.cpp"
-      "${root_dir}/walker_sim/src/parameters.cpp"
-      "${root_dir}/walker_sim/src/simulator.cpp"
-      "${root_dir}/walker_sim/src/torque_source.cpp"
+      "${root_dir}"/walker_sim/src/*.cpp  # the core (and its URDF loader)
     )
     headers=("${root_dir}"/walker_control/include/walker_control/*.h
              "${root_dir}"/walker_control/include/walker_control/ros/*.h

@@ -92,14 +92,4 @@ DeviceSample EmulatedRobot::sample(std::int16_t applied_current_ma) {
   return d;
 }
 
-void EmulatedRobot::hipInWorld(double* x, double* z) const {
-  const walker_sim::HybridState& s = sim_->state();
-  const walker_sim::Vector2 p = model_->hipPosition(s.stance, s.theta_rad);
-  const double slope = model_->parameters().slope_rad;
-  // Forward along the floor is the paper's -x; up along the floor's normal is its +y.
-  const double along = s.stance_foot_m - p.x();
-  *x = along * std::cos(slope) + p.y() * std::sin(slope);
-  *z = -along * std::sin(slope) + p.y() * std::cos(slope);
-}
-
 }  // namespace walker_driver

@@ -3,22 +3,41 @@
 # catkin_package(); paths are relative to walker_sim/.
 get_filename_component(WALKER_ANALYSIS_DESCRIPTION_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../walker_description" ABSOLUTE)
 find_package(Threads REQUIRED)
+# Debian 12: nlohmann-json3-dev (/usr/share/cmake/nlohmann_json), libcli11-dev (/usr/share/cmake/CLI11).
+find_package(nlohmann_json 3 REQUIRED)
 
 add_library(walker_sim_analysis
   src/analysis/report.cpp
   src/analysis/model_options.cpp
   src/analysis/swing_leg.cpp
   src/analysis/gait.cpp
+  src/analysis/variational.cpp
   src/analysis/parallel.cpp
   src/analysis/studies.cpp
+  src/analysis/continuation.cpp
+  src/analysis/gait_statistics.cpp
   src/analysis/cli.cpp
   src/analysis/commands.cpp
+  src/analysis/commands/options.cpp
+  src/analysis/commands/report_values.cpp
+  src/analysis/commands/swing_linear.cpp
+  src/analysis/commands/swing_sim.cpp
+  src/analysis/commands/limit_cycle.cpp
+  src/analysis/commands/k_range.cpp
+  src/analysis/commands/sweep.cpp
+  src/analysis/commands/bifurcation.cpp
+  src/analysis/commands/knee_torque.cpp
+  src/analysis/commands/clearance.cpp
+  src/analysis/commands/basin.cpp
+  src/analysis/commands/timestep.cpp
+  src/analysis/commands/simulate.cpp
 )
 target_include_directories(walker_sim_analysis PUBLIC include)
 target_compile_definitions(walker_sim_analysis PRIVATE
   WALKER_DESCRIPTION_SOURCE_DIR="${WALKER_ANALYSIS_DESCRIPTION_DIR}"
   WALKER_DESCRIPTION_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/walker_description")
-target_link_libraries(walker_sim_analysis walker_sim_urdf walker_sim_core Threads::Threads)
+target_link_libraries(walker_sim_analysis walker_sim_urdf walker_sim_core Threads::Threads
+  nlohmann_json::nlohmann_json)
 target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
 
 add_executable(walker_analysis src/analysis/walker_analysis_main.cpp)
@@ -32,6 +51,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_swing_leg.cpp
     test/analysis/test_gait.cpp
     test/analysis/test_commands.cpp
+    test/analysis/test_gait_statistics.cpp
   )
   if(TARGET test_walker_analysis)
     target_link_libraries(test_walker_analysis walker_sim_analysis)

@@ -5,16 +5,26 @@
 # pluginlib (PLUGINLIB_EXPORT_CLASS) on its own, so that catkin_LIBRARIES keeps walker_sim's components.
 find_package(pluginlib REQUIRED)
 
+# walker_sim_ros_messages: the suite's messages filled from the core's state and events
+# (JointState, WalkerState, GaitEvent, the world -> base_link transform, the rviz markers) and the
+# world geometry they use. The simulator and walker_driver's emulator both publish through it.
+add_library(walker_sim_ros_messages
+  src/nodes/gait_markers.cpp
+  src/nodes/ros_messages.cpp
+  src/nodes/world_geometry.cpp
+)
+target_include_directories(walker_sim_ros_messages PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_sim_ros_messages walker_sim_core ${catkin_LIBRARIES})
+target_compile_options(walker_sim_ros_messages PRIVATE -Wall -Wextra)
+add_dependencies(walker_sim_ros_messages ${catkin_EXPORTED_TARGETS})
+
 add_library(walker_sim_nodelet
   src/nodes/sim_nodelet.cpp
   src/nodes/sim_options.cpp
   src/nodes/command_checks.cpp
-  src/nodes/ros_messages.cpp
-  src/nodes/gait_markers.cpp
-  src/nodes/world_geometry.cpp
 )
 target_include_directories(walker_sim_nodelet PRIVATE ${catkin_INCLUDE_DIRS} ${pluginlib_INCLUDE_DIRS})
-target_link_libraries(walker_sim_nodelet walker_sim_analysis walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
+target_link_libraries(walker_sim_nodelet walker_sim_ros_messages walker_sim_analysis walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
 target_compile_options(walker_sim_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(walker_sim_nodelet ${catkin_EXPORTED_TARGETS})
 
@@ -37,7 +47,7 @@ target_include_directories(walker_pingpong PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_pingpong ${catkin_LIBRARIES})
 target_compile_options(walker_pingpong PRIVATE -Wall -Wextra)
 
-install(TARGETS walker_sim_nodelet walker_sim_node walker_record walker_pingpong
+install(TARGETS walker_sim_ros_messages walker_sim_nodelet walker_sim_node walker_record walker_pingpong
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -74,6 +84,15 @@ if(CATKIN_ENABLE_TESTING)
   set_target_properties(test_lockstep_walk PROPERTIES EXCLUDE_FROM_ALL TRUE)
   target_include_directories(test_lockstep_walk PRIVATE ${GTEST_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
   add_dependencies(tests test_lockstep_walk)
+
+  # The parameter table against config/sim.yaml and README.md, and the node refusing each entry.
+  add_executable(test_param_table test/ros/test_param_table.cpp)
+  target_link_libraries(test_param_table walker_sim_nodelet ${GTEST_LIBRARIES} ${catkin_LIBRARIES})
+  set_target_properties(test_param_table PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  target_include_directories(test_param_table PRIVATE ${GTEST_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_compile_definitions(test_param_table PRIVATE WALKER_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_dependencies(tests test_param_table)
+  add_rostest(test/ros/param_table.test DEPENDENCIES test_param_table walker_sim_node)
 
   # One .test per behaviour, each with its time limit inside.
   foreach(t

@@ -1,9 +1,8 @@
 #include "walker_sim/torque_source.h"
 
+#include "walker_sim/constants.h"
+
 namespace walker_sim {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
 
 walker_control::JointAngles jointAngles(const WalkerModel& model, Leg stance,
                                         const Vector3& theta) {

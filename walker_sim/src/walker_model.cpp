@@ -5,9 +5,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "walker_sim/constants.h"
+
 namespace walker_sim {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 Vector2 direction(double phi) { return Vector2(std::sin(phi), -std::cos(phi)); }
 Vector2 directionRate(double phi) { return Vector2(std::cos(phi), std::sin(phi)); }
 }  // namespace

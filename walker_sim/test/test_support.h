@@ -1,6 +1,8 @@
 // Shared fixtures of the core's tests.
 #pragma once
 
+#include <walker_sim/constants.h>
+#include <walker_sim/events.h>
 #include <walker_sim/simulator.h>
 #include <walker_sim/urdf_loader.h>
 
@@ -9,8 +11,6 @@
 #include <string>
 
 namespace walker_sim::test {
-constexpr double kPi = 3.14159265358979323846;
-
 inline std::string urdfPath(const std::string& name) {
   return std::string(WALKER_URDF_DIR) + "/" + name;
 }
@@ -38,21 +38,6 @@ inline walker_control::SelfExcitationConfig lawConfig(double k) {
   config.gain_nm_per_rad = k;
   config.theta3_source = walker_control::Theta3Source::kGroundTruth;
   return config;
-}
-
-// Moves theta2 (and theta3 with it, keeping the knee) until the swing foot touches the floor.
-inline Vector3 footOnFloor(const WalkerModel& model, Leg stance, Vector3 theta) {
-  for (int i = 0; i < 50; ++i) {
-    const double h = model.swingTipPosition(stance, theta).y();
-    if (std::abs(h) < 1e-15) break;
-    Vector3 shifted = theta;
-    shifted[1] += 1e-7;
-    shifted[2] += 1e-7;
-    const double slope = (model.swingTipPosition(stance, shifted).y() - h) / 1e-7;
-    theta[1] -= h / slope;
-    theta[2] -= h / slope;
-  }
-  return theta;
 }
 
 }  // namespace walker_sim::test

@@ -61,9 +61,6 @@ class EmulatedRobot {
   const walker_sim::HybridState& state() const { return sim_->state(); }
   const EmulatedRobotOptions& options() const { return options_; }
 
-  // Hip position in the world frame (REP 103: x forward, z up; the floor descends along +x).
-  void hipInWorld(double* x, double* z) const;
-
  private:
   EmulatedRobotOptions options_;
   std::unique_ptr<walker_sim::WalkerModel> model_;

@@ -25,6 +25,7 @@
 #include <std_srvs/Trigger.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
+#include <walker_control/knee_stoppers.h>
 #include <walker_control/ros/callback_queues.h>
 #include <walker_control/ros/command_source.h>
 #include <walker_control/ros/master_watch.h>
@@ -44,9 +45,9 @@
 #include <thread>
 #include <vector>
 
+#include "driver_params.h"
 #include "walker_driver/driver_core.h"
 #include "walker_driver/serial_port.h"
-#include "walker_sim/urdf_loader.h"
 
 namespace walker_driver {
 namespace {
@@ -100,11 +101,6 @@ std::string ms(double seconds) {
 }
 
 }  // namespace
-
-// A command's stamp (the JointState stamp the controller answers: this driver's own clock) may
-// lie at most this far before / after the driver's clock when the command arrives.
-constexpr double kDefaultMaxCommandStampAgeS = 1.0;
-constexpr double kDefaultMaxCommandStampAheadS = 0.1;
 
 struct NodeOptions {
   std::string port;
@@ -166,83 +162,74 @@ std::vector<std::string> loadCommandSources(const ros::NodeHandle& nh, const ros
 // the value and the allowed range for each bad one). False: *error has one line per problem.
 bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std::string* error) {
   using walker_control::ParamChecker;
+  const walker_control::ParamTable& table = driverParams();
+  auto spec = [&table](const char* name) -> const walker_control::ParamSpec& {
+    return walker_control::findParam(table, name);
+  };
   ParamChecker p(pnh);
-  o->port = p.text("port", "/dev/ttyUSB0");
+  o->port = p.text(spec("port"));
   if (o->port.empty()) {
     p.fail("port", "is empty: name the serial device, e.g. /dev/ttyUSB0");
   }
-  o->baud = p.integer("baud", static_cast<int>(protocol::kDefaultBaudRate), 9600, 4000000);
+  o->baud = p.integer(spec("baud"));
   if (!isSupportedBaud(o->baud)) {
     p.fail("baud", "= " + std::to_string(o->baud) + " is not a supported rate: use one of " +
                        supportedBaudList());
   }
-  o->reconnect_period_s = p.number("reconnect_period", 0.5, 0.01, 60.0, "s");
-  o->publish_outer_knee_right = p.boolean("publish_outer_knee_right", true);
+  o->reconnect_period_s = p.number(spec("reconnect_period"));
+  o->publish_outer_knee_right = p.boolean(spec("publish_outer_knee_right"));
+  (void)spec("command_source");  // a string or a list: loadCommandSources
   o->command_sources = loadCommandSources(nh, pnh, &p);
-  o->command_stamp_window.max_age_s = p.number("max_command_stamp_age", kDefaultMaxCommandStampAgeS,
-                                               0.0, 3600.0, "s", ParamChecker::kOpen);
-  o->command_stamp_window.max_ahead_s =
-      p.number("max_command_stamp_ahead", kDefaultMaxCommandStampAheadS, 0.0, 3600.0, "s");
+  o->command_stamp_window.max_age_s = p.number(spec("max_command_stamp_age"));
+  o->command_stamp_window.max_ahead_s = p.number(spec("max_command_stamp_ahead"));
 
   DriverConfig& c = o->core;
-  c.command_timeout_s = p.number("command_timeout", kDefaultCommandTimeoutS, kCommandLinkMarginS,
-                                 1.0, "s", ParamChecker::kOpen);
-  c.device_timeout_s = p.number("device_timeout", kDefaultDeviceTimeoutS, 0.002, 1.0, "s");
-  c.heartbeat_period_s = p.number("heartbeat_period", kDefaultHeartbeatPeriodS, 0.0,
-                                  kMaxHeartbeatPeriodS, "s", ParamChecker::kOpen);
-  c.ack_timeout_s = p.number("ack_timeout", kDefaultAckTimeoutS, 0.005, 1.0, "s");
-  c.request_attempts = p.integer("request_attempts", kDefaultRequestAttempts, 1, 100);
-  c.reject_torque_nm =
-      p.number("reject_torque", kDefaultRejectTorqueNm, 0.0, 1000.0, "N m", ParamChecker::kOpen);
-  c.max_torque_nm =
-      p.number("max_torque", kDefaultMaxTorqueNm, 0.0, 1000.0, "N m", ParamChecker::kOpen);
+  c.command_timeout_s = p.number(spec("command_timeout"));
+  c.device_timeout_s = p.number(spec("device_timeout"));
+  c.heartbeat_period_s = p.number(spec("heartbeat_period"));
+  c.ack_timeout_s = p.number(spec("ack_timeout"));
+  c.request_attempts = p.integer(spec("request_attempts"));
+  c.reject_torque_nm = p.number(spec("reject_torque"));
+  c.max_torque_nm = p.number(spec("max_torque"));
   if (p.ok() && !(c.max_torque_nm <= c.reject_torque_nm)) {
     p.fail("max_torque", "= " + std::to_string(c.max_torque_nm) + " N m must not exceed " +
                              p.resolved("reject_torque") + " = " +
                              std::to_string(c.reject_torque_nm) + " N m");
   }
-  c.max_torque_rate_nm_per_s = p.number("max_torque_rate", kDefaultMaxTorqueRateNmPerS, 0.0, 1e6,
-                                        "N m/s", ParamChecker::kOpen);
-  c.units.gear_ratio = p.number("gear_ratio", protocol::kDefaultGearRatio, 0.0, 1000.0,
-                                "motor turns per hip turn", ParamChecker::kOpen);
-  c.units.motor_counts_per_rev =
-      p.number("motor_counts_per_rev", protocol::kDefaultMotorCountsPerRev, 0.0, 1e9,
-               "counts per motor turn", ParamChecker::kOpen);
-  c.units.knee_counts_per_rev = p.number("knee_counts_per_rev", protocol::kKneeCountsPerRev, 0.0,
-                                         1e9, "counts per knee turn", ParamChecker::kOpen);
-  c.units.torque_constant_nm_per_a =
-      p.number("torque_constant", protocol::kDefaultTorqueConstantNmPerA, 0.0, 100.0,
-               "N m/A at the motor shaft", ParamChecker::kOpen);
+  c.max_torque_rate_nm_per_s = p.number(spec("max_torque_rate"));
+  c.units.gear_ratio = p.number(spec("gear_ratio"));
+  c.units.motor_counts_per_rev = p.number(spec("motor_counts_per_rev"));
+  c.units.knee_counts_per_rev = p.number(spec("knee_counts_per_rev"));
+  c.units.torque_constant_nm_per_a = p.number(spec("torque_constant"));
   const char* sign_names[kJointCount] = {"hip_sign", "inner_knee_sign", "outer_knee_sign"};
   for (int j = 0; j < kJointCount; ++j) {
-    c.signs[j] = p.integer(sign_names[j], 1, -1, 1);
+    c.signs[j] = p.integer(spec(sign_names[j]));
     if (c.signs[j] == 0) {
       p.fail(sign_names[j], "= 0 is not allowed: use 1 or -1");
       c.signs[j] = 1;
     }
   }
-  c.current_sign = p.integer("current_sign", 1, -1, 1);
+  c.current_sign = p.integer(spec("current_sign"));
   if (c.current_sign == 0) {
     p.fail("current_sign", "= 0 is not allowed: use 1 or -1");
     c.current_sign = 1;
   }
-  c.velocity_cutoff_hz =
-      p.number("velocity_cutoff", kDefaultVelocityCutoffHz, 0.0, 1e4, "Hz", ParamChecker::kOpen);
-  c.auto_enable = p.boolean("auto_enable", false);
+  c.velocity_cutoff_hz = p.number(spec("velocity_cutoff"));
+  c.auto_enable = p.boolean(spec("auto_enable"));
 
   // The calibration pose: hip 0 and the knees on their stoppers, whose angles (-phi_off) are
-  // the URDF's lower limits of inner_knee and outer_knee.
+  // the URDF's lower limits of inner_knee and outer_knee (walker_control::kneeStoppersFromUrdf,
+  // the controller's reading of them).
   double inner_stopper = 0.0;
   double outer_stopper = 0.0;
-  const std::string description_param = p.text("robot_description_param", "robot_description");
+  const std::string description_param = p.text(spec("robot_description_param"));
   std::string urdf;
   if (nh.getParam(description_param, urdf)) {
-    try {
-      const walker_sim::WalkerParameters w = walker_sim::loadWalkerFromUrdfString(urdf);
-      inner_stopper = -w.leg(walker_sim::Leg::kInner).knee_offset_rad;
-      outer_stopper = -w.leg(walker_sim::Leg::kOuter).knee_offset_rad;
-    } catch (const std::exception& e) {
-      p.fail(description_param, std::string("is not a usable walker URDF: ") + e.what());
+    const std::string why =
+        walker_control::kneeStoppersFromUrdf(urdf, &inner_stopper, &outer_stopper);
+    if (!why.empty()) {
+      inner_stopper = outer_stopper = 0.0;
+      p.fail(description_param, "is not a usable walker URDF: " + why);
     }
   } else {
     ROS_WARN("walker_driver: %s is not set: the calibration pose takes the knee stoppers at 0 rad",
@@ -254,9 +241,8 @@ bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std:
                                          "calibration/outer_knee_rad"};
   const double pose_defaults[kJointCount] = {0.0, inner_stopper, outer_stopper};
   for (int j = 0; j < kJointCount; ++j) {
-    c.calibration.counts_at_pose[j] = p.integer(count_names[j], 0, std::numeric_limits<int>::min(),
-                                                std::numeric_limits<int>::max());
-    c.calibration.pose_rad[j] = p.number(pose_names[j], pose_defaults[j], -3.2, 3.2, "rad");
+    c.calibration.counts_at_pose[j] = p.integer(spec(count_names[j]));
+    c.calibration.pose_rad[j] = p.number(spec(pose_names[j]), pose_defaults[j]);
   }
   if (p.ok()) {
     const std::string why = c.validate();

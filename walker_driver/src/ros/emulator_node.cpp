@@ -5,8 +5,9 @@
 // URDF's robot in real time at a fixed step, with the hip torque held from the applied current
 // (torque constant, the motor's peak torque, the gear), quantised encoders, configurable latency
 // and noise, and fault injection (corrupt or drop bytes at a rate, stall, disconnect and come
-// back). Its ground truth goes to ~ground_truth (walker_msgs/WalkerState) and ~gait_event; the
-// driver never uses them.
+// back). Its ground truth goes to ~ground_truth (walker_msgs/WalkerState), ~gait_event and TF
+// (world -> base_link), filled by walker_sim's message library (walker_sim_ros_messages: the
+// simulator's own messages); the driver never uses them.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <poll.h>
@@ -30,9 +31,12 @@
 #include <thread>
 #include <vector>
 
+#include "emulator_params.h"
 #include "walker_driver/device_logic.h"
 #include "walker_driver/emulated_robot.h"
 #include "walker_driver/serial_port.h"
+#include "walker_sim/ros/ros_messages.h"
+#include "walker_sim/ros/world_geometry.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace walker_driver {
@@ -48,17 +52,18 @@ enum class FaultDirection { kBoth, kToHost, kToDevice };
 
 }  // namespace
 
+// What the parameters (emulatorParams(), emulator_params.h: names, defaults, ranges) give.
 struct EmulatorOptions {
   std::string link;  // symlink to the slave; empty: none
-  double state_rate_hz = 1000.0;
+  double state_rate_hz = 0.0;
   int ground_truth_decimation = 1;  // ground truth every this many state ticks
-  double tf_rate_hz = 50.0;
+  double tf_rate_hz = 0.0;
   std::string urdf_file;
-  std::string robot_description_param = "robot_description";
+  std::string robot_description_param;
   double slope_deg = 0.0;
-  double heel_strike_velocity_factor = 1.0;
+  double heel_strike_velocity_factor = 0.0;
   bool auto_reset = false;
-  double auto_reset_delay_s = 2.0;
+  double auto_reset_delay_s = 0.0;
   // The operator holds the robot in its start pose until the amplifier is enabled and the
   // first TorqueCommand arrives, then lets go (as walker_sim's wait_for_command).
   bool hold_until_enabled = true;
@@ -69,76 +74,75 @@ struct EmulatorOptions {
   double corrupt_byte_rate = 0.0;
   double drop_byte_rate = 0.0;
   FaultDirection fault_direction = FaultDirection::kBoth;
-  double disconnect_duration_s = 1.0;
-  double stall_duration_s = 0.5;
-  std::string world_frame = "world";
-  std::string base_frame = "base_link";
+  double disconnect_duration_s = 0.0;
+  double stall_duration_s = 0.0;
+  std::string world_frame;
+  std::string base_frame;
 };
 
 bool loadEmulatorOptions(ros::NodeHandle& pnh, EmulatorOptions* o, walker_sim::WalkerParameters* w,
                          std::string* error) {
   using walker_control::ParamChecker;
+  const walker_control::ParamTable& table = emulatorParams();
+  auto spec = [&table](const char* name) -> const walker_control::ParamSpec& {
+    return walker_control::findParam(table, name);
+  };
   ros::NodeHandle nh;
   ParamChecker p(pnh);
-  o->link = p.text("link", "");
-  (void)p.text("port", "");  // an output (the slave's path, set at each opening): not read
-  o->state_rate_hz = p.number("state_rate", 1000.0, 100.0, 5000.0, "Hz");
-  const double gt_rate = p.number("ground_truth_rate", o->state_rate_hz, 1.0, 5000.0, "Hz");
+  o->link = p.text(spec("link"));
+  (void)p.text(spec("port"));  // an output (the slave's path, set at each opening): not read
+  o->state_rate_hz = p.number(spec("state_rate"));
+  const double gt_rate = p.number(spec("ground_truth_rate"), o->state_rate_hz);
   o->ground_truth_decimation =
       std::max(1, static_cast<int>(std::lround(o->state_rate_hz / gt_rate)));
-  o->tf_rate_hz = p.number("tf_rate", 50.0, 0.0, 1000.0, "Hz");
-  o->urdf_file = p.text("urdf_file", "");
-  o->robot_description_param = p.text("robot_description_param", "robot_description");
-  o->slope_deg = p.number("slope_deg", 0.0, -10.0, 10.0, "deg");
-  o->heel_strike_velocity_factor =
-      p.number("heel_strike_velocity_factor", 1.0, 0.0, 1.0, "", ParamChecker::kOpen);
-  o->auto_reset = p.boolean("auto_reset", false);
-  o->auto_reset_delay_s = p.number("auto_reset_delay", 2.0, 0.0, 60.0, "s");
-  o->hold_until_enabled = p.boolean("hold_until_enabled", true);
+  o->tf_rate_hz = p.number(spec("tf_rate"));
+  o->urdf_file = p.text(spec("urdf_file"));
+  o->robot_description_param = p.text(spec("robot_description_param"));
+  o->slope_deg = p.number(spec("slope_deg"));
+  o->heel_strike_velocity_factor = p.number(spec("heel_strike_velocity_factor"));
+  o->auto_reset = p.boolean(spec("auto_reset"));
+  o->auto_reset_delay_s = p.number(spec("auto_reset_delay"));
+  o->hold_until_enabled = p.boolean(spec("hold_until_enabled"));
   EmulatedRobotOptions& r = o->robot;
-  r.integration_step_s = p.number("integration_step", 0.00025, 1e-5, 0.005, "s");
+  r.integration_step_s = p.number(spec("integration_step"));
   const double tick = 1.0 / o->state_rate_hz;
   if (p.ok() &&
       std::fabs(std::round(tick / r.integration_step_s) * r.integration_step_s - tick) > 1e-9) {
     p.fail("integration_step",
            "must divide the state period 1/~state_rate = " + std::to_string(tick) + " s");
   }
-  r.initial_step_length_m = p.number("initial_step_length", 0.22, 0.02, 0.6, "m");
-  const std::string stance = p.choice("initial_stance", "inner", {"inner", "outer"});
+  r.initial_step_length_m = p.number(spec("initial_step_length"));
+  const std::string stance = p.choice(spec("initial_stance"));
   r.initial_stance = stance == "outer" ? walker_sim::Leg::kOuter : walker_sim::Leg::kInner;
-  r.initial_omega_ratio = p.number("initial_omega_ratio", 7.53, 0.0, 30.0, "1/s");
-  r.motor_counts_per_rev = p.number("motor_counts_per_rev", 10000.0, 1.0, 1e9, "counts/rev");
-  r.gear_ratio = p.number("gear_ratio", 10.0, 0.0, 1000.0, "", ParamChecker::kOpen);
-  r.knee_counts_per_rev = p.number("knee_counts_per_rev", 4000.0, 1.0, 1e9, "counts/rev");
+  r.initial_omega_ratio = p.number(spec("initial_omega_ratio"));
+  r.motor_counts_per_rev = p.number(spec("motor_counts_per_rev"));
+  r.gear_ratio = p.number(spec("gear_ratio"));
+  r.knee_counts_per_rev = p.number(spec("knee_counts_per_rev"));
   const char* pose_names[3] = {"hip_counts_at_pose", "inner_knee_counts_at_pose",
                                "outer_knee_counts_at_pose"};
   for (int j = 0; j < 3; ++j) {
-    r.counts_at_pose[j] = p.integer(pose_names[j], 0, std::numeric_limits<int>::min(),
-                                    std::numeric_limits<int>::max());
+    r.counts_at_pose[j] = p.integer(spec(pose_names[j]));
   }
-  r.torque_constant_nm_per_a =
-      p.number("torque_constant", 0.30, 0.0, 100.0, "N m/A", ParamChecker::kOpen);
-  r.motor_peak_torque_nm =
-      p.number("motor_peak_torque", 0.95, 0.0, 1000.0, "N m at the motor", ParamChecker::kOpen);
-  r.encoder_noise_counts = p.number("encoder_noise", 0.0, 0.0, 100.0, "counts (std dev)");
-  r.current_noise_ma = p.number("current_noise", 0.0, 0.0, 1000.0, "mA (std dev)");
-  r.seed = static_cast<unsigned>(p.integer("seed", 1, 0, std::numeric_limits<int>::max()));
-  o->device.current_limit_ma =
-      static_cast<std::int16_t>(p.integer("current_limit", 3000, 1, 32767));
-  o->device.watchdog_timeout_us = static_cast<std::uint32_t>(
-      std::lround(1e6 * p.number("watchdog_timeout", 0.020, 0.001, 1.0, "s")));
-  o->state_latency_s = p.number("state_latency", 0.0, 0.0, 0.5, "s");
-  o->command_latency_s = p.number("command_latency", 0.0, 0.0, 0.5, "s");
-  o->corrupt_byte_rate = p.number("corrupt_byte_rate", 0.0, 0.0, 0.5, "per byte");
-  o->drop_byte_rate = p.number("drop_byte_rate", 0.0, 0.0, 0.5, "per byte");
-  const std::string dir = p.choice("fault_direction", "both", {"both", "to_host", "to_device"});
+  r.torque_constant_nm_per_a = p.number(spec("torque_constant"));
+  r.motor_peak_torque_nm = p.number(spec("motor_peak_torque"));
+  r.encoder_noise_counts = p.number(spec("encoder_noise"));
+  r.current_noise_ma = p.number(spec("current_noise"));
+  r.seed = static_cast<unsigned>(p.integer(spec("seed")));
+  o->device.current_limit_ma = static_cast<std::int16_t>(p.integer(spec("current_limit")));
+  o->device.watchdog_timeout_us =
+      static_cast<std::uint32_t>(std::lround(1e6 * p.number(spec("watchdog_timeout"))));
+  o->state_latency_s = p.number(spec("state_latency"));
+  o->command_latency_s = p.number(spec("command_latency"));
+  o->corrupt_byte_rate = p.number(spec("corrupt_byte_rate"));
+  o->drop_byte_rate = p.number(spec("drop_byte_rate"));
+  const std::string dir = p.choice(spec("fault_direction"));
   o->fault_direction = dir == "to_host"     ? FaultDirection::kToHost
                        : dir == "to_device" ? FaultDirection::kToDevice
                                             : FaultDirection::kBoth;
-  o->disconnect_duration_s = p.number("disconnect_duration", 1.0, 0.0, 600.0, "s");
-  o->stall_duration_s = p.number("stall_duration", 0.5, 0.0, 600.0, "s");
-  o->world_frame = p.text("world_frame", "world");
-  o->base_frame = p.text("base_frame", "base_link");
+  o->disconnect_duration_s = p.number(spec("disconnect_duration"));
+  o->stall_duration_s = p.number(spec("stall_duration"));
+  o->world_frame = p.text(spec("world_frame"));
+  o->base_frame = p.text(spec("base_frame"));
 
   if (p.ok()) {
     try {
@@ -180,6 +184,7 @@ class EmulatorNode {
         pnh_(pnh),
         options_(options),
         robot_(parameters, options.robot),
+        world_(robot_.model()),
         device_(options.device),
         rng_(options.robot.seed + 17u),
         updater_(nh, pnh) {}
@@ -504,51 +509,21 @@ class EmulatorNode {
   }
 
   void publishTruth() {
-    const walker_sim::HybridState& s = robot_.state();
-    const walker_sim::WalkerModel& m = robot_.model();
     walker_msgs::WalkerState msg;
     msg.header.stamp = ros::Time::now();
     msg.header.frame_id = options_.world_frame;
-    msg.phase = s.phase == walker_sim::Phase::kKneeFree
-                    ? walker_msgs::WalkerState::PHASE_KNEE_FREE
-                    : walker_msgs::WalkerState::PHASE_KNEE_LOCKED;
-    msg.stance_leg = s.stance == walker_sim::Leg::kInner ? walker_msgs::WalkerState::LEG_INNER
-                                                         : walker_msgs::WalkerState::LEG_OUTER;
-    msg.step_index = static_cast<std::uint32_t>(s.step_index);
-    for (int i = 0; i < 3; ++i) {
-      msg.theta_rad[i] = s.theta_rad[i];
-      msg.omega_radps[i] = s.omega_radps[i];
-    }
-    double x, z;
-    robot_.hipInWorld(&x, &z);
-    msg.hip_position_m.x = x;
-    msg.hip_position_m.z = z;
-    msg.kinetic_energy_j = m.kineticEnergy(s.stance, s.theta_rad, s.omega_radps);
-    msg.potential_energy_j =
-        m.potentialEnergy(s.stance, s.theta_rad) + m.footPotentialEnergy(s.stance_foot_m);
-    msg.hip_torque_nm = robot_.hipTorqueNm();  // applied now (the device's current)
-    const double t2 = walker_sim::WalkerModel::swingTorque(s.stance, msg.hip_torque_nm);
-    msg.input_power_paper_w = std::fabs(s.omega_radps[1] * t2);
-    msg.input_power_mechanical_w = t2 * (s.omega_radps[1] - s.omega_radps[0]);
-    msg.slope_rad = m.parameters().slope_rad;
+    // The hip torque applied now (the device's current, held by the simulator's torque source).
+    walker_sim::fillWalkerState(robot_.model(), world_, robot_.state(), robot_.simulator().extras(),
+                                &msg);
     truth_pub_.publish(msg);
   }
 
   void publishTf() {
-    const walker_sim::HybridState& s = robot_.state();
-    const double outer_thigh =
-        s.stance == walker_sim::Leg::kOuter ? s.theta_rad[0] - kPi : s.theta_rad[1];
-    const double pitch = robot_.model().parameters().slope_rad + outer_thigh;
     geometry_msgs::TransformStamped t;
     t.header.stamp = ros::Time::now();
     t.header.frame_id = options_.world_frame;
     t.child_frame_id = options_.base_frame;
-    double x, z;
-    robot_.hipInWorld(&x, &z);
-    t.transform.translation.x = x;
-    t.transform.translation.z = z;
-    t.transform.rotation.y = std::sin(pitch / 2.0);
-    t.transform.rotation.w = std::cos(pitch / 2.0);
+    t.transform = walker_sim::toTransform(world_.basePose(robot_.state()));
     tf_.sendTransform(t);
   }
 
@@ -556,22 +531,10 @@ class EmulatorNode {
     walker_msgs::GaitEvent msg;
     msg.header.stamp = ros::Time::now();
     msg.header.frame_id = options_.world_frame;
-    msg.type = static_cast<std::uint8_t>(r.type);
-    msg.stance_leg = r.stance == walker_sim::Leg::kInner ? walker_msgs::WalkerState::LEG_INNER
-                                                         : walker_msgs::WalkerState::LEG_OUTER;
-    msg.step_index = static_cast<std::uint32_t>(r.step_index);
+    walker_sim::fillGaitEvent(r, &msg);
     if (r.type == walker_sim::EventType::kHeelStrike) {
-      msg.step_length_m = r.step_length_m;
-      msg.step_duration_s = r.step_duration_s;
       ++heel_strikes_;
     }
-    for (int i = 0; i < 3; ++i) {
-      msg.theta_rad[i] = r.theta_rad[i];
-      msg.omega_before_radps[i] = r.omega_before_radps[i];
-      msg.omega_after_radps[i] = r.omega_after_radps[i];
-    }
-    msg.energy_lost_j = r.energy_lost_j;
-    msg.description = walker_sim::eventName(r.type);
     event_pub_.publish(msg);
   }
 
@@ -607,9 +570,10 @@ class EmulatorNode {
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   EmulatorOptions options_;
-  EmulatedRobot robot_;  // loop thread
-  DeviceLogic device_;   // loop thread
-  PseudoTerminal pty_;   // loop thread
+  EmulatedRobot robot_;              // loop thread
+  walker_sim::WorldGeometry world_;  // on robot_'s model
+  DeviceLogic device_;               // loop thread
+  PseudoTerminal pty_;               // loop thread
   std::mt19937 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::uniform_int_distribution<int> byte_{0, 254};

@@ -18,6 +18,7 @@
 #include <std_srvs/Trigger.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <walker_control/param_table_checks.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/WalkerState.h>
@@ -30,10 +31,14 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include "../../src/ros/driver_params.h"
+#include "../../src/ros/emulator_params.h"
 
 namespace {
 
@@ -758,48 +763,10 @@ TEST_F(Hil, Section5AtK7Falls) {
 
 // Runs `exe args...` with the test's master; returns the exit status and the output.
 int runNode(const std::string& exe, const std::vector<std::string>& args, std::string* output) {
-  int fds[2];
-  if (pipe(fds) != 0) return -1;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(fds[1], 1);
-    dup2(fds[1], 2);
-    close(fds[0]);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(exe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(exe.c_str(), argv.data());
-    _exit(127);
-  }
-  close(fds[1]);
-  const double deadline = wallNow() + 20.0;
-  char buf[4096];
-  for (;;) {
-    pollfd p{fds[0], POLLIN, 0};
-    if (poll(&p, 1, 100) > 0) {
-      const ssize_t n = read(fds[0], buf, sizeof(buf));
-      if (n <= 0) break;
-      output->append(buf, static_cast<std::size_t>(n));
-    }
-    if (wallNow() > deadline) {
-      kill(pid, SIGKILL);
-      break;
-    }
-  }
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return walker_control::runCapturing(exe, args, output, 20.0);
 }
 
-std::string siblingExecutable(const std::string& name) {
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  std::string dir = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : "";
-  dir = dir.substr(0, dir.rfind('/'));
-  return dir + "/" + name;
-}
+using walker_control::siblingExecutable;
 
 // Fail-fast parameters: every bad parameter is named with its resolved name and allowed range,
 // and the node exits with 1 instead of limping on.
@@ -831,6 +798,31 @@ TEST(HilParameters, BadParametersStopTheNodesWithTheirNames) {
                            "/bad_emulator/initial_stance"}) {
     EXPECT_NE(out.find(name), std::string::npos) << name << " not named in:\n" << out;
   }
+}
+
+// Every entry of the two nodes' parameter tables is read through the checker with the table's
+// range: a bad value for each at once, and the node names each one, with its full name and range.
+void expectEveryBadValueRefused(const std::string& exe, const std::string& node,
+                                const walker_control::ParamTable& table,
+                                const std::set<std::string>& skip) {
+  const std::vector<walker_control::BadValue> bad = walker_control::badValues(table, node, skip);
+  std::vector<std::string> args{"__name:=" + node.substr(1)};
+  for (const auto& b : bad) args.push_back(b.arg);
+  std::string out;
+  EXPECT_EQ(runNode(siblingExecutable(exe), args, &out), 1) << out;
+  for (const auto& b : bad) {
+    EXPECT_NE(out.find(b.expected), std::string::npos)
+        << b.arg << ": '" << b.expected << "' not in:\n"
+        << out;
+  }
+}
+
+TEST(HilParameters, EveryTableEntryIsRefusedOutOfItsRange) {
+  // command_source (a name or a list) has its own reading and message (the test above).
+  expectEveryBadValueRefused("walker_driver_node", "/table_driver", walker_driver::driverParams(),
+                             {"command_source"});
+  expectEveryBadValueRefused("walker_emulator", "/table_emulator", walker_driver::emulatorParams(),
+                             {});
 }
 
 }  // namespace

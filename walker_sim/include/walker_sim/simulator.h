@@ -6,7 +6,9 @@
 #include <functional>
 #include <limits>
 
+#include "walker_sim/events.h"
 #include "walker_sim/hybrid_state.h"
+#include "walker_sim/integrator.h"
 #include "walker_sim/torque_source.h"
 #include "walker_sim/walker_model.h"
 
@@ -36,24 +38,6 @@ struct SimulatorOptions {
   // checked); the walker goes on as if the floor were not there.
   bool detect_scuff = true;
 };
-
-// Values match walker_msgs/GaitEvent.
-enum class EventType : int {
-  kKneeStrike = 0,
-  kHeelStrike = 1,
-  kScuff = 2,
-  kFallForward = 3,
-  kFallBackward = 4,
-  kStanceKneeUnload = 5,
-  kStanceKneeReload = 6,
-  kSwingKneeUnload = 7,
-  kFootDidNotLift = 8,
-  kStepTimeout = 9,
-  kSwingKneeReload = 10,
-};
-const char* eventName(EventType type);
-// Scuff, falls, a foot that does not lift and a stall stop the walker until reset.
-bool isFailure(EventType type);
 
 struct GaitEventRecord {
   EventType type;
@@ -139,25 +123,13 @@ class Simulator {
 
   // Diagnostics for benchmarks and tests.
   long rhsEvaluations() const { return rhs_evaluations_; }
-  long acceptedSteps() const { return accepted_steps_; }
-  long rejectedSteps() const { return rejected_steps_; }
+  long acceptedSteps() const { return accepted_steps_ + dopri_.acceptedSteps(); }
+  long rejectedSteps() const { return dopri_.rejectedSteps(); }
 
   using Vector8 = Eigen::Matrix<double, 8, 1>;
 
  private:
-  enum EventSlot {
-    kKneeSlot,
-    kTipSlot,
-    kTipRateSlot,
-    kFallSlot,
-    kTimeoutSlot,
-    kStanceKneeSlot,
-    kSwingKneeSlot,
-    kSlotCount
-  };
-  using EventValues = Eigen::Matrix<double, kSlotCount, 1>;
-
-  struct Dense;  // Dormand-Prince dense output of one step
+  using EventValues = GuardValues;  // indexed by EventGuard (events.h)
 
   Vector8 packState() const;
   void unpackState(double t, const Vector8& y);
@@ -170,12 +142,26 @@ class Simulator {
   void prepare();
   void stepAdaptive(double t_limit);
   void stepFixed(double t_limit, bool paper_events);
+  void stepPaper(double t0, const Vector8& y0, const Vector8& k1, double t1, const Vector8& y1,
+                 const Vector8& f1, const EventValues& g1);
   Vector8 rk4(double t0, const Vector8& y0, const Vector8& k1, double h);
   // Locates the events in [t0, t1], reports samples and monitor events, and applies the first
   // terminal event; returns true when one cut the span short (the state is then at the event).
   template <typename Interpolate>
   bool processSpan(double t0, const EventValues& g0, double t1, const Vector8& y1,
                    const EventValues& g1, Interpolate interpolate);
+  struct LocatedEvent {
+    double time_s;
+    int slot;  // EventGuard
+  };
+  // The watched guards' crossings in [t0, t1], in time order; returns their count.
+  template <typename Interpolate>
+  int locateEvents(double t0, const EventValues& g0, double t1, const EventValues& g1,
+                   Interpolate interpolate, LocatedEvent* found);
+  template <typename Interpolate>
+  void reportMonitors(const LocatedEvent* found, int n, const EventValues& g1,
+                      Interpolate interpolate);
+  void applyTerminal(const LocatedEvent& event, const Vector8& y);
   void acceptSpan(double t1, const Vector8& y1, const Vector8& f1, const EventValues& g1);
   void updateArming(const EventValues& g);
   void accumulateMonitors(const EventValues& g);
@@ -210,7 +196,7 @@ class Simulator {
   EventType stop_reason_ = EventType::kHeelStrike;
   bool knee_armed_ = false;
   bool tip_armed_ = false;
-  double step_h_ = 0.0;  // adaptive step size carried between calls
+  Dopri5<8> dopri_;  // the adaptive kind's stepper (carries its step size between calls)
   bool have_derivative_ = false;
   Vector8 derivative_;      // f at the current state (FSAL)
   EventValues events_now_;  // g at the current state
@@ -218,8 +204,7 @@ class Simulator {
   int heel_strikes_ = 0;
   SinCosCache trig_cache_;
   long rhs_evaluations_ = 0;
-  long accepted_steps_ = 0;
-  long rejected_steps_ = 0;
+  long accepted_steps_ = 0;  // fixed-step kinds
 };
 
 // The paper's suggested start (Section 4.1): theta1 = pi - theta0, theta2 = theta0 (knee on its

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "walker_control/xml_limits.h"
+#include "walker_sim/constants.h"
 #include "walker_sim/urdf_loader.h"
 
 #ifndef WALKER_DESCRIPTION_SOURCE_DIR
@@ -21,7 +22,6 @@
 namespace walker_sim {
 namespace analysis {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 // A regular file (stat only: opening a FIFO found there would block).
@@ -48,9 +48,11 @@ std::string findDescriptionUrdf(const std::string& file_name) {
   return "";
 }
 
-GaitModel buildModel(const ModelSpec& spec) {
+namespace {
+// The walker of --urdf or --model; robot_like: the robot's defaults apply (k = 3, eq. (10)).
+GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
   GaitModel m;
-  bool robot_like = false;
+  *robot_like = false;
   if (!spec.urdf_path.empty()) {
     // Read through the limits (a regular file of at most 1 MiB: /dev/zero, a FIFO or a directory
     // is refused unread), then checked and parsed; every message names the file.
@@ -64,7 +66,7 @@ GaitModel buildModel(const ModelSpec& spec) {
       throw std::invalid_argument("--urdf " + spec.urdf_path + ": " + e.what());
     }
     m.name = spec.urdf_path;
-    robot_like = true;
+    *robot_like = true;
   } else if (spec.model == "uniform") {
     m.parameters = WalkerParameters::paperUniform();
     m.name = "uniform (Table 1, gamma3 = 0.15)";
@@ -76,11 +78,16 @@ GaitModel buildModel(const ModelSpec& spec) {
         "to the walker_description folder or pass --urdf PATH");
     m.parameters = loadWalkerFromUrdfFile(path);
     m.name = "robot (Table 2 after improvement, " + path + ")";
-    robot_like = true;
+    *robot_like = true;
   } else
     throw std::invalid_argument("--model: expected 'uniform' or 'robot', got '" + spec.model + "'");
 
-  WalkerParameters& p = m.parameters;
+  return m;
+}
+
+// --gamma, --slope-deg, --restitution, --knee-offset-deg and the link changes.
+void applyOverrides(const ModelSpec& spec, WalkerParameters* model) {
+  WalkerParameters& p = *model;
   if (!std::isnan(spec.gamma_nms)) {
     require(std::isfinite(spec.gamma_nms) && spec.gamma_nms >= 0.0,
             "--gamma: the knee damping must be >= 0 N m s/rad");
@@ -121,24 +128,36 @@ GaitModel buildModel(const ModelSpec& spec) {
             "--shank-mass-ratio: must be in (0, 1)");
     setShankMassRatio(&p, spec.shank_mass_ratio);
   }
+}
+
+void setControl(const ModelSpec& spec, bool robot_like,
+                walker_control::SelfExcitationConfig* control) {
   const double k = std::isnan(spec.k) ? (robot_like ? 3.0 : 6.0) : spec.k;
   require(std::isfinite(k) && std::abs(k) <= 200.0,
           "--k: the gain must be a number in [-200, 200] N m/rad");
-  m.control.gain_nm_per_rad = k;
+  control->gain_nm_per_rad = k;
   require(spec.max_torque_nm > 0.0 && std::isfinite(spec.max_torque_nm),
           "--max-torque must be > 0 N m");
-  m.control.max_torque_nm = spec.max_torque_nm;
+  control->max_torque_nm = spec.max_torque_nm;
   if (spec.theta3.empty())
-    m.control.theta3_source = robot_like ? walker_control::Theta3Source::kEstimate
-                                         : walker_control::Theta3Source::kGroundTruth;
+    control->theta3_source = robot_like ? walker_control::Theta3Source::kEstimate
+                                        : walker_control::Theta3Source::kGroundTruth;
   else if (spec.theta3 == "true")
-    m.control.theta3_source = walker_control::Theta3Source::kGroundTruth;
+    control->theta3_source = walker_control::Theta3Source::kGroundTruth;
   else if (spec.theta3 == "estimate")
-    m.control.theta3_source = walker_control::Theta3Source::kEstimate;
+    control->theta3_source = walker_control::Theta3Source::kEstimate;
   else
     throw std::invalid_argument("--theta3: expected 'true' or 'estimate', got '" + spec.theta3 +
                                 "'");
-  const std::string error = validate(p);
+}
+}  // namespace
+
+GaitModel buildModel(const ModelSpec& spec) {
+  bool robot_like = false;
+  GaitModel m = loadModel(spec, &robot_like);
+  applyOverrides(spec, &m.parameters);
+  setControl(spec, robot_like, &m.control);
+  const std::string error = validate(m.parameters);
   if (!error.empty()) throw std::invalid_argument("model parameters: " + error);
   return m;
 }

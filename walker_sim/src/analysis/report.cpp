@@ -1,11 +1,11 @@
 #include "walker_sim/analysis/report.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 namespace walker_sim {
 namespace analysis {
@@ -367,179 +367,44 @@ std::string render(const Report& report, Format format, bool csv_header) {
   return renderText(report);
 }
 
-// ---- parser
+// ---- parser: nlohmann-json's, read into Values (numbers as doubles, objects in their order)
 namespace {
-class Parser {
- public:
-  explicit Parser(const std::string& text) : s_(text) {}
-
-  Value document() {
-    Value v = value();
-    space();
-    if (i_ != s_.size()) fail("trailing characters");
-    return v;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& what) {
-    throw JsonError("JSON: " + what + " at offset " + std::to_string(i_));
-  }
-  void space() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r'))
-      ++i_;
-  }
-  bool literal(const char* word) {
-    const std::string w(word);
-    if (s_.compare(i_, w.size(), w) == 0) {
-      i_ += w.size();
-      return true;
+Value fromJson(const nlohmann::ordered_json& j) {
+  using Type = nlohmann::ordered_json::value_t;
+  switch (j.type()) {
+    case Type::null:
+      return Value();
+    case Type::boolean:
+      return Value(j.get<bool>());
+    case Type::number_integer:
+    case Type::number_unsigned:
+    case Type::number_float:
+      return Value(j.get<double>());
+    case Type::string:
+      return Value(j.get<std::string>());
+    case Type::array: {
+      Value a = Value::array();
+      for (const auto& e : j) a.push(fromJson(e));
+      return a;
     }
-    return false;
-  }
-  Value value() {
-    space();
-    if (i_ >= s_.size()) fail("unexpected end");
-    const char c = s_[i_];
-    if (c == '{') return object();
-    if (c == '[') return array();
-    if (c == '"') return Value(string());
-    if (literal("true")) return Value(true);
-    if (literal("false")) return Value(false);
-    if (literal("null")) return Value();
-    return number();
-  }
-  Value object() {
-    Value v = Value::object();
-    ++i_;
-    space();
-    if (i_ < s_.size() && s_[i_] == '}') {
-      ++i_;
-      return v;
+    case Type::object: {
+      Value o = Value::object();
+      for (const auto& kv : j.items()) o.set(kv.key(), fromJson(kv.value()));
+      return o;
     }
-    for (;;) {
-      space();
-      if (i_ >= s_.size() || s_[i_] != '"') fail("expected a key");
-      const std::string key = string();
-      space();
-      if (i_ >= s_.size() || s_[i_] != ':') fail("expected ':'");
-      ++i_;
-      v.set(key, value());
-      space();
-      if (i_ < s_.size() && s_[i_] == ',') {
-        ++i_;
-        continue;
-      }
-      if (i_ < s_.size() && s_[i_] == '}') {
-        ++i_;
-        return v;
-      }
-      fail("expected ',' or '}'");
-    }
+    default:
+      throw JsonError("JSON: not a JSON value");
   }
-  Value array() {
-    Value v = Value::array();
-    ++i_;
-    space();
-    if (i_ < s_.size() && s_[i_] == ']') {
-      ++i_;
-      return v;
-    }
-    for (;;) {
-      v.push(value());
-      space();
-      if (i_ < s_.size() && s_[i_] == ',') {
-        ++i_;
-        continue;
-      }
-      if (i_ < s_.size() && s_[i_] == ']') {
-        ++i_;
-        return v;
-      }
-      fail("expected ',' or ']'");
-    }
-  }
-  std::string string() {
-    ++i_;
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      char c = s_[i_++];
-      if (static_cast<unsigned char>(c) < 0x20) fail("control character in string");
-      if (c != '\\') {
-        out += c;
-        continue;
-      }
-      if (i_ >= s_.size()) fail("bad escape");
-      c = s_[i_++];
-      switch (c) {
-        case '"':
-          out += '"';
-          break;
-        case '\\':
-          out += '\\';
-          break;
-        case '/':
-          out += '/';
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'n':
-          out += '\n';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 't':
-          out += '\t';
-          break;
-        case 'u': {
-          if (i_ + 4 > s_.size()) fail("bad \\u escape");
-          const unsigned code =
-              static_cast<unsigned>(std::strtoul(s_.substr(i_, 4).c_str(), nullptr, 16));
-          i_ += 4;
-          if (code < 0x80)
-            out += static_cast<char>(code);
-          else if (code < 0x800) {
-            out += static_cast<char>(0xC0 | (code >> 6));
-            out += static_cast<char>(0x80 | (code & 0x3F));
-          } else {
-            out += static_cast<char>(0xE0 | (code >> 12));
-            out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
-            out += static_cast<char>(0x80 | (code & 0x3F));
-          }
-          break;
-        }
-        default:
-          fail("bad escape");
-      }
-    }
-    if (i_ >= s_.size()) fail("unterminated string");
-    ++i_;
-    return out;
-  }
-  Value number() {
-    const size_t start = i_;
-    if (i_ < s_.size() && (s_[i_] == '-' || s_[i_] == '+')) ++i_;
-    while (i_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[i_])) || s_[i_] == '.' ||
-                              s_[i_] == 'e' || s_[i_] == 'E' || s_[i_] == '-' || s_[i_] == '+'))
-      ++i_;
-    if (i_ == start) fail("unexpected character");
-    const std::string token = s_.substr(start, i_ - start);
-    char* end = nullptr;
-    const double x = std::strtod(token.c_str(), &end);
-    if (end != token.c_str() + token.size()) fail("bad number '" + token + "'");
-    return Value(x);
-  }
-
-  const std::string& s_;
-  size_t i_ = 0;
-};
+}
 }  // namespace
 
-Value parseJson(const std::string& text) { return Parser(text).document(); }
+Value parseJson(const std::string& text) {
+  try {
+    return fromJson(nlohmann::ordered_json::parse(text));
+  } catch (const nlohmann::ordered_json::parse_error& e) {
+    throw JsonError(std::string("JSON: ") + e.what());
+  }
+}
 
 }  // namespace analysis
 }  // namespace walker_sim

@@ -213,6 +213,61 @@ void applyParameter(WalkerParameters* p, SweepParameter parameter, double value,
   }
 }
 
+namespace {
+// Where a continuation stands: the last fixed point found, at gain k.
+struct SweepSeed {
+  bool have = false;
+  Section x = Section::Zero();
+  double k = 0.0;
+};
+
+// Grid points i0..i1-1 in continuation order: from the one nearest the model's own value up to
+// the end, then back down from it. *start: that first point.
+std::vector<size_t> continuationOrder(const std::vector<double>& grid, size_t i0, size_t i1,
+                                      double baseline, size_t* start) {
+  size_t s = i0;
+  for (size_t i = i0; i < i1; ++i)
+    if (std::abs(grid[i] - baseline) < std::abs(grid[s] - baseline)) s = i;
+  std::vector<size_t> order;
+  for (size_t i = s; i < i1; ++i) order.push_back(i);
+  for (size_t i = s; i-- > i0;) order.push_back(i);
+  *start = s;
+  return order;
+}
+
+// Solves one grid point from the seed and moves the seed on.
+void solveSweepPoint(const GaitModel& base, const SweepOptions& o, const LimitCycleOptions& cycle,
+                     GaitSystem* gain_system, SweepSeed* seed, SweepPoint* point) {
+  if (o.parameter == SweepParameter::kGain) {
+    point->k = point->value;
+    point->gait = solveAt(*gain_system, point->k, seed->have ? &seed->x : nullptr, cycle, true);
+    if (point->gait.found) {
+      seed->x = point->gait.fixed_point;
+      seed->have = true;
+    }
+    return;
+  }
+  GaitSystem system(point->parameters, base.control, analysisSimulatorOptions(o.tolerance));
+  point->range =
+      stableGainRange(system, seed->k, seed->have ? &seed->x : nullptr, o.gain_range, cycle);
+  point->has_range = true;
+  if (point->range.found) {
+    seed->x = point->range.seed_fixed_point;
+    seed->k = point->range.seed_k;
+    seed->have = true;
+  }
+  point->k =
+      o.optimum_k && point->range.found ? point->range.optimum : base.control.gain_nm_per_rad;
+  const Section* start = point->range.found ? &point->range.seed_fixed_point : nullptr;
+  point->gait = solveAt(system, point->k, start, cycle, true);
+  if (point->gait.found && point->range.found) {
+    // Carry the optimum's cycle on: it is the most robust start for the next point.
+    seed->x = point->gait.fixed_point;
+    seed->k = point->k;
+  }
+}
+}  // namespace
+
 std::vector<SweepPoint> runSweep(const GaitModel& base, const SweepOptions& o) {
   const std::vector<double> grid = sweepGrid(o.from, o.to, o.step);
   const size_t begin = o.shard.begin(grid.size()), end = o.shard.end(grid.size());
@@ -229,68 +284,24 @@ std::vector<SweepPoint> runSweep(const GaitModel& base, const SweepOptions& o) {
     const size_t i0 = begin + (end - begin) * block / blocks;
     const size_t i1 = begin + (end - begin) * (block + 1) / blocks;
     if (i0 >= i1) return;
-    // Start at the grid point nearest the model's own value and continue away from it.
     size_t s = i0;
-    for (size_t i = i0; i < i1; ++i)
-      if (std::abs(grid[i] - baseline) < std::abs(grid[s] - baseline)) s = i;
-    std::vector<size_t> order;
-    for (size_t i = s; i < i1; ++i) order.push_back(i);
-    for (size_t i = s; i-- > i0;) order.push_back(i);
+    const std::vector<size_t> order = continuationOrder(grid, i0, i1, baseline, &s);
     std::unique_ptr<GaitSystem> gain_system;
     if (o.parameter == SweepParameter::kGain)
       gain_system = std::make_unique<GaitSystem>(base.parameters, base.control,
                                                  analysisSimulatorOptions(o.tolerance));
-    bool have_seed = false;
-    Section seed = Section::Zero();
-    double seed_k = base.control.gain_nm_per_rad;
-    Section anchor = Section::Zero();
-    bool have_anchor = false;
-    double anchor_k = seed_k;
+    SweepSeed seed, anchor;
+    seed.k = anchor.k = base.control.gain_nm_per_rad;
     for (size_t n = 0; n < order.size(); ++n) {
       const size_t i = order[n];
-      if (n > 0 && i < s && order[n - 1] >= s) {
-        // Turning back at the start point: continue from it.
-        have_seed = have_anchor;
-        seed = anchor;
-        seed_k = anchor_k;
-      }
+      if (n > 0 && i < s && order[n - 1] >= s) seed = anchor;  // turning back: continue from s
       SweepPoint& point = points[i - begin];
       point.index = i;
       point.value = grid[i];
       point.parameters = base.parameters;
       applyParameter(&point.parameters, o.parameter, grid[i], o.mass_scaling);
-      if (o.parameter == SweepParameter::kGain) {
-        point.k = grid[i];
-        point.gait = solveAt(*gain_system, point.k, have_seed ? &seed : nullptr, cycle, true);
-        if (point.gait.found) {
-          seed = point.gait.fixed_point;
-          have_seed = true;
-        }
-      } else {
-        GaitSystem system(point.parameters, base.control, analysisSimulatorOptions(o.tolerance));
-        point.range =
-            stableGainRange(system, seed_k, have_seed ? &seed : nullptr, o.gain_range, cycle);
-        point.has_range = true;
-        if (point.range.found) {
-          seed = point.range.seed_fixed_point;
-          seed_k = point.range.seed_k;
-          have_seed = true;
-        }
-        point.k =
-            o.optimum_k && point.range.found ? point.range.optimum : base.control.gain_nm_per_rad;
-        const Section* start = point.range.found ? &point.range.seed_fixed_point : nullptr;
-        point.gait = solveAt(system, point.k, start, cycle, true);
-        if (point.gait.found && point.range.found) {
-          // Carry the optimum's cycle on: it is the most robust start for the next point.
-          seed = point.gait.fixed_point;
-          seed_k = point.k;
-        }
-      }
-      if (i == s) {
-        anchor = seed;
-        anchor_k = seed_k;
-        have_anchor = have_seed;
-      }
+      solveSweepPoint(base, o, cycle, gain_system.get(), &seed, &point);
+      if (i == s) anchor = seed;
       progress.advance();
     }
   });
@@ -313,13 +324,9 @@ std::vector<OrbitPoint> runOrbitDiagram(const GaitModel& base, const OrbitOption
     bool have_state = false;
     HybridState state;
     // From the grid point nearest the model's k outward, each k starting where the previous ended.
-    const double baseline = base.control.gain_nm_per_rad;
     size_t s = i0;
-    for (size_t i = i0; i < i1; ++i)
-      if (std::abs(grid[i] - baseline) < std::abs(grid[s] - baseline)) s = i;
-    std::vector<size_t> order;
-    for (size_t i = s; i < i1; ++i) order.push_back(i);
-    for (size_t i = s; i-- > i0;) order.push_back(i);
+    const std::vector<size_t> order =
+        continuationOrder(grid, i0, i1, base.control.gain_nm_per_rad, &s);
     bool have_anchor = false;
     HybridState anchor;
     for (size_t n = 0; n < order.size(); ++n) {

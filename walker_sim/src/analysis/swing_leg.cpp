@@ -6,12 +6,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "walker_sim/analysis/ode.h"
+#include "walker_sim/constants.h"
+#include "walker_sim/integrator.h"
 
 namespace walker_sim {
 namespace analysis {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kArm = 1e-9;
 }  // namespace
 
@@ -196,7 +196,7 @@ SwingSimulation SwingLegModel::simulate(const SwingSimOptions& o) const {
     (*dy)[3] = a[1];
   };
   Dopri5Options io;
-  io.relative_tolerance = o.tolerance;
+  io.tolerance = o.tolerance;
   io.absolute_tolerance = o.tolerance;
   io.max_step_s = std::min(0.01, o.sample_period_s * 4.0);
   Integrator integrator(io);

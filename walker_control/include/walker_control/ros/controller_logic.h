@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "walker_control/knee_stoppers.h"
 #include "walker_control/ros/joint_state_reader.h"
 #include "walker_control/ros/stamp_checks.h"
 #include "walker_control/self_excitation_law.h"
@@ -53,10 +54,7 @@ struct HipCommand {
   bool knee_free = false;
 };
 
-// Reads the knee stoppers (the lower limits of inner_knee and outer_knee) from a URDF string.
-// Returns an empty string, or why not (naming the joint, or the limit of
-// walker_control/xml_limits.h the text breaks: it is checked before urdfdom parses it).
-std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad, double* outer_rad);
+// kneeStoppersFromUrdf (the phase estimator's stoppers): walker_control/knee_stoppers.h.
 
 class ControllerLogic {
  public:

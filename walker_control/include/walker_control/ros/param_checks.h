@@ -1,7 +1,8 @@
 // Fail-fast parameter reading for the walker nodes (in the manner of the UR driver's
 // hardware_interface): every parameter is read once at start, checked against its allowed
 // range, and a bad one is reported with its resolved name, the value found and what is allowed.
-// Collects all errors, so one start shows every bad parameter.
+// Collects all errors, so one start shows every bad parameter. A node's parameters stand in one
+// table (walker_control/param_table.h): the overloads taking a ParamSpec read them from it.
 #pragma once
 
 #include <ros/node_handle.h>
@@ -15,12 +16,16 @@
 #include <string>
 #include <vector>
 
+#include "walker_control/param_table.h"
+
 namespace walker_control {
 class ParamChecker {
  public:
   explicit ParamChecker(const ros::NodeHandle& nh) : nh_(nh) {}
 
-  enum Bound { kClosed, kOpen };
+  using Bound = ParamBound;
+  static constexpr Bound kClosed = ParamBound::kClosed;
+  static constexpr Bound kOpen = ParamBound::kOpen;
 
   // A number in [lo, hi] (or with open ends); unit is printed with the range.
   double number(const std::string& name, double default_value, double lo, double hi,
@@ -32,6 +37,17 @@ class ParamChecker {
                      const std::vector<std::string>& allowed);
   std::string text(const std::string& name, const std::string& default_value);
 
+  // The same from a table entry (its name, default, range and unit); number() and integer()
+  // with a default computed at run time (e.g. from another parameter) take it second. The
+  // entry's type must match (std::logic_error otherwise).
+  double number(const ParamSpec& spec) { return number(spec, spec.default_value); }
+  double number(const ParamSpec& spec, double default_value);
+  int integer(const ParamSpec& spec) { return integer(spec, static_cast<int>(spec.default_value)); }
+  int integer(const ParamSpec& spec, int default_value);
+  bool boolean(const ParamSpec& spec);
+  std::string text(const ParamSpec& spec);
+  std::string choice(const ParamSpec& spec);
+
   // Record an error found by a check across parameters.
   void fail(const std::string& name, const std::string& message);
 
@@ -42,8 +58,15 @@ class ParamChecker {
 
   // Private parameters present but never read (typos): their resolved names.
   std::vector<std::string> unknownParameters() const;
+  // The names read so far (resolved).
+  const std::set<std::string>& readParameters() const { return read_; }
 
  private:
+  static void expect(const ParamSpec& spec, ParamType type) {
+    if (spec.type != type)
+      throw std::logic_error(std::string("parameter '") + spec.name + "' read as another type");
+  }
+
   bool fetch(const std::string& name, XmlRpc::XmlRpcValue* value);
 
   ros::NodeHandle nh_;
@@ -55,11 +78,7 @@ class ParamChecker {
 namespace detail {
 inline std::string range(double lo, double hi, ParamChecker::Bound lo_bound,
                          ParamChecker::Bound hi_bound, const std::string& unit) {
-  std::ostringstream s;
-  s << (lo_bound == ParamChecker::kOpen ? "(" : "[") << lo << ", " << hi
-    << (hi_bound == ParamChecker::kOpen ? ")" : "]");
-  if (!unit.empty()) s << " " << unit;
-  return s.str();
+  return rangeText(lo, hi, lo_bound, hi_bound, unit);
 }
 
 inline const char* typeName(const XmlRpc::XmlRpcValue& v) {
@@ -176,6 +195,32 @@ inline std::string ParamChecker::choice(const std::string& name, const std::stri
     return default_value;
   }
   return x;
+}
+
+inline double ParamChecker::number(const ParamSpec& spec, double default_value) {
+  expect(spec, ParamType::kNumber);
+  return number(spec.name, default_value, spec.lo, spec.hi, spec.unit, spec.lo_bound,
+                spec.hi_bound);
+}
+
+inline int ParamChecker::integer(const ParamSpec& spec, int default_value) {
+  expect(spec, ParamType::kInteger);
+  return integer(spec.name, default_value, static_cast<int>(spec.lo), static_cast<int>(spec.hi));
+}
+
+inline bool ParamChecker::boolean(const ParamSpec& spec) {
+  expect(spec, ParamType::kBoolean);
+  return boolean(spec.name, spec.default_value != 0.0);
+}
+
+inline std::string ParamChecker::text(const ParamSpec& spec) {
+  expect(spec, ParamType::kText);
+  return text(spec.name, spec.default_text);
+}
+
+inline std::string ParamChecker::choice(const ParamSpec& spec) {
+  expect(spec, ParamType::kChoice);
+  return choice(spec.name, spec.default_text, choiceList(spec));
 }
 
 inline std::string ParamChecker::errorText() const {

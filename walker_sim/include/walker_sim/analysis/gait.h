@@ -149,8 +149,8 @@ std::vector<std::complex<double>> multipliersOf(const SectionJacobian& jacobian)
 Stability classify(const std::vector<std::complex<double>>& multipliers, bool* stable);
 
 // The second method: the Jacobian of the same map from the variational equations along the
-// hybrid orbit (own Dormand-Prince, vector-field Jacobian by central differences of the model's
-// accelerations), with the saltation matrix at each knee and heel strike, projected on the
+// hybrid orbit (integrator.h's Dormand-Prince, vector-field Jacobian by central differences of the
+// model's accelerations), with the saltation matrix at each knee and heel strike, projected on the
 // section along the flow.
 struct VariationalResult {
   bool ok = false;

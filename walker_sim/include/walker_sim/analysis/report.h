@@ -108,7 +108,11 @@ std::string renderCsv(const Report& report, bool header = true);
 std::string render(const Report& report, Format format, bool csv_header = true);
 
 std::string toJson(const Value& value, int indent = -1);
-// A strict JSON parser (for tests and for reading results back).
+// Reads JSON (RFC 8259, nlohmann-json's parser) into a Value: numbers become doubles, objects
+// keep their order (a repeated key: the last value, at the first place). For tests and for
+// reading results back. The writer above stays this file's own: nlohmann's dump() puts every
+// array element on a line of its own and prints shortest round-trip numbers, not the 12
+// significant digits and one-line number arrays the tool has always printed.
 Value parseJson(const std::string& text);
 
 class JsonError : public std::runtime_error {

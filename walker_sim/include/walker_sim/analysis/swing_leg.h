@@ -1,7 +1,7 @@
 // Section 2 of the paper: the two-link swing leg with a fixed hip, driven by T2 = -k*theta3
 // (eq. 1), with a viscous knee damper gamma3 and optionally a plastic knee stopper
 // (theta3 >= theta2). This is a different system from the walker: its own small model, its own
-// (exactly derived) equations, integrated with the Dormand-Prince integrator of ode.h.
+// (exactly derived) equations, integrated with the Dormand-Prince integrator of integrator.h.
 //
 // Angles are absolute from the downward vertical (the paper's convention); theta2 is the upper
 // link (thigh), theta3 the lower (shank). The knee's relative angle is beta = theta3 - theta2.

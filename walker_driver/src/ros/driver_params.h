@@ -1,0 +1,91 @@
+// walker_driver_node's parameters (private namespace): the one table the node reads and checks
+// them from (walker_control::ParamChecker), its README's table (walker_control::markdownTable)
+// and what test_param_tables checks config/driver.yaml against. The defaults are DriverCore's
+// named constants (driver_core.h) and the protocol's units (units.h, protocol.h).
+// command_source (a name or a list) is read by loadCommandSources and stands here as text.
+#pragma once
+
+#include <walker_control/param_table.h>
+
+#include <limits>
+
+#include "walker_driver/driver_core.h"
+#include "walker_driver/protocol.h"
+#include "walker_driver/units.h"
+
+namespace walker_driver {
+// A command's stamp (the JointState stamp the controller answers: this driver's own clock) may
+// lie at most this far before / after the driver's clock when the command arrives.
+constexpr double kDefaultMaxCommandStampAgeS = 1.0;
+constexpr double kDefaultMaxCommandStampAheadS = 0.1;
+
+inline const walker_control::ParamTable& driverParams() {
+  using namespace walker_control;  // NOLINT: the table's helpers
+  constexpr ParamBound kOpen = ParamBound::kOpen;
+  constexpr int kIntMin = std::numeric_limits<int>::min();
+  constexpr int kIntMax = std::numeric_limits<int>::max();
+  static const ParamTable table = {
+      textParam("port", "/dev/ttyUSB0",
+                "the serial device (or a symlink to it, e.g. the emulator's ~link)"),
+      integerParam("baud", static_cast<int>(protocol::kDefaultBaudRate), 9600, 4000000,
+                   "8N1; one of the termios rates (protocol.md 1)"),
+      numberParam("reconnect_period", 0.5, 0.01, 60.0, "s",
+                  "how often a closed or lost port is tried again"),
+      booleanParam("publish_outer_knee_right", true,
+                   "also publish the mimic joint of the linked outer shanks"),
+      textParam("command_source", "walker_control",
+                "the only publisher obeyed (a node name resolved in the driver's namespace, or a "
+                "list of them); '' obeys every publisher: unsafe"),
+      numberParam("max_command_stamp_age", kDefaultMaxCommandStampAgeS, 0.0, 3600.0, "s",
+                  "a command stamped longer ago is rejected (counted, not applied)", kOpen),
+      numberParam("max_command_stamp_ahead", kDefaultMaxCommandStampAheadS, 0.0, 3600.0, "s",
+                  "a command stamped further ahead is rejected (counted, not applied)"),
+      numberParam("command_timeout", kDefaultCommandTimeoutS, kCommandLinkMarginS, 1.0, "s",
+                  "a command is applied at most this long; then zero torque", kOpen),
+      numberParam("device_timeout", kDefaultDeviceTimeoutS, 0.002, 1.0, "s",
+                  "no State frame for this long -> disconnected, zero torque"),
+      numberParam("heartbeat_period", kDefaultHeartbeatPeriodS, 0.0, kMaxHeartbeatPeriodS, "s",
+                  "the longest the driver stays silent (the device's watchdog: 20 ms)", kOpen),
+      numberParam("ack_timeout", kDefaultAckTimeoutS, 0.005, 1.0, "s",
+                  "Enable/Disable re-sent without an Ack (protocol.md 7)"),
+      integerParam("request_attempts", kDefaultRequestAttempts, 1, 100,
+                   "Enable frames before the enable service gives up"),
+      numberParam("reject_torque", kDefaultRejectTorqueNm, 0.0, 1000.0, "N m",
+                  "a command beyond it is treated as garbage: zero, counted", kOpen),
+      numberParam("max_torque", kDefaultMaxTorqueNm, 0.0, 1000.0, "N m",
+                  "at the hip, at most reject_torque: commands are saturated here", kOpen),
+      numberParam("max_torque_rate", kDefaultMaxTorqueRateNmPerS, 0.0, 1e6, "N m/s",
+                  "the torque sent changes at most this fast", kOpen),
+      numberParam("gear_ratio", protocol::kDefaultGearRatio, 0.0, 1000.0,
+                  "motor turns per hip turn", "the hip's gear (protocol.md 8)", kOpen),
+      numberParam("motor_counts_per_rev", protocol::kDefaultMotorCountsPerRev, 0.0, 1e9,
+                  "counts per motor turn", "x4 quadrature (2500-line encoder)", kOpen),
+      numberParam("knee_counts_per_rev", protocol::kKneeCountsPerRev, 0.0, 1e9,
+                  "counts per knee turn", "x4 quadrature (1000-pulse encoder)", kOpen),
+      numberParam("torque_constant", protocol::kDefaultTorqueConstantNmPerA, 0.0, 100.0,
+                  "N m/A at the motor shaft", "the motor's datasheet value", kOpen),
+      integerParam("hip_sign", 1, -1, 1, "1 or -1: the counting direction of the hip encoder"),
+      integerParam("inner_knee_sign", 1, -1, 1, "1 or -1: the same, inner knee"),
+      integerParam("outer_knee_sign", 1, -1, 1, "1 or -1: the same, outer knee"),
+      integerParam("current_sign", 1, -1, 1, "1 or -1: the sense of the motor current"),
+      numberParam("velocity_cutoff", kDefaultVelocityCutoffHz, 0.0, 1e4, "Hz",
+                  "first-order filter on the velocity difference quotient", kOpen),
+      booleanParam("auto_enable", false,
+                   "enable by itself when a controller publishes (never after a fault other than "
+                   "the watchdog's, an e-stop or ~disable)"),
+      textParam("robot_description_param", "robot_description",
+                "the URDF whose knee lower limits are the calibration pose's knee angles"),
+      integerParam("calibration/hip_counts", 0, kIntMin, kIntMax,
+                   "the count read in the calibration pose (the calibrate service measures it)"),
+      numberParam("calibration/hip_rad", 0.0, -3.2, 3.2, "rad", "the calibration pose's hip angle"),
+      integerParam("calibration/inner_knee_counts", 0, kIntMin, kIntMax, "the same, inner knee"),
+      numberParam("calibration/inner_knee_rad", 0.0, -3.2, 3.2, "rad",
+                  "the pose's inner knee angle; default: the URDF's inner_knee lower limit"),
+      integerParam("calibration/outer_knee_counts", 0, kIntMin, kIntMax, "the same, outer knee"),
+      numberParam("calibration/outer_knee_rad", 0.0, -3.2, 3.2, "rad",
+                  "the pose's outer knee angle; default: the URDF's outer_knee lower limit"),
+  };
+  return table;
+}
+
+}  // namespace walker_driver

@@ -1,0 +1,92 @@
+// The pieces walker_analysis's subcommands share (option tables, their readers, report values)
+// and each subcommand's two halves: its options (for the dispatch table and --help) and its run.
+// Internal to the tool: the algorithms live in the analysis library's headers.
+#pragma once
+
+#include <chrono>
+#include <complex>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "walker_sim/analysis/cli.h"
+#include "walker_sim/analysis/gait.h"
+#include "walker_sim/analysis/model_options.h"
+#include "walker_sim/analysis/parallel.h"
+#include "walker_sim/analysis/report.h"
+#include "walker_sim/analysis/studies.h"
+#include "walker_sim/constants.h"
+
+namespace walker_sim {
+namespace analysis {
+namespace command {
+constexpr double kDeg = 180.0 / kPi;
+// A run holds every row it prints (basin cells, recorded steps, samples) in memory until it
+// prints them: measured, ~1.5 kB a basin cell with --csv and ~2.4 kB with --json, ~5-8 kB a
+// simulate sample. kMaxTableRows (10^6) rows a run therefore stay under ~8 GB; a grid that needs
+// more is refused before anything is computed (exit 2), naming the options to change.
+constexpr double kMaxRows = static_cast<double>(kMaxTableRows);
+// Histories that are only measured, not printed (swing-sim's small cycle): ~80 bytes a sample.
+constexpr double kMaxUnprintedSamples = 1e7;
+
+std::string count(double n);
+// Refuses a run that would hold more than `limit` rows.
+void requireRows(double rows, double limit, const std::string& what, const std::string& fix);
+// Seconds of the steady clock since t0.
+double secondsSince(std::chrono::steady_clock::time_point t0);
+
+// Shared option tables and their readers (options.cpp).
+void addModelOptions(OptionParser& p);
+ModelSpec modelSpec(const OptionParser& p);
+void addOutputOptions(OptionParser& p);
+void addParallelOptions(OptionParser& p, bool shards);
+size_t threadsOf(const OptionParser& p);
+bool progressOf(const OptionParser& p);
+void addIntegratorTolerance(OptionParser& p, const std::string& fallback);
+LimitCycleOptions cycleOptions(const OptionParser& p);
+void addCycleOptions(OptionParser& p);
+GainRangeOptions rangeOptions(const OptionParser& p);
+void addRangeOptions(OptionParser& p);
+SimulatorOptions integratorOptions(const OptionParser& p, double default_tolerance);
+void addIntegratorOptions(OptionParser& p, const std::string& tolerance);
+
+// Shared report values (report_values.cpp).
+Value modelSummary(const GaitModel& m);
+Value complexArray(const std::vector<std::complex<double>>& ms);
+Value magnitudes(const std::vector<std::complex<double>>& ms);
+Value vector3(const Vector3& v);
+double nanIfInfinite(double x);
+void cycleSummary(const LimitCycle& c, Value* s);  // the keys the issue names, and more
+Table stepTable(const std::vector<StepRecord>& steps);
+std::string shardText(const Shard& shard);
+// One step of the cycle from its start, sampled every `period` seconds into `sample`.
+void sampleOneStep(GaitSystem& system, const LimitCycle& c, double period,
+                   const std::function<void(const HybridState&, const SampleExtras&)>& sample);
+
+// The subcommands, one file each.
+void swingLinearOptions(OptionParser& p);
+Report swingLinear(const OptionParser& p);
+void swingSimOptions(OptionParser& p);
+Report swingSim(const OptionParser& p);
+void limitCycleOptions(OptionParser& p);
+Report limitCycle(const OptionParser& p);
+void kRangeOptions(OptionParser& p);
+Report kRange(const OptionParser& p);
+void sweepOptions(OptionParser& p);
+Report sweep(const OptionParser& p);
+void bifurcationOptions(OptionParser& p);
+Report bifurcation(const OptionParser& p);
+void kneeTorqueOptions(OptionParser& p);
+Report kneeTorque(const OptionParser& p);
+void clearanceOptions(OptionParser& p);
+Report clearance(const OptionParser& p);
+void basinOptions(OptionParser& p);
+Report basin(const OptionParser& p);
+void timestepOptions(OptionParser& p);
+Report timestep(const OptionParser& p);
+void simulateOptions(OptionParser& p);
+Report simulate(const OptionParser& p);
+
+}  // namespace command
+}  // namespace analysis
+}  // namespace walker_sim

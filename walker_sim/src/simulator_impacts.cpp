@@ -1,0 +1,261 @@
+// The Simulator's discrete side: resets, the impacts and failures, the step records, and the
+// paper's initial state. The continuous phases and the event location are in simulator.cpp.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "walker_sim/constants.h"
+#include "walker_sim/simulator.h"
+
+namespace walker_sim {
+namespace {
+GaitEventRecord impactRecord(EventType type, double t, Leg stance, int step_index,
+                             const Vector3& theta, const Vector3& before, const Vector3& after,
+                             double lost) {
+  GaitEventRecord e;
+  e.type = type;
+  e.time_s = t;
+  e.stance = stance;
+  e.step_index = step_index;
+  e.theta_rad = theta;
+  e.omega_before_radps = before;
+  e.omega_after_radps = after;
+  e.energy_lost_j = lost;
+  return e;
+}
+}  // namespace
+
+const char* eventName(EventType type) {
+  switch (type) {
+    case EventType::kKneeStrike:
+      return "knee strike";
+    case EventType::kHeelStrike:
+      return "heel strike";
+    case EventType::kScuff:
+      return "scuff";
+    case EventType::kFallForward:
+      return "fall forward";
+    case EventType::kFallBackward:
+      return "fall backward";
+    case EventType::kStanceKneeUnload:
+      return "stance knee unload";
+    case EventType::kStanceKneeReload:
+      return "stance knee reload";
+    case EventType::kSwingKneeUnload:
+      return "swing knee unload";
+    case EventType::kFootDidNotLift:
+      return "foot did not lift";
+    case EventType::kStepTimeout:
+      return "step timeout";
+    case EventType::kSwingKneeReload:
+      return "swing knee reload";
+  }
+  return "unknown";
+}
+
+bool isFailure(EventType type) {
+  return type == EventType::kScuff || type == EventType::kFallForward ||
+         type == EventType::kFallBackward || type == EventType::kFootDidNotLift ||
+         type == EventType::kStepTimeout;
+}
+
+void Simulator::reset(const HybridState& state) {
+  if (!state.theta_rad.allFinite() || !state.omega_radps.allFinite() ||
+      !std::isfinite(state.time_s))
+    throw std::invalid_argument("reset: state has non-finite entries");
+  state_ = state;
+  input_energy_paper_j_ = 0.0;
+  work_mechanical_j_ = 0.0;
+  stopped_ = false;
+  stop_reason_ = EventType::kHeelStrike;
+  dopri_.restartStepSize();
+  heel_strikes_ = 0;
+  have_derivative_ = false;
+  have_events_ = false;
+  sample_origin_s_ = next_sample_s_ = state_.time_s;
+  samples_emitted_ = 0;
+  grid_origin_s_ = state_.time_s;
+  beginStep();
+  if (state_.phase == Phase::kKneeLocked) {
+    state_.theta_rad[2] =
+        state_.theta_rad[1] - model_.parameters().leg(state_.swing()).knee_offset_rad;
+    state_.omega_radps[2] = state_.omega_radps[1];
+    knee_armed_ = false;
+    tip_armed_ = true;
+  } else {
+    const double knee = kneeGuard(model_, state_.stance, state_.theta_rad);
+    if (options_.events && knee < -1e-9)
+      throw std::invalid_argument("reset: the swing knee is bent past its stopper");
+    const double tip = tipGuard(model_, state_.stance, state_.theta_rad);
+    knee_armed_ = knee > kGuardArmThreshold;
+    tip_armed_ = tip > kGuardArmThreshold;
+    if (options_.events && (!tip_armed_ || !knee_armed_)) enterPhase1();
+  }
+}
+
+void Simulator::beginStep() {
+  step_ = StepRecord();
+  step_.step_index = state_.step_index;
+  step_.stance = state_.stance;
+  step_.start_time_s = state_.time_s;
+  step_.start_state = state_;
+  step_energy_paper_start_j_ = input_energy_paper_j_;
+  step_work_start_j_ = work_mechanical_j_;
+}
+
+void Simulator::enterPhase1() {
+  // Called with the swing knee on its stopper and (after heel strike) the swing foot on the floor.
+  const Vector3& w = state_.omega_radps;
+  const Vector8 y = packState();
+  const double tip = tipGuard(model_, state_.stance, state_.theta_rad);
+  if (tip <= kGuardArmThreshold) {
+    const double lift = model_.swingTipVelocity(state_.stance, state_.theta_rad, w).y();
+    if (!(lift > 0.0)) {
+      fail(EventType::kFootDidNotLift, state_.time_s, y);
+      return;
+    }
+  }
+  const double knee = kneeGuard(model_, state_.stance, state_.theta_rad);
+  if (knee <= kGuardArmThreshold && w[2] - w[1] < 0.0) {
+    // The knee closes against its stopper at once: it stays locked.
+    kneeStrike(state_.time_s, y);
+  }
+}
+
+void Simulator::emit(EventType type, double t, const Vector8& y) {
+  if (!on_event_) return;
+  const Vector3 omega = y.segment<3>(3);
+  on_event_(
+      impactRecord(type, t, state_.stance, state_.step_index, y.head<3>(), omega, omega, 0.0));
+}
+
+void Simulator::fail(EventType type, double t, const Vector8& y) {
+  unpackState(t, y);
+  stopped_ = true;
+  stop_reason_ = type;
+  have_derivative_ = false;
+  have_events_ = false;
+  emit(type, t, y);
+}
+
+void Simulator::kneeStrike(double t, const Vector8& y) {
+  unpackState(t, y);
+  const Leg stance = state_.stance;
+  const Vector3 theta_at_event = state_.theta_rad;
+  const Vector3 before = state_.omega_radps;
+  const ResetState reset = kneeStrikeReset(model_, stance, theta_at_event, before);
+  const Vector3& theta = reset.theta_rad;
+  const Vector3& after = reset.omega_radps;
+  const double lost =
+      model_.kineticEnergy(stance, theta, before) - model_.kineticEnergy(stance, theta, after);
+  state_.theta_rad = theta;
+  state_.omega_radps = after;
+  state_.phase = Phase::kKneeLocked;
+  step_.knee_strike_time_s = t - step_.start_time_s;
+  step_.knee_strike_omega_before_radps = before;
+  step_.knee_strike_omega_after_radps = after;
+  step_.knee_strike_energy_lost_j = lost;
+  have_derivative_ = false;
+  have_events_ = false;
+  knee_armed_ = false;
+  if (on_event_)
+    on_event_(impactRecord(EventType::kKneeStrike, t, stance, state_.step_index, theta_at_event,
+                           before, after, lost));
+  // The straight swing leg must clear the floor, or land in front.
+  if (tipGuard(model_, stance, theta) <= 0.0) {
+    if (footAhead(model_, stance, theta))
+      heelStrike(t, packState());
+    else if (options_.detect_scuff)
+      fail(EventType::kScuff, t, packState());
+    return;
+  }
+  tip_armed_ = true;
+}
+
+void Simulator::heelStrike(double t, const Vector8& y) {
+  unpackState(t, y);
+  const Leg stance = state_.stance;
+  const Vector3 theta = state_.theta_rad;
+  const Vector3 before = state_.omega_radps;
+  const HeelStrikeResult r = heelStrikeReset(model_, stance, theta, before);
+  const Leg new_stance = otherLeg(stance);
+  const double lost = model_.kineticEnergy(stance, theta, before) -
+                      model_.kineticEnergy(new_stance, r.theta_rad, r.omega_radps);
+  const double length = -r.step_vector_x_m;
+
+  step_.duration_s = t - step_.start_time_s;
+  step_.length_m = length;
+  step_.mean_velocity_mps = step_.duration_s > 0.0 ? length / step_.duration_s : 0.0;
+  step_.input_energy_paper_j = input_energy_paper_j_ - step_energy_paper_start_j_;
+  step_.work_mechanical_j = work_mechanical_j_ - step_work_start_j_;
+  step_.heel_strike_energy_lost_j = lost;
+  step_.heel_strike_omega_before_radps = before;
+
+  state_.stance = new_stance;
+  state_.phase = Phase::kKneeFree;
+  state_.theta_rad = r.theta_rad;
+  state_.omega_radps = r.omega_radps;
+  state_.stance_foot_m += length;
+  state_.step_index += 1;
+  step_.end_state = state_;
+  ++heel_strikes_;
+  have_derivative_ = false;
+  have_events_ = false;
+
+  if (on_event_) {
+    GaitEventRecord e = impactRecord(EventType::kHeelStrike, t, stance, step_.step_index, theta,
+                                     before, r.omega_radps, lost);
+    e.step_length_m = length;
+    e.step_duration_s = step_.duration_s;
+    on_event_(e);
+  }
+  if (on_step_) on_step_(step_);
+  beginStep();
+  knee_armed_ = false;
+  tip_armed_ = false;
+  enterPhase1();
+}
+
+void Simulator::updateArming(const EventValues& g) {
+  if (state_.phase == Phase::kKneeFree) {
+    knee_armed_ = knee_armed_ || g[kKneeGuard] > kGuardArmThreshold;
+    tip_armed_ = tip_armed_ || g[kTipGuard] > kGuardArmThreshold;
+  }
+}
+
+void Simulator::accumulateMonitors(const EventValues& g) {
+  step_.stance_knee_torque_min_nm = std::min(step_.stance_knee_torque_min_nm, g[kStanceKneeGuard]);
+  step_.stance_knee_torque_max_nm = std::max(step_.stance_knee_torque_max_nm, g[kStanceKneeGuard]);
+  if (state_.phase == Phase::kKneeLocked)
+    step_.swing_knee_torque_max_nm = std::max(step_.swing_knee_torque_max_nm, g[kSwingKneeGuard]);
+}
+
+HybridState paperInitialState(const WalkerModel& model, double step_length_m, Leg stance,
+                              double omega_ratio) {
+  const WalkerParameters& p = model.parameters();
+  // Each locked leg's chord (hip to foot) and its angle to the thigh.
+  auto chord = [](const LegParameters& leg, double* thigh_to_chord_rad) {
+    const double lt = leg.thigh.length_m, ls = leg.shank.length_m, off = leg.knee_offset_rad;
+    *thigh_to_chord_rad = std::atan2(ls * std::sin(off), lt + ls * std::cos(off));
+    return std::sqrt(lt * lt + ls * ls + 2.0 * lt * ls * std::cos(off));
+  };
+  double stance_delta = 0.0, swing_delta = 0.0;
+  const double stance_chord = chord(p.leg(stance), &stance_delta);
+  chord(p.leg(otherLeg(stance)), &swing_delta);
+  if (!(step_length_m > 0.0 && step_length_m < 1.5 * stance_chord))
+    throw std::invalid_argument("step_length_m must be in (0, 1.5 * leg length)");
+  // Symmetric chords at +-theta0 about the vertical: the stance foot ahead, the swing foot behind.
+  const double theta0 = std::asin(0.5 * step_length_m / stance_chord);
+  const double swing_offset = p.leg(otherLeg(stance)).knee_offset_rad;
+  HybridState s;
+  s.stance = stance;
+  s.phase = Phase::kKneeFree;
+  const double swing_thigh = theta0 + swing_delta;
+  s.theta_rad = Vector3(kPi - theta0 + stance_delta, swing_thigh, swing_thigh - swing_offset);
+  // Legs of unequal shape: put the swing foot on the floor.
+  s.theta_rad = footOnFloor(model, stance, s.theta_rad);
+  s.omega_radps = Vector3(omega_ratio * theta0, 0.0, 0.0);
+  return s;
+}
+
+}  // namespace walker_sim

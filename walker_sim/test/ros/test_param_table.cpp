@@ -1,0 +1,53 @@
+// rostest node: walker_sim_node's parameter table (simParams(), sim_options.h). Each entry has a
+// range and a default inside it; config/sim.yaml names only the table's parameters, each with a
+// value of its type, in range and equal to the table's default; walker_sim/README.md holds the
+// table as it prints it; and walker_sim_node, started with a bad value for every entry at once,
+// exits with 1 and names each with its full name and its range.
+#include <gtest/gtest.h>
+#include <walker_control/param_table_checks.h>
+
+#include "walker_sim/ros/sim_options.h"
+
+namespace {
+const std::string kPackage = WALKER_SIM_SOURCE_DIR;
+
+TEST(SimParams, EveryEntryHasARangeAndADefaultInsideIt) {
+  EXPECT_EQ(walker_control::checkParamTable(walker_sim::simParams()), "");
+}
+
+TEST(SimParams, TheYamlFileHoldsTheTablesDefaults) {
+  EXPECT_EQ(
+      walker_control::checkYamlAgainstTable(walker_sim::simParams(), kPackage + "/config/sim.yaml"),
+      "");
+}
+
+TEST(SimParams, TheReadmeDocumentsEveryParameter) {
+  const std::string readme = walker_control::readText(kPackage + "/README.md");
+  ASSERT_FALSE(readme.empty());
+  EXPECT_EQ(
+      walker_control::checkDocumented(walker_sim::simParams(), readme, "walker_sim/README.md"), "");
+}
+
+TEST(SimParams, EveryEntryIsRefusedOutOfItsRange) {
+  const std::string node = "/table_sim";
+  const auto bad = walker_control::badValues(walker_sim::simParams(), node);
+  std::vector<std::string> args{"__name:=table_sim"};
+  for (const auto& b : bad) args.push_back(b.arg);
+  std::string out;
+  EXPECT_EQ(walker_control::runCapturing(walker_control::siblingExecutable("walker_sim_node"), args,
+                                         &out, 30.0),
+            1)
+      << out;
+  for (const auto& b : bad) {
+    EXPECT_NE(out.find(b.expected), std::string::npos)
+        << b.arg << ": '" << b.expected << "' not in:\n"
+        << out;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
