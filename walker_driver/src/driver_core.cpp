@@ -19,7 +19,7 @@ namespace status = protocol::status;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using protocol::kPi;
 
 // Finite and in [lo, hi] (open ends where asked).
 bool inRange(double x, double lo, double hi, bool lo_open = false, bool hi_open = false) {

@@ -5,7 +5,7 @@
 
 namespace walker_driver::protocol {
 namespace {
-constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kTwoPi = 2.0 * kPi;
 }  // namespace
 
 double DeviceUnits::kneeRad(std::int32_t counts) const {

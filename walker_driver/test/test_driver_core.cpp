@@ -21,7 +21,7 @@ using protocol::TorqueCommand;
 namespace status = protocol::status;
 namespace fault = protocol::fault;
 
-constexpr double kPi = 3.14159265358979323846;
+using protocol::kPi;
 constexpr double kTick = 0.001;  // 1 kHz state frames
 
 class Harness {

@@ -511,7 +511,7 @@ TEST(Decoder, PushReportsEachOutcome) {
 
 TEST(Units, Conversions) {
   const DeviceUnits u;
-  constexpr double kPi = 3.14159265358979323846;
+  using walker_driver::protocol::kPi;
   EXPECT_DOUBLE_EQ(u.kneeRad(4000), 2 * kPi);
   EXPECT_DOUBLE_EQ(u.kneeRad(-1000), -kPi / 2);
   EXPECT_DOUBLE_EQ(u.hipRad(100000), 2 * kPi);  // 10000 counts/motor rev, 10 motor revs

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "walker_control/self_excitation_law.h"
+#include "walker_sim/constants.h"
 #include "walker_sim/simulator.h"
 #include "walker_sim/torque_source.h"
 #include "walker_sim/urdf_loader.h"
@@ -28,7 +29,7 @@ namespace {
 
 using walker_sim::Leg;
 
-constexpr double kPi = 3.14159265358979323846;
+using walker_sim::kPi;
 
 struct Outcome {
   int steps = 0;

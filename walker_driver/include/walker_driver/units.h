@@ -8,6 +8,10 @@
 
 namespace walker_driver::protocol {
 
+// The driver's own (its protocol library does not depend on the simulator's
+// walker_sim/constants.h).
+constexpr double kPi = 3.14159265358979323846;
+
 constexpr double kKneeEncoderPulsesPerRev = 1000.0;  // optical encoder lines
 constexpr double kQuadratureFactor = 4.0;            // the device counts every edge of A and B
 constexpr double kKneeCountsPerRev = kKneeEncoderPulsesPerRev * kQuadratureFactor;  // 4000

@@ -35,6 +35,7 @@
 #include "walker_driver/device_logic.h"
 #include "walker_driver/emulated_robot.h"
 #include "walker_driver/serial_port.h"
+#include "walker_sim/constants.h"
 #include "walker_sim/ros/ros_messages.h"
 #include "walker_sim/ros/world_geometry.h"
 #include "walker_sim/urdf_loader.h"
@@ -42,7 +43,7 @@
 namespace walker_driver {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using walker_sim::kPi;
 
 double steadyNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

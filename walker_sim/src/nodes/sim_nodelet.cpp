@@ -14,13 +14,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "walker_sim/constants.h"
 #include "walker_sim/ros/ros_messages.h"
 #include "walker_sim/state_checks.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace walker_sim {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 // realtime: a loop that falls further behind than this skips ahead instead of racing to catch up.
 constexpr double kMaxLag_s = 0.25;
 }  // namespace

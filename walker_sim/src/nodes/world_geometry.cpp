@@ -2,10 +2,9 @@
 
 #include <cmath>
 
+#include "walker_sim/constants.h"
+
 namespace walker_sim {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
 
 Eigen::Vector3d WorldGeometry::floorDirection() const {
   return Eigen::Vector3d(std::cos(slope()), 0.0, -std::sin(slope()));
