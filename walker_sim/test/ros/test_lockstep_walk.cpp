@@ -9,8 +9,10 @@
 //   ~tolerance    relative, default 0.005
 //   ~k            N m/rad, default 6
 //   ~theta3_source ground_truth | estimate (of the reference), default ground_truth
-//   ~expect       walk (default: no fall, reference check) | report (print the gait, assert only
-//                 that the suite ran: for modes whose outcome the test documents)
+//   ~expect       walk (default: no fall, reference check) | scuff (print the gait; assert that
+//                 the walk ends in a SCUFF GaitEvent in step ~fall_step, 0-based, after exactly
+//                 that many heel strikes: for a mode whose outcome the test documents)
+//   ~fall_step    with expect scuff: the step (GaitEvent.step_index) of the scuff
 //   ~timeout      wall seconds for the whole walk (default 100)
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -42,6 +44,10 @@ class WalkRecorder {
              e->type == walker_msgs::GaitEvent::FALL_BACKWARD ||
              e->type == walker_msgs::GaitEvent::FOOT_DID_NOT_LIFT ||
              e->type == walker_msgs::GaitEvent::STEP_TIMEOUT) {
+      if (!fell_) {
+        fall_type_ = e->type;
+        fall_step_ = static_cast<int>(e->step_index);
+      }
       fell_ = true;
       fall_ = e->description;
     }
@@ -55,12 +61,22 @@ class WalkRecorder {
     *why = fall_;
     return fell_;
   }
+  int fallType() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return fall_type_;
+  }
+  int fallStep() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return fall_step_;
+  }
 
  private:
   std::mutex mutex_;
   std::vector<Step> steps_;
   bool fell_ = false;
   std::string fall_;
+  int fall_type_ = -1;
+  int fall_step_ = -1;
 };
 }  // namespace
 
@@ -87,7 +103,7 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
   const std::vector<Step> walked = recorder.steps();
   const bool fell = recorder.fell(&why);
 
-  if (expect == "report") {
+  if (expect == "scuff") {
     std::printf("[ REPORT   ] theta3_source %s: %zu heel strikes, %s\n", source.c_str(),
                 walked.size(), fell ? ("then a fall: " + why).c_str() : "no fall");
     for (std::size_t i = 0; i < walked.size(); ++i)
@@ -95,8 +111,11 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
                   walked[i].duration_s, walked[i].stance == 0 ? "inner" : "outer");
     testing::Test::RecordProperty("steps", static_cast<int>(walked.size()));
     testing::Test::RecordProperty("fall", fell ? why : std::string("none"));
-    EXPECT_TRUE(fell || static_cast<int>(walked.size()) >= steps)
-        << "neither walked " << steps << " steps nor fell within " << timeout << " s";
+    const int fall_step = pnh.param("fall_step", 2);
+    ASSERT_TRUE(fell) << "no fall within " << walked.size() << " steps";
+    EXPECT_EQ(recorder.fallType(), walker_msgs::GaitEvent::SCUFF) << why;
+    EXPECT_EQ(recorder.fallStep(), fall_step) << why;
+    EXPECT_EQ(static_cast<int>(walked.size()), fall_step) << "heel strikes before the scuff";
     return;
   }
 
