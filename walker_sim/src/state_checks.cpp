@@ -7,7 +7,17 @@
 namespace walker_sim {
 namespace {
 constexpr double kGravity_mps2 = 9.81;
+
+double kineticLimitJ(const WalkerModel& model, const StateLimits& limits) {
+  const WalkerParameters& p = model.parameters();
+  const double leg = std::max(p.leg(Leg::kInner).length_m(), p.leg(Leg::kOuter).length_m());
+  return limits.max_kinetic_energy_factor * model.totalMass() * kGravity_mps2 * leg;
 }
+
+bool withinEnergy(const WalkerModel& model, const HybridState& s, const StateLimits& limits) {
+  return model.kineticEnergy(s.stance, s.theta_rad, s.omega_radps) <= kineticLimitJ(model, limits);
+}
+}  // namespace
 
 bool isFinite(const HybridState& s) {
   return s.theta_rad.allFinite() && s.omega_radps.allFinite() && std::isfinite(s.time_s) &&
@@ -16,6 +26,11 @@ bool isFinite(const HybridState& s) {
 
 std::string whyNotIntegrable(const WalkerModel& model, const HybridState& s,
                              const StateLimits& limits) {
+  // The simulation node calls this every tick: the text (a stream) only for a refusal.
+  if (isFinite(s) && s.theta_rad.cwiseAbs().maxCoeff() <= limits.max_abs_angle_rad &&
+      s.omega_radps.cwiseAbs().maxCoeff() <= limits.max_abs_rate_radps &&
+      withinEnergy(model, s, limits))
+    return std::string();
   std::ostringstream why;
   if (!isFinite(s)) {
     why << "the state has non-finite entries: theta = [" << s.theta_rad.transpose()
@@ -35,17 +50,10 @@ std::string whyNotIntegrable(const WalkerModel& model, const HybridState& s,
       return why.str();
     }
   }
-  const WalkerParameters& p = model.parameters();
-  const double leg = std::max(p.leg(Leg::kInner).length_m(), p.leg(Leg::kOuter).length_m());
-  const double scale_j = model.totalMass() * kGravity_mps2 * leg;
   const double kinetic_j = model.kineticEnergy(s.stance, s.theta_rad, s.omega_radps);
-  if (!(kinetic_j <= limits.max_kinetic_energy_factor * scale_j)) {
-    why << "kinetic energy " << kinetic_j << " J is beyond any gait: allowed at most "
-        << limits.max_kinetic_energy_factor
-        << " m g L = " << limits.max_kinetic_energy_factor * scale_j << " J";
-    return why.str();
-  }
-  return "";
+  why << "kinetic energy " << kinetic_j << " J is beyond any gait: allowed at most "
+      << limits.max_kinetic_energy_factor << " m g L = " << kineticLimitJ(model, limits) << " J";
+  return why.str();
 }
 
 }  // namespace walker_sim
