@@ -16,6 +16,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp
   sensor_msgs
   walker_msgs
+  walker_ros_utils
 )
 find_package(urdfdom REQUIRED)
 
@@ -25,7 +26,7 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES walker_control_law walker_control_urdf
-  CATKIN_DEPENDS dynamic_reconfigure nodelet roscpp sensor_msgs walker_msgs
+  CATKIN_DEPENDS dynamic_reconfigure nodelet roscpp sensor_msgs walker_msgs walker_ros_utils
   DEPENDS urdfdom
 )
 
@@ -84,14 +85,4 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_controller_logic test/test_controller_logic.cpp)
   target_include_directories(test_controller_logic PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_controller_logic walker_control_nodelet ${catkin_LIBRARIES})
-
-  # Total arithmetic on received stamps; the one command source.
-  catkin_add_gtest(test_stamp_checks test/test_stamp_checks.cpp test/gtest_main.cpp)
-  target_include_directories(test_stamp_checks PRIVATE include ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_stamp_checks ${catkin_LIBRARIES})
-
-  # The inline and polling callback queues of the state -> command loop.
-  catkin_add_gtest(test_callback_queues test/test_callback_queues.cpp)
-  target_include_directories(test_callback_queues PRIVATE include ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_callback_queues ${catkin_LIBRARIES})
 endif()

@@ -14,6 +14,7 @@
   <depend>diagnostic_updater</depend>
   <depend>sensor_msgs</depend>
   <depend>walker_msgs</depend>
+  <depend>walker_ros_utils</depend>
   <depend>urdfdom</depend>
   <test_depend>rosunit</test_depend>
 

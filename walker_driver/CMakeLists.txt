@@ -25,6 +25,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
   walker_control
   walker_msgs
+  walker_ros_utils
 )
 # walker_sim (the simulator's core and its message library) on its own, so that catkin_LIBRARIES
 # (the driver node's) does not carry it: only the emulator and the tools that run the core link it.

@@ -28,6 +28,7 @@
   <build_depend>walker_msgs</build_depend>
   <build_depend>walker_sim</build_depend>
   <build_depend>walker_control</build_depend>
+  <build_depend>walker_ros_utils</build_depend>
   <exec_depend>roscpp</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
@@ -39,6 +40,7 @@
   <exec_depend>walker_msgs</exec_depend>
   <exec_depend>walker_sim</exec_depend>
   <exec_depend>walker_control</exec_depend>
+  <exec_depend>walker_ros_utils</exec_depend>
 
   <!-- Optional, found with find_package(benchmark QUIET): Google Benchmark (Debian's
        libbenchmark-dev) for walker_driver_protocol_bench; clang with libFuzzer (clang,

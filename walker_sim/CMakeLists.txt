@@ -11,6 +11,7 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   walker_control
   walker_msgs
+  walker_ros_utils
   roscpp
   nodelet
   sensor_msgs
@@ -27,7 +28,7 @@ find_package(urdfdom REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES walker_sim_core walker_sim_urdf walker_sim_analysis walker_sim_ros_messages
-  CATKIN_DEPENDS walker_control walker_msgs roscpp nodelet sensor_msgs geometry_msgs
+  CATKIN_DEPENDS walker_control walker_msgs walker_ros_utils roscpp nodelet sensor_msgs geometry_msgs
     visualization_msgs rosgraph_msgs std_srvs tf2_ros diagnostic_updater
   DEPENDS EIGEN3 urdfdom
 )

@@ -8,6 +8,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>walker_control</depend>
+  <depend>walker_ros_utils</depend>
   <depend>eigen</depend>
   <depend>urdfdom</depend>
   <depend>walker_msgs</depend>

@@ -25,8 +25,8 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
-#include <walker_control/ros/callback_queues.h>
 #include <walker_msgs/HipTorque.h>
+#include <walker_ros_utils/callback_queues.h>
 
 #include <array>
 #include <atomic>
@@ -350,7 +350,7 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
   const protocol::DeviceUnits units;
   const double rad_per_count = units.hipRad(1);
   // The state callback runs inline on roscpp's poll thread, as walker_control's does.
-  walker_control::InlineCallbackQueue inline_queue;
+  walker_ros_utils::InlineCallbackQueue inline_queue;
   ros::NodeHandle state_nh;
   state_nh.setCallbackQueue(&inline_queue);
   ros::Subscriber sub = state_nh.subscribe<sensor_msgs::JointState>(

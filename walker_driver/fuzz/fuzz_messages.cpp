@@ -56,7 +56,7 @@ const walker_sim::WalkerModel& model() {
 void hipTorque(const std::uint8_t* data, std::size_t size) {
   walker_msgs::HipTorque m;
   if (!deserialize(data, size, &m)) return;
-  walker_control::CommandSourceGate gate({"/walker_control"});
+  walker_ros_utils::CommandSourceGate gate({"/walker_control"});
   walker_sim::CommandChecks checks;
   const ros::Time now(1.7e9);
   for (bool realtime : {true, false}) {
@@ -67,7 +67,7 @@ void hipTorque(const std::uint8_t* data, std::size_t size) {
       require(std::isfinite(m.torque_nm) && std::abs(m.torque_nm) <= checks.reject_above_nm,
               "an accepted HipTorque has a finite torque within the limit");
       if (realtime && !m.header.stamp.isZero())
-        require(std::isfinite(walker_control::secondsBetween(now, m.header.stamp)),
+        require(std::isfinite(walker_ros_utils::secondsBetween(now, m.header.stamp)),
                 "the latency of an accepted command is finite");
     }
   }

@@ -4,16 +4,16 @@
 // and equal to the table's default; README.md (the package's) holds each table as the table
 // prints it. The nodes refusing a bad value of each entry: hil_bad_parameters.
 #include <gtest/gtest.h>
-#include <walker_control/param_table_checks.h>
+#include <walker_ros_utils/param_table_checks.h>
 
 #include "../src/ros/driver_params.h"
 #include "../src/ros/emulator_params.h"
 
 namespace {
-using walker_control::checkDocumented;
-using walker_control::checkParamTable;
-using walker_control::checkYamlAgainstTable;
-using walker_control::readText;
+using walker_ros_utils::checkDocumented;
+using walker_ros_utils::checkParamTable;
+using walker_ros_utils::checkYamlAgainstTable;
+using walker_ros_utils::readText;
 
 const std::string kPackage = WALKER_DRIVER_SOURCE_DIR;
 

@@ -45,11 +45,13 @@ bool ControllerLogic::compute(double true_theta3_rad, HipCommand* command) {
 
 bool ControllerLogic::onJointState(const sensor_msgs::JointState& msg, const ros::Time& now,
                                    HipCommand* command, std::string* why) {
-  const StampVerdict verdict = checkStamp(msg.header.stamp, now, options_.stamp_window);
-  if (!stampAccepted(verdict)) {
+  const walker_ros_utils::StampVerdict verdict =
+      walker_ros_utils::checkStamp(msg.header.stamp, now, options_.stamp_window);
+  if (!walker_ros_utils::stampAccepted(verdict)) {
     ++counters_.rejected[static_cast<int>(JointStateError::kStampOutOfRange)];
     if (why)
-      *why = "JointState " + describeStamp(msg.header.stamp, now, options_.stamp_window, verdict);
+      *why = "JointState " +
+             walker_ros_utils::describeStamp(msg.header.stamp, now, options_.stamp_window, verdict);
     return false;
   }
   return onJointState(msg, command, why);

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "walker_control/ros/master_watch.h"
-#include "walker_control/ros/param_checks.h"
+#include "walker_ros_utils/master_watch.h"
+#include "walker_ros_utils/param_checks.h"
 
 namespace walker_control {
 ControllerNodelet::~ControllerNodelet() {
@@ -22,23 +22,25 @@ ControllerNodelet::~ControllerNodelet() {
 
 bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* error) {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  ParamChecker p(pnh);
+  walker_ros_utils::ParamChecker p(pnh);
   options->law.gain_nm_per_rad = p.number("k", 6.0, kMinGainNmPerRad, kMaxGainNmPerRad, "N m/rad");
-  options->law.max_torque_nm =
-      p.number("max_torque", 20.0, kMinMaxTorqueNm, kMaxMaxTorqueNm, "N m", ParamChecker::kOpen);
+  options->law.max_torque_nm = p.number("max_torque", 20.0, kMinMaxTorqueNm, kMaxMaxTorqueNm, "N m",
+                                        walker_ros_utils::ParamChecker::kOpen);
   const std::string source = p.choice("theta3_source", "estimate", {"estimate", "ground_truth"});
   options->law.theta3_source =
       source == "ground_truth" ? Theta3Source::kGroundTruth : Theta3Source::kEstimate;
-  state_timeout_s_ = p.number("state_timeout", 0.05, 0.0, 10.0, "s", ParamChecker::kOpen);
+  state_timeout_s_ =
+      p.number("state_timeout", 0.05, 0.0, 10.0, "s", walker_ros_utils::ParamChecker::kOpen);
   options->stamp_window.max_ahead_s =
-      p.number("max_stamp_ahead", 10.0, 0.0, 3600.0, "s", ParamChecker::kOpen);
+      p.number("max_stamp_ahead", 10.0, 0.0, 3600.0, "s", walker_ros_utils::ParamChecker::kOpen);
   // No age limit: a lockstep simulator without /clock (sim_time:=false) stamps its states from
   // 1 s while this clock reads the wall time; an old stamp harms nobody downstream.
   options->stamp_window.max_age_s = std::numeric_limits<double>::infinity();
   options->phase.free_above_rad =
-      p.number("knee_free_above", 0.02, 0.0, 0.5, "rad", ParamChecker::kOpen);
-  options->phase.locked_below_rad = p.number("knee_locked_below", 0.005, 0.0, 0.5, "rad",
-                                             ParamChecker::kClosed, ParamChecker::kOpen);
+      p.number("knee_free_above", 0.02, 0.0, 0.5, "rad", walker_ros_utils::ParamChecker::kOpen);
+  options->phase.locked_below_rad =
+      p.number("knee_locked_below", 0.005, 0.0, 0.5, "rad", walker_ros_utils::ParamChecker::kClosed,
+               walker_ros_utils::ParamChecker::kOpen);
   if (p.ok() && !(options->phase.locked_below_rad < options->phase.free_above_rad))
     p.fail("knee_locked_below", "must be below ~knee_free_above (" +
                                     std::to_string(options->phase.free_above_rad) + " rad)");
@@ -101,7 +103,7 @@ void ControllerNodelet::onInit() {
                                          &ControllerNodelet::watchdog, this);
   diagnostics_timer_ = nh.createSteadyTimer(
       ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->force_update(); });
-  MasterWatch::instance();  // reports a lost master, registers again
+  walker_ros_utils::MasterWatch::instance();  // reports a lost master, registers again
 
   NODELET_INFO(
       "walker_control: k = %.3f N m/rad, max torque %.2f N m, theta3 from %s, knee stoppers "

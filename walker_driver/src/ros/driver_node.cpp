@@ -11,9 +11,9 @@
 // for a snapshot.
 //
 // Commands are obeyed from one source (command_source, by default the controller: walker_control
-// resolved in the driver's namespace; walker_control/ros/command_source.h), the others are
+// resolved in the driver's namespace; walker_ros_utils/command_source.h), the others are
 // rejected and counted; a command's stamp is judged with total arithmetic
-// (walker_control/ros/stamp_checks.h: no ros::Duration, which throws beyond 32-bit seconds), and
+// (walker_ros_utils/stamp_checks.h: no ros::Duration, which throws beyond 32-bit seconds), and
 // one out of its window is counted and never applied.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <poll.h>
@@ -26,12 +26,12 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 #include <walker_control/knee_stoppers.h>
-#include <walker_control/ros/callback_queues.h>
-#include <walker_control/ros/command_source.h>
-#include <walker_control/ros/master_watch.h>
-#include <walker_control/ros/param_checks.h>
-#include <walker_control/ros/stamp_checks.h>
 #include <walker_msgs/HipTorque.h>
+#include <walker_ros_utils/callback_queues.h>
+#include <walker_ros_utils/command_source.h>
+#include <walker_ros_utils/master_watch.h>
+#include <walker_ros_utils/param_checks.h>
+#include <walker_ros_utils/stamp_checks.h>
 
 #include <atomic>
 #include <chrono>
@@ -109,14 +109,14 @@ struct NodeOptions {
   bool publish_outer_knee_right = true;
   // The caller ids obeyed on walker/hip_torque; empty: every publisher (unsafe).
   std::vector<std::string> command_sources;
-  walker_control::StampWindow command_stamp_window;
+  walker_ros_utils::StampWindow command_stamp_window;
   DriverConfig core;
 };
 
 // command_source: a node name, a list of node names (resolved in the driver's namespace, as
 // caller ids are full names), or '' for every publisher. Default: walker_control.
 std::vector<std::string> loadCommandSources(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
-                                            walker_control::ParamChecker* p) {
+                                            walker_ros_utils::ParamChecker* p) {
   const std::string kName = "command_source";
   std::vector<std::string> names;
   XmlRpc::XmlRpcValue v;
@@ -158,13 +158,13 @@ std::vector<std::string> loadCommandSources(const ros::NodeHandle& nh, const ros
   return resolved;
 }
 
-// Reads and checks every private parameter (walker_control::ParamChecker: the resolved name,
+// Reads and checks every private parameter (walker_ros_utils::ParamChecker: the resolved name,
 // the value and the allowed range for each bad one). False: *error has one line per problem.
 bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std::string* error) {
-  using walker_control::ParamChecker;
-  const walker_control::ParamTable& table = driverParams();
-  auto spec = [&table](const char* name) -> const walker_control::ParamSpec& {
-    return walker_control::findParam(table, name);
+  using walker_ros_utils::ParamChecker;
+  const walker_ros_utils::ParamTable& table = driverParams();
+  auto spec = [&table](const char* name) -> const walker_ros_utils::ParamSpec& {
+    return walker_ros_utils::findParam(table, name);
   };
   ParamChecker p(pnh);
   o->port = p.text(spec("port"));
@@ -405,7 +405,7 @@ class DriverNode {
     const walker_msgs::HipTorque::ConstPtr msg = event.getConstMessage();
     const std::string& source = event.getPublisherName();
     double age_s = 0.0;
-    const walker_control::StampVerdict verdict = walker_control::checkStamp(
+    const walker_ros_utils::StampVerdict verdict = walker_ros_utils::checkStamp(
         msg->header.stamp, ros_now, options_.command_stamp_window, &age_s);
     bool foreign = false;
     bool bad_stamp = false;
@@ -415,12 +415,12 @@ class DriverNode {
       if (!source_gate_.accept(source)) {
         foreign = true;
         foreign_count = source_gate_.rejected();
-      } else if (!walker_control::stampAccepted(verdict)) {
+      } else if (!walker_ros_utils::stampAccepted(verdict)) {
         bad_stamp = true;
         commands_.push_back({0.0, now, true});
       } else {
         commands_.push_back({msg->torque_nm, now, false});
-        if (verdict == walker_control::StampVerdict::kInWindow && age_s >= 0.0 && age_s < 1.0) {
+        if (verdict == walker_ros_utils::StampVerdict::kInWindow && age_s >= 0.0 && age_s < 1.0) {
           controller_loop_.add(age_s);  // JointState stamp (frame arrival) -> command arrival
         }
       }
@@ -437,8 +437,8 @@ class DriverNode {
     if (bad_stamp) {
       ROS_WARN_THROTTLE(1.0, "walker_driver: rejected a %s command from %s (not applied): %s",
                         command_sub_.getTopic().c_str(), source.c_str(),
-                        walker_control::describeStamp(msg->header.stamp, ros_now,
-                                                      options_.command_stamp_window, verdict)
+                        walker_ros_utils::describeStamp(msg->header.stamp, ros_now,
+                                                        options_.command_stamp_window, verdict)
                             .c_str());
     }
     wake();
@@ -890,7 +890,7 @@ class DriverNode {
   SerialPort port_;  // the I/O thread's
   diagnostic_updater::Updater updater_;
 
-  walker_control::InlineCallbackQueue command_queue_;
+  walker_ros_utils::InlineCallbackQueue command_queue_;
   ros::CallbackQueue service_queue_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   ros::Publisher joint_pub_;
@@ -910,7 +910,7 @@ class DriverNode {
   std::vector<std::function<void(double)>> jobs_;
   std::string port_error_;
   LatencyWindow controller_loop_;
-  walker_control::CommandSourceGate source_gate_;  // its allowed list is constant
+  walker_ros_utils::CommandSourceGate source_gate_;  // its allowed list is constant
 
   // diagnostics thread only
   protocol::DecoderStats last_link_;
@@ -936,7 +936,7 @@ int main(int argc, char** argv) {
     ROS_FATAL("walker_driver: %s", error.c_str());
     return 1;
   }
-  walker_control::MasterWatch::instance();  // reports a lost master, registers again
+  walker_ros_utils::MasterWatch::instance();  // reports a lost master, registers again
   ros::spin();
   node.stop();
   return 0;

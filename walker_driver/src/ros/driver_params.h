@@ -1,11 +1,11 @@
 // walker_driver_node's parameters (private namespace): the one table the node reads and checks
-// them from (walker_control::ParamChecker), its README's table (walker_control::markdownTable)
+// them from (walker_ros_utils::ParamChecker), its README's table (walker_ros_utils::markdownTable)
 // and what test_param_tables checks config/driver.yaml against. The defaults are DriverCore's
 // named constants (driver_core.h) and the protocol's units (units.h, protocol.h).
 // command_source (a name or a list) is read by loadCommandSources and stands here as text.
 #pragma once
 
-#include <walker_control/param_table.h>
+#include <walker_ros_utils/param_table.h>
 
 #include <limits>
 
@@ -19,8 +19,8 @@ namespace walker_driver {
 constexpr double kDefaultMaxCommandStampAgeS = 1.0;
 constexpr double kDefaultMaxCommandStampAheadS = 0.1;
 
-inline const walker_control::ParamTable& driverParams() {
-  using namespace walker_control;  // NOLINT: the table's helpers
+inline const walker_ros_utils::ParamTable& driverParams() {
+  using namespace walker_ros_utils;  // NOLINT: the table's helpers
   constexpr ParamBound kOpen = ParamBound::kOpen;
   constexpr int kIntMin = std::numeric_limits<int>::min();
   constexpr int kIntMax = std::numeric_limits<int>::max();

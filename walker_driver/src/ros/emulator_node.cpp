@@ -17,10 +17,10 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <unistd.h>
-#include <walker_control/ros/master_watch.h>
-#include <walker_control/ros/param_checks.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/WalkerState.h>
+#include <walker_ros_utils/master_watch.h>
+#include <walker_ros_utils/param_checks.h>
 
 #include <atomic>
 #include <chrono>
@@ -83,10 +83,10 @@ struct EmulatorOptions {
 
 bool loadEmulatorOptions(ros::NodeHandle& pnh, EmulatorOptions* o, walker_sim::WalkerParameters* w,
                          std::string* error) {
-  using walker_control::ParamChecker;
-  const walker_control::ParamTable& table = emulatorParams();
-  auto spec = [&table](const char* name) -> const walker_control::ParamSpec& {
-    return walker_control::findParam(table, name);
+  using walker_ros_utils::ParamChecker;
+  const walker_ros_utils::ParamTable& table = emulatorParams();
+  auto spec = [&table](const char* name) -> const walker_ros_utils::ParamSpec& {
+    return walker_ros_utils::findParam(table, name);
   };
   ros::NodeHandle nh;
   ParamChecker p(pnh);
@@ -621,7 +621,7 @@ int main(int argc, char** argv) {
       ROS_FATAL("walker_emulator: %s", error.c_str());
       return 1;
     }
-    walker_control::MasterWatch::instance();  // reports a lost master, registers again
+    walker_ros_utils::MasterWatch::instance();  // reports a lost master, registers again
     ros::spin();
     node.stop();
   } catch (const std::exception& e) {

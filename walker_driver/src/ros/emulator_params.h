@@ -1,10 +1,10 @@
 // walker_emulator's parameters (private namespace): the one table the node reads and checks them
-// from (walker_control::ParamChecker), its README's table (walker_control::markdownTable) and
+// from (walker_ros_utils::ParamChecker), its README's table (walker_ros_utils::markdownTable) and
 // what test_param_tables checks config/emulator.yaml against. The robot's and the device's
 // defaults are those of EmulatedRobotOptions and DeviceConfig.
 #pragma once
 
-#include <walker_control/param_table.h>
+#include <walker_ros_utils/param_table.h>
 
 #include <limits>
 
@@ -12,8 +12,8 @@
 #include "walker_driver/emulated_robot.h"
 
 namespace walker_driver {
-inline const walker_control::ParamTable& emulatorParams() {
-  using namespace walker_control;  // NOLINT: the table's helpers
+inline const walker_ros_utils::ParamTable& emulatorParams() {
+  using namespace walker_ros_utils;  // NOLINT: the table's helpers
   constexpr ParamBound kOpen = ParamBound::kOpen;
   constexpr int kIntMin = std::numeric_limits<int>::min();
   constexpr int kIntMax = std::numeric_limits<int>::max();

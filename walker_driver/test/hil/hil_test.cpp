@@ -18,10 +18,10 @@
 #include <std_srvs/Trigger.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <walker_control/param_table_checks.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/WalkerState.h>
+#include <walker_ros_utils/param_table_checks.h>
 #include <xmlrpcpp/XmlRpc.h>
 
 #include <atomic>
@@ -763,10 +763,10 @@ TEST_F(Hil, Section5AtK7Falls) {
 
 // Runs `exe args...` with the test's master; returns the exit status and the output.
 int runNode(const std::string& exe, const std::vector<std::string>& args, std::string* output) {
-  return walker_control::runCapturing(exe, args, output, 20.0);
+  return walker_ros_utils::runCapturing(exe, args, output, 20.0);
 }
 
-using walker_control::siblingExecutable;
+using walker_ros_utils::siblingExecutable;
 
 // Fail-fast parameters: every bad parameter is named with its resolved name and allowed range,
 // and the node exits with 1 instead of limping on.
@@ -803,9 +803,10 @@ TEST(HilParameters, BadParametersStopTheNodesWithTheirNames) {
 // Every entry of the two nodes' parameter tables is read through the checker with the table's
 // range: a bad value for each at once, and the node names each one, with its full name and range.
 void expectEveryBadValueRefused(const std::string& exe, const std::string& node,
-                                const walker_control::ParamTable& table,
+                                const walker_ros_utils::ParamTable& table,
                                 const std::set<std::string>& skip) {
-  const std::vector<walker_control::BadValue> bad = walker_control::badValues(table, node, skip);
+  const std::vector<walker_ros_utils::BadValue> bad =
+      walker_ros_utils::badValues(table, node, skip);
   std::vector<std::string> args{"__name:=" + node.substr(1)};
   for (const auto& b : bad) args.push_back(b.arg);
   std::string out;

@@ -21,10 +21,10 @@ const char* commandVerdictName(CommandVerdict verdict) {
 
 CommandVerdict checkCommand(const walker_msgs::HipTorque& msg, const std::string& caller_id,
                             const ros::Time& now, const CommandChecks& checks,
-                            walker_control::CommandSourceGate* gate) {
+                            walker_ros_utils::CommandSourceGate* gate) {
   if (!std::isfinite(msg.torque_nm)) return CommandVerdict::kNonFinite;
   if (std::abs(msg.torque_nm) > checks.reject_above_nm) return CommandVerdict::kOutOfRange;
-  if (checks.check_stamp && !walker_control::stampAccepted(walker_control::checkStamp(
+  if (checks.check_stamp && !walker_ros_utils::stampAccepted(walker_ros_utils::checkStamp(
                                 msg.header.stamp, now, checks.stamp_window)))
     return CommandVerdict::kStampOutOfRange;
   if (msg.header.stamp.nsec >= 1000000000U) return CommandVerdict::kStampOutOfRange;

@@ -4,7 +4,7 @@
 #include <ros/network.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sys/prctl.h>
-#include <walker_control/ros/master_watch.h>
+#include <walker_ros_utils/master_watch.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -60,7 +60,7 @@ void SimNodelet::onInit() {
     // Inside a nodelet manager a nodelet's intra-process messages carry the manager's name.
     if (!sources.empty() && ros::this_node::getName() != getName())
       sources.push_back(ros::this_node::getName());
-    command_gate_ = walker_control::CommandSourceGate(sources);
+    command_gate_ = walker_ros_utils::CommandSourceGate(sources);
     command_checks_.reject_above_nm = options_.max_hip_torque_nm;
     command_checks_.check_stamp = options_.mode == SimMode::kRealtime;
     command_checks_.stamp_window.max_ahead_s = options_.max_stamp_ahead_s;
@@ -148,7 +148,7 @@ void SimNodelet::onInit() {
   updater_->add("simulation", this, &SimNodelet::diagnose);
   diagnostics_timer_ = nh.createSteadyTimer(
       ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->force_update(); });
-  walker_control::MasterWatch::instance();  // reports a lost master, registers again
+  walker_ros_utils::MasterWatch::instance();  // reports a lost master, registers again
 
   const WalkerParameters& p = model_->parameters();
   NODELET_INFO(
@@ -441,14 +441,14 @@ void SimNodelet::commandCallback(const ros::MessageEvent<walker_msgs::HipTorque 
       return;
     case CommandVerdict::kStampOutOfRange:
       ++commands_rejected_stamp_;
-      NODELET_WARN_THROTTLE(
-          1.0, "walker_sim: rejected a HipTorque from %s: %s (%llu so far)",
-          event.getPublisherName().c_str(),
-          walker_control::describeStamp(
-              msg->header.stamp, ros_now, command_checks_.stamp_window,
-              walker_control::checkStamp(msg->header.stamp, ros_now, command_checks_.stamp_window))
-              .c_str(),
-          static_cast<unsigned long long>(commands_rejected_stamp_.load()));
+      NODELET_WARN_THROTTLE(1.0, "walker_sim: rejected a HipTorque from %s: %s (%llu so far)",
+                            event.getPublisherName().c_str(),
+                            walker_ros_utils::describeStamp(
+                                msg->header.stamp, ros_now, command_checks_.stamp_window,
+                                walker_ros_utils::checkStamp(msg->header.stamp, ros_now,
+                                                             command_checks_.stamp_window))
+                                .c_str(),
+                            static_cast<unsigned long long>(commands_rejected_stamp_.load()));
       return;
     case CommandVerdict::kForeignSource:
       ++commands_rejected_source_;
@@ -479,7 +479,7 @@ void SimNodelet::commandCallback(const ros::MessageEvent<walker_msgs::HipTorque 
   command_buffer_.writeFromNonRT(c);
   ++commands_accepted_;
   if (msg->header.stamp.isZero()) return;
-  stamp_latency_.add(walker_control::secondsBetween(ros_now, msg->header.stamp));
+  stamp_latency_.add(walker_ros_utils::secondsBetween(ros_now, msg->header.stamp));
   // From the moment its state was published (not the tick's nominal time).
   const long long stamp_ns = static_cast<long long>(msg->header.stamp.toNSec());
   const long long tick = (stamp_ns - epoch_ns_.load()) / period_ns_;

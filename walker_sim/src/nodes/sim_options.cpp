@@ -1,27 +1,27 @@
 #include "walker_sim/ros/sim_options.h"
 
 #include <ros/console.h>
-#include <walker_control/ros/param_checks.h>
+#include <walker_ros_utils/param_checks.h>
 
 #include <cmath>
 
 namespace walker_sim {
-using walker_control::ParamChecker;
+using walker_ros_utils::ParamChecker;
 
 long long SimNodeOptions::periodNs() const {
   const double period = mode == SimMode::kLockstep ? control_period_s : 1.0 / publish_rate_hz;
   return std::llround(period * 1e9);
 }
 
-const walker_control::ParamTable& simParams() {
-  using walker_control::booleanParam;
-  using walker_control::choiceParam;
-  using walker_control::integerParam;
-  using walker_control::numberParam;
-  using walker_control::textParam;
+const walker_ros_utils::ParamTable& simParams() {
+  using walker_ros_utils::booleanParam;
+  using walker_ros_utils::choiceParam;
+  using walker_ros_utils::integerParam;
+  using walker_ros_utils::numberParam;
+  using walker_ros_utils::textParam;
   constexpr ParamChecker::Bound kOpen = ParamChecker::kOpen;
   static const SimNodeOptions d;  // the defaults (its strings outlive the table)
-  static const walker_control::ParamTable table = {
+  static const walker_ros_utils::ParamTable table = {
       choiceParam("mode", "realtime", "realtime|lockstep",
                   "realtime: paced to the wall clock; lockstep: /clock, a state per command"),
       numberParam("publish_rate", d.publish_rate_hz, 1.0, 10000.0, "Hz",
@@ -97,9 +97,9 @@ const walker_control::ParamTable& simParams() {
 }
 
 bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, std::string* error) {
-  const walker_control::ParamTable& table = simParams();
-  auto spec = [&table](const char* name) -> const walker_control::ParamSpec& {
-    return walker_control::findParam(table, name);
+  const walker_ros_utils::ParamTable& table = simParams();
+  auto spec = [&table](const char* name) -> const walker_ros_utils::ParamSpec& {
+    return walker_ros_utils::findParam(table, name);
   };
   ParamChecker p(private_nh);
   const std::string mode = p.choice(spec("mode"));

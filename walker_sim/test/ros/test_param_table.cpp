@@ -4,7 +4,7 @@
 // table as it prints it; and walker_sim_node, started with a bad value for every entry at once,
 // exits with 1 and names each with its full name and its range.
 #include <gtest/gtest.h>
-#include <walker_control/param_table_checks.h>
+#include <walker_ros_utils/param_table_checks.h>
 
 #include "walker_sim/ros/sim_options.h"
 
@@ -12,30 +12,31 @@ namespace {
 const std::string kPackage = WALKER_SIM_SOURCE_DIR;
 
 TEST(SimParams, EveryEntryHasARangeAndADefaultInsideIt) {
-  EXPECT_EQ(walker_control::checkParamTable(walker_sim::simParams()), "");
+  EXPECT_EQ(walker_ros_utils::checkParamTable(walker_sim::simParams()), "");
 }
 
 TEST(SimParams, TheYamlFileHoldsTheTablesDefaults) {
-  EXPECT_EQ(
-      walker_control::checkYamlAgainstTable(walker_sim::simParams(), kPackage + "/config/sim.yaml"),
-      "");
+  EXPECT_EQ(walker_ros_utils::checkYamlAgainstTable(walker_sim::simParams(),
+                                                    kPackage + "/config/sim.yaml"),
+            "");
 }
 
 TEST(SimParams, TheReadmeDocumentsEveryParameter) {
-  const std::string readme = walker_control::readText(kPackage + "/README.md");
+  const std::string readme = walker_ros_utils::readText(kPackage + "/README.md");
   ASSERT_FALSE(readme.empty());
   EXPECT_EQ(
-      walker_control::checkDocumented(walker_sim::simParams(), readme, "walker_sim/README.md"), "");
+      walker_ros_utils::checkDocumented(walker_sim::simParams(), readme, "walker_sim/README.md"),
+      "");
 }
 
 TEST(SimParams, EveryEntryIsRefusedOutOfItsRange) {
   const std::string node = "/table_sim";
-  const auto bad = walker_control::badValues(walker_sim::simParams(), node);
+  const auto bad = walker_ros_utils::badValues(walker_sim::simParams(), node);
   std::vector<std::string> args{"__name:=table_sim"};
   for (const auto& b : bad) args.push_back(b.arg);
   std::string out;
-  EXPECT_EQ(walker_control::runCapturing(walker_control::siblingExecutable("walker_sim_node"), args,
-                                         &out, 30.0),
+  EXPECT_EQ(walker_ros_utils::runCapturing(walker_ros_utils::siblingExecutable("walker_sim_node"),
+                                           args, &out, 30.0),
             1)
       << out;
   for (const auto& b : bad) {

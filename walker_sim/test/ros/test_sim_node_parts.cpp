@@ -142,7 +142,7 @@ TEST(LimitCycle, StartsWithEitherLegStandingAreOnTheCycle) {
 TEST(CommandChecks, EachRejectionHasItsVerdict) {
   CommandChecks checks;
   checks.reject_above_nm = 50.0;
-  walker_control::CommandSourceGate gate({"/walker_control"});
+  walker_ros_utils::CommandSourceGate gate({"/walker_control"});
   const ros::Time now(1.7e9);
   walker_msgs::HipTorque m;
   m.header.stamp = ros::Time(1.7e9 - 0.001);

@@ -14,8 +14,8 @@
 
 #include "walker_control/knee_stoppers.h"
 #include "walker_control/ros/joint_state_reader.h"
-#include "walker_control/ros/stamp_checks.h"
 #include "walker_control/self_excitation_law.h"
+#include "walker_ros_utils/stamp_checks.h"
 
 namespace walker_control {
 struct ControllerOptions {
@@ -23,7 +23,7 @@ struct ControllerOptions {
   PhaseEstimatorConfig phase;
   // A JointState whose stamp lies outside this window around the controller's clock is
   // rejected (its stamp would be echoed in the command).
-  StampWindow stamp_window;
+  walker_ros_utils::StampWindow stamp_window;
 };
 
 // The live-tunable values (dynamic_reconfigure) and the start parameters share these ranges.

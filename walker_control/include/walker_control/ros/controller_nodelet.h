@@ -38,8 +38,8 @@
 #include <mutex>
 
 #include "walker_control/ControllerConfig.h"
-#include "walker_control/ros/callback_queues.h"
 #include "walker_control/ros/controller_logic.h"
+#include "walker_ros_utils/callback_queues.h"
 
 namespace walker_control {
 class ControllerNodelet : public nodelet::Nodelet {
@@ -73,7 +73,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
   // The state subscriptions answer at once, on the delivering thread: no hand-over to a
   // spinner between the transport and the law.
-  InlineCallbackQueue state_queue_;
+  walker_ros_utils::InlineCallbackQueue state_queue_;
   ros::Subscriber joint_state_sub_;
   ros::Subscriber walker_state_sub_;
   ros::Publisher command_pub_;

@@ -29,12 +29,12 @@
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <walker_control/realtime_buffer.h>
-#include <walker_control/ros/callback_queues.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/Reset.h>
 #include <walker_msgs/WalkerState.h>
+#include <walker_ros_utils/callback_queues.h>
+#include <walker_ros_utils/realtime_buffer.h>
 
 #include <array>
 #include <atomic>
@@ -150,9 +150,9 @@ class SimNodelet : public nodelet::Nodelet {
   std::uint64_t joint_states_published_ = 0;
 
   // ---- Commands.
-  walker_control::PollingCallbackQueue command_queue_;        // lockstep: the loop serves it
-  walker_control::InlineCallbackQueue inline_command_queue_;  // realtime
-  walker_control::RealtimeBuffer<Command> command_buffer_;
+  walker_ros_utils::PollingCallbackQueue command_queue_;        // lockstep: the loop serves it
+  walker_ros_utils::InlineCallbackQueue inline_command_queue_;  // realtime
+  walker_ros_utils::RealtimeBuffer<Command> command_buffer_;
   // Lockstep (touched by the loop thread only: it runs the callbacks).
   ros::Time awaited_stamp_;
   bool answered_ = false;
@@ -168,7 +168,7 @@ class SimNodelet : public nodelet::Nodelet {
   std::uint64_t torque_saturated_ticks_ = 0;  // ticks whose command the plant's limit cut
   CommandChecks command_checks_;
   std::mutex gate_mutex_;  // the gate: realtime commands may come on two threads (nodelets)
-  walker_control::CommandSourceGate command_gate_;
+  walker_ros_utils::CommandSourceGate command_gate_;
   std::string last_foreign_source_;  // under gate_mutex_
   SteadyClock::time_point last_foreign_at_{};
   HybridState last_good_state_;  // the last state published from the core (integrable)

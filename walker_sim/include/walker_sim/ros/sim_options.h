@@ -1,11 +1,11 @@
 // The simulation node's options: every private parameter of walker_sim, read once at start and
-// checked (walker_control::ParamChecker); a bad one stops the node with its resolved name and
+// checked (walker_ros_utils::ParamChecker); a bad one stops the node with its resolved name and
 // the allowed range. Names, defaults and ranges: simParams(); config/sim.yaml holds the same
 // values.
 #pragma once
 
 #include <ros/node_handle.h>
-#include <walker_control/param_table.h>
+#include <walker_ros_utils/param_table.h>
 
 #include <string>
 #include <vector>
@@ -65,7 +65,7 @@ struct SimNodeOptions {
 
 // The node's parameters (name, default: SimNodeOptions' own, range, unit, what it does): the
 // table loadSimNodeOptions reads and checks them from; config/sim.yaml holds the same values.
-const walker_control::ParamTable& simParams();
+const walker_ros_utils::ParamTable& simParams();
 
 // Reads and checks the private parameters of nh; false and one line per bad parameter in
 // *error. slope_deg and heel_strike_velocity_factor go into *parameters.

@@ -5,14 +5,14 @@
 
 #include <limits>
 
-#include "walker_control/ros/command_source.h"
-#include "walker_control/ros/stamp_checks.h"
+#include "walker_ros_utils/command_source.h"
+#include "walker_ros_utils/stamp_checks.h"
 
-using walker_control::checkStamp;
-using walker_control::CommandSourceGate;
-using walker_control::secondsBetween;
-using walker_control::StampVerdict;
-using walker_control::StampWindow;
+using walker_ros_utils::checkStamp;
+using walker_ros_utils::CommandSourceGate;
+using walker_ros_utils::secondsBetween;
+using walker_ros_utils::StampVerdict;
+using walker_ros_utils::StampWindow;
 
 namespace {
 ros::Time raw(std::uint32_t sec, std::uint32_t nsec) {
@@ -46,7 +46,7 @@ TEST(StampChecks, EveryExtremeStampIsJudgedWithoutThrowing) {
 TEST(StampChecks, FarFutureStampIsAhead) {
   const ros::Time now(1.7e9);
   EXPECT_EQ(checkStamp(raw(4000000000U, 0), now, StampWindow()), StampVerdict::kAhead);
-  EXPECT_FALSE(walker_control::stampAccepted(StampVerdict::kAhead));
+  EXPECT_FALSE(walker_ros_utils::stampAccepted(StampVerdict::kAhead));
 }
 
 TEST(StampChecks, WindowEdges) {
@@ -68,9 +68,9 @@ TEST(StampChecks, ZeroMalformedAndNoClock) {
   EXPECT_EQ(checkStamp(ros::Time(), now, StampWindow()), StampVerdict::kUnstamped);
   EXPECT_EQ(checkStamp(raw(100, 1000000000U), now, StampWindow()), StampVerdict::kMalformed);
   EXPECT_EQ(checkStamp(ros::Time(5.0), ros::Time(), StampWindow()), StampVerdict::kNoClock);
-  EXPECT_TRUE(walker_control::stampAccepted(StampVerdict::kUnstamped));
-  EXPECT_TRUE(walker_control::stampAccepted(StampVerdict::kNoClock));
-  EXPECT_FALSE(walker_control::stampAccepted(StampVerdict::kMalformed));
+  EXPECT_TRUE(walker_ros_utils::stampAccepted(StampVerdict::kUnstamped));
+  EXPECT_TRUE(walker_ros_utils::stampAccepted(StampVerdict::kNoClock));
+  EXPECT_FALSE(walker_ros_utils::stampAccepted(StampVerdict::kMalformed));
 }
 
 TEST(CommandSourceGate, ObeysOnlyTheAllowedCallerIds) {

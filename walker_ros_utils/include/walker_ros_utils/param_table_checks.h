@@ -1,4 +1,4 @@
-// The checks the nodes' tests run on their parameter tables (walker_control/param_table.h),
+// The checks the nodes' tests run on their parameter tables (walker_ros_utils/param_table.h),
 // ROS-free and header-only: the table itself (a range and a default inside it for every entry),
 // the shipped YAML file (every key in the table, every value of its type, in range and equal to
 // the table's default), the README (the table as markdownTable() prints it), and the bad values
@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "walker_control/param_table.h"
+#include "walker_ros_utils/param_table.h"
 
-namespace walker_control {
+namespace walker_ros_utils {
 namespace param_checks_detail {
 inline std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -296,4 +296,4 @@ inline std::string siblingExecutable(const std::string& name) {
   return dir + "/" + name;
 }
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

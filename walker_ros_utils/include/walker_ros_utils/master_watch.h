@@ -1,4 +1,4 @@
-// walker_control/ros/master_watch.h: one watch per process over its ROS master (header-only,
+// walker_ros_utils/master_watch.h: one watch per process over its ROS master (header-only,
 // roscpp 1.15). roscpp neither reports a master that is gone nor registers again with one that
 // was restarted: the topics already connected keep flowing, but nothing new can connect (a
 // restarted master knows no publisher, subscriber or service of this process). The watch:
@@ -20,7 +20,7 @@
 // but the restarted master has none of them (nor robot_description): a node started after the
 // restart needs them set again (restart the launch).
 //
-// Use: walker_control::MasterWatch::instance(); once the node or nodelet has advertised its
+// Use: walker_ros_utils::MasterWatch::instance(); once the node or nodelet has advertised its
 // services (in onInit / after start). Every nodelet of a manager shares the process's node name
 // and so one watch: the first call starts it, every call reads the services the master lists.
 #pragma once
@@ -43,7 +43,7 @@
 #include <thread>
 #include <vector>
 
-namespace walker_control {
+namespace walker_ros_utils {
 
 class MasterWatch {
  public:
@@ -300,4 +300,4 @@ class MasterWatch {
   std::thread thread_;
 };
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

@@ -8,11 +8,11 @@
 #include <thread>
 #include <vector>
 
-#include "walker_control/ros/callback_queues.h"
+#include "walker_ros_utils/callback_queues.h"
 
 namespace {
-using walker_control::InlineCallbackQueue;
-using walker_control::PollingCallbackQueue;
+using walker_ros_utils::InlineCallbackQueue;
+using walker_ros_utils::PollingCallbackQueue;
 using Clock = std::chrono::steady_clock;
 
 // Records its calls; answers TryAgain for the first `busy` of them.

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-namespace walker_control {
+namespace walker_ros_utils {
 
 // Not thread-safe: a node that calls accept() and reads the counters from different threads
 // guards the gate with a mutex of its own.
@@ -49,4 +49,4 @@ class CommandSourceGate {
   std::string last_foreign_;
 };
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-namespace walker_control {
+namespace walker_ros_utils {
 
 inline std::int64_t toNanoseconds(const ros::Time& t) {
   return static_cast<std::int64_t>(t.sec) * 1000000000LL + static_cast<std::int64_t>(t.nsec);
@@ -84,4 +84,4 @@ inline std::string describeStamp(const ros::Time& stamp, const ros::Time& now,
   return s.str();
 }
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

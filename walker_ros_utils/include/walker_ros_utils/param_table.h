@@ -1,6 +1,6 @@
 // A node's parameters as one table (name, type, default, allowed range, unit, what it does),
 // ROS-free and header-only: the node reads and checks every parameter from it
-// (walker_control::ParamChecker, walker_control/ros/param_checks.h), its tests check the shipped
+// (walker_ros_utils::ParamChecker, walker_ros_utils/param_checks.h), its tests check the shipped
 // YAML file against it, and markdownTable() is the parameter table of its README.
 #pragma once
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace walker_control {
+namespace walker_ros_utils {
 enum class ParamType { kNumber, kInteger, kBoolean, kText, kChoice };
 enum class ParamBound { kClosed, kOpen };
 
@@ -150,4 +150,4 @@ inline std::string markdownTable(const ParamTable& table) {
   return t;
 }
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

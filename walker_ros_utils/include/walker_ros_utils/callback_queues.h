@@ -27,7 +27,7 @@
 #include <mutex>
 #include <thread>
 
-namespace walker_control {
+namespace walker_ros_utils {
 
 class InlineCallbackQueue : public ros::CallbackQueueInterface {
  public:
@@ -145,4 +145,4 @@ class PollingCallbackQueue : public ros::CallbackQueueInterface {
   bool enabled_ = true;
 };
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

@@ -6,7 +6,7 @@
 
 #include <mutex>
 
-namespace walker_control {
+namespace walker_ros_utils {
 template <typename T>
 class RealtimeBuffer {
  public:
@@ -50,4 +50,4 @@ class RealtimeBuffer {
   bool new_data_ = false;
 };
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

@@ -2,7 +2,7 @@
 // hardware_interface): every parameter is read once at start, checked against its allowed
 // range, and a bad one is reported with its resolved name, the value found and what is allowed.
 // Collects all errors, so one start shows every bad parameter. A node's parameters stand in one
-// table (walker_control/param_table.h): the overloads taking a ParamSpec read them from it.
+// table (walker_ros_utils/param_table.h): the overloads taking a ParamSpec read them from it.
 #pragma once
 
 #include <ros/node_handle.h>
@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "walker_control/param_table.h"
+#include "walker_ros_utils/param_table.h"
 
-namespace walker_control {
+namespace walker_ros_utils {
 class ParamChecker {
  public:
   explicit ParamChecker(const ros::NodeHandle& nh) : nh_(nh) {}
@@ -244,4 +244,4 @@ inline std::vector<std::string> ParamChecker::unknownParameters() const {
   return unknown;
 }
 
-}  // namespace walker_control
+}  // namespace walker_ros_utils

@@ -1,0 +1,7 @@
+// catkin's gtest target on Debian comes without gtest_main.
+#include <gtest/gtest.h>
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
