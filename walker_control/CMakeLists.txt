@@ -53,6 +53,7 @@ install(DIRECTORY include/${PROJECT_NAME}/
 add_library(walker_control_nodelet
   src/ros/controller_logic.cpp
   src/ros/controller_nodelet.cpp
+  src/ros/controller_params.cpp
   src/ros/joint_state_reader.cpp
 )
 target_include_directories(walker_control_nodelet PUBLIC include)
@@ -85,4 +86,18 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_controller_logic test/test_controller_logic.cpp)
   target_include_directories(test_controller_logic PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_controller_logic walker_control_nodelet ${catkin_LIBRARIES})
+
+  # The parameter table: sane entries, config/controller.yaml's values are its defaults, README.md
+  # holds it, and a bad value of every entry stops walker_control_node with its full name and range.
+  find_package(rostest REQUIRED)
+  add_executable(test_controller_params test/test_controller_params.cpp)
+  target_include_directories(test_controller_params PRIVATE ${GTEST_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_controller_params walker_control_nodelet ${GTEST_LIBRARIES} ${catkin_LIBRARIES})
+  target_compile_definitions(test_controller_params PRIVATE
+    WALKER_CONTROL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(test_controller_params PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  if(TARGET tests)
+    add_dependencies(tests test_controller_params)
+  endif()
+  add_rostest(test/controller_params.test DEPENDENCIES test_controller_params walker_control_node)
 endif()

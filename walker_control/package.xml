@@ -17,6 +17,7 @@
   <depend>walker_ros_utils</depend>
   <depend>urdfdom</depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

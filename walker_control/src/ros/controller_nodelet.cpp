@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "walker_control/ros/controller_params.h"
 #include "walker_ros_utils/master_watch.h"
 #include "walker_ros_utils/param_checks.h"
 
@@ -22,29 +23,27 @@ ControllerNodelet::~ControllerNodelet() {
 
 bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* error) {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
+  const walker_ros_utils::ParamTable& table = controllerParams();
+  auto spec = [&table](const char* name) -> const walker_ros_utils::ParamSpec& {
+    return walker_ros_utils::findParam(table, name);
+  };
   walker_ros_utils::ParamChecker p(pnh);
-  options->law.gain_nm_per_rad = p.number("k", 6.0, kMinGainNmPerRad, kMaxGainNmPerRad, "N m/rad");
-  options->law.max_torque_nm = p.number("max_torque", 20.0, kMinMaxTorqueNm, kMaxMaxTorqueNm, "N m",
-                                        walker_ros_utils::ParamChecker::kOpen);
-  const std::string source = p.choice("theta3_source", "estimate", {"estimate", "ground_truth"});
-  options->law.theta3_source =
-      source == "ground_truth" ? Theta3Source::kGroundTruth : Theta3Source::kEstimate;
-  state_timeout_s_ =
-      p.number("state_timeout", 0.05, 0.0, 10.0, "s", walker_ros_utils::ParamChecker::kOpen);
-  options->stamp_window.max_ahead_s =
-      p.number("max_stamp_ahead", 10.0, 0.0, 3600.0, "s", walker_ros_utils::ParamChecker::kOpen);
+  options->law.gain_nm_per_rad = p.number(spec("k"));
+  options->law.max_torque_nm = p.number(spec("max_torque"));
+  options->law.theta3_source = p.choice(spec("theta3_source")) == "ground_truth"
+                                   ? Theta3Source::kGroundTruth
+                                   : Theta3Source::kEstimate;
+  state_timeout_s_ = p.number(spec("state_timeout"));
+  options->stamp_window.max_ahead_s = p.number(spec("max_stamp_ahead"));
   // No age limit: a lockstep simulator without /clock (sim_time:=false) stamps its states from
   // 1 s while this clock reads the wall time; an old stamp harms nobody downstream.
   options->stamp_window.max_age_s = std::numeric_limits<double>::infinity();
-  options->phase.free_above_rad =
-      p.number("knee_free_above", 0.02, 0.0, 0.5, "rad", walker_ros_utils::ParamChecker::kOpen);
-  options->phase.locked_below_rad =
-      p.number("knee_locked_below", 0.005, 0.0, 0.5, "rad", walker_ros_utils::ParamChecker::kClosed,
-               walker_ros_utils::ParamChecker::kOpen);
+  options->phase.free_above_rad = p.number(spec("knee_free_above"));
+  options->phase.locked_below_rad = p.number(spec("knee_locked_below"));
   if (p.ok() && !(options->phase.locked_below_rad < options->phase.free_above_rad))
     p.fail("knee_locked_below", "must be below ~knee_free_above (" +
                                     std::to_string(options->phase.free_above_rad) + " rad)");
-  const std::string description_param = p.text("robot_description_param", "robot_description");
+  const std::string description_param = p.text(spec("robot_description_param"));
   std::string urdf;
   if (!getNodeHandle().getParam(description_param, urdf))
     p.fail(description_param.empty() ? "robot_description" : description_param,

@@ -9,21 +9,9 @@
 //                                 thread, or the simulator's own thread in one nodelet manager)
 //             diagnostics         diagnostic_msgs/DiagnosticArray (1 Hz, wall clock)
 // Parameters (private, checked at start; an out-of-range value stops the node with its resolved
-// name and the allowed range):
-//   ~k                  N m/rad, [0, 15], default 6 (live: dynamic_reconfigure)
-//   ~max_torque         N m, (0, 100], default 20 (live: dynamic_reconfigure; a request that is
-//                       non-finite or out of range is refused whole, logged, shown in the
-//                       diagnostics, and the old values stay)
-//   ~theta3_source      estimate (eq. 10 from the joint angles, default) | ground_truth
-//   ~state_timeout      s (wall), (0, 10], default 0.05: no JointState for this long -> one
-//                       zero command (stamped with the last state's stamp) and a warning
-//   ~max_stamp_ahead    s, (0, 3600], default 10: a JointState stamped further ahead of the
-//                       controller's clock is rejected and counted (its stamp is echoed)
-//                       (no age limit: a lockstep simulator without /clock stamps from 1 s)
-//   ~knee_free_above    rad, (0, 0.5], default 0.02: the phase estimator's hysteresis
-//   ~knee_locked_below  rad, [0, knee_free_above), default 0.005
-//   /robot_description  the URDF: the knee stoppers are the lower limits of inner_knee and
-//                       outer_knee (the parameter's name is ~robot_description_param)
+// name and the allowed range): the table in controller_params.h, documented in
+// walker_control/README.md. The URDF (~robot_description_param) gives the knee stoppers: the
+// lower limits of inner_knee and outer_knee.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>

@@ -1,0 +1,35 @@
+#include "walker_control/ros/controller_params.h"
+
+#include "walker_control/ros/controller_logic.h"
+
+namespace walker_control {
+const walker_ros_utils::ParamTable& controllerParams() {
+  using walker_ros_utils::choiceParam;
+  using walker_ros_utils::numberParam;
+  using walker_ros_utils::textParam;
+  constexpr walker_ros_utils::ParamBound kOpen = walker_ros_utils::ParamBound::kOpen;
+  constexpr walker_ros_utils::ParamBound kClosed = walker_ros_utils::ParamBound::kClosed;
+  static const walker_ros_utils::ParamTable table = {
+      numberParam("k", 6.0, kMinGainNmPerRad, kMaxGainNmPerRad, "N m/rad",
+                  "the self-excitation gain of T2 = -k theta3 (live: dynamic_reconfigure)"),
+      numberParam("max_torque", 20.0, kMinMaxTorqueNm, kMaxMaxTorqueNm, "N m",
+                  "saturation of the hip command (live: dynamic_reconfigure)", kOpen),
+      choiceParam("theta3_source", "estimate", "estimate|ground_truth",
+                  "estimate: eq. (10) from the joint angles, as the robot must; ground_truth: "
+                  "walker/state"),
+      numberParam("state_timeout", 0.05, 0.0, 10.0, "s",
+                  "(wall) no joint state for this long -> one zero command and a warning", kOpen),
+      numberParam("max_stamp_ahead", 10.0, 0.0, 3600.0, "s",
+                  "a joint state stamped further ahead of the clock is rejected (counted)", kOpen),
+      numberParam("knee_free_above", 0.02, 0.0, 0.5, "rad",
+                  "above the stopper: the swing knee counts as free (hysteresis)", kOpen),
+      numberParam("knee_locked_below", 0.005, 0.0, 0.5, "rad",
+                  "above the stopper: the swing knee counts as locked again (below "
+                  "knee_free_above)",
+                  kClosed, kOpen),
+      textParam("robot_description_param", "robot_description",
+                "the parameter holding the URDF (its knee lower limits are the stoppers)"),
+  };
+  return table;
+}
+}  // namespace walker_control

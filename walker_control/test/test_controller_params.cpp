@@ -1,0 +1,59 @@
+// rostest node: walker_control's parameter table (controllerParams(), controller_params.h). Each
+// entry has a range and a default inside it; config/controller.yaml names only the table's
+// parameters, each equal to the table's default; walker_control/README.md holds the table as it
+// prints it; and walker_control_node, started with a bad value for every entry at once (among them
+// ~max_stamp_ahead), exits with 1 and names each with its full name and its range.
+#include <gtest/gtest.h>
+#include <walker_ros_utils/param_table_checks.h>
+
+#include "walker_control/ros/controller_params.h"
+
+namespace {
+const std::string kPackage = WALKER_CONTROL_SOURCE_DIR;
+
+TEST(ControllerParams, EveryEntryHasARangeAndADefaultInsideIt) {
+  EXPECT_EQ(walker_ros_utils::checkParamTable(walker_control::controllerParams()), "");
+}
+
+TEST(ControllerParams, TheYamlFileHoldsTheTablesDefaults) {
+  EXPECT_EQ(walker_ros_utils::checkYamlAgainstTable(walker_control::controllerParams(),
+                                                    kPackage + "/config/controller.yaml"),
+            "");
+}
+
+TEST(ControllerParams, TheReadmeDocumentsEveryParameter) {
+  const std::string readme = walker_ros_utils::readText(kPackage + "/README.md");
+  ASSERT_FALSE(readme.empty());
+  EXPECT_EQ(walker_ros_utils::checkDocumented(walker_control::controllerParams(), readme,
+                                              "walker_control/README.md"),
+            "");
+}
+
+TEST(ControllerParams, EveryEntryIsRefusedOutOfItsRange) {
+  const std::string node = "/table_controller";
+  const auto bad = walker_ros_utils::badValues(walker_control::controllerParams(), node);
+  std::vector<std::string> args{"__name:=table_controller"};
+  bool max_stamp_ahead_tried = false;
+  for (const auto& b : bad) {
+    args.push_back(b.arg);
+    max_stamp_ahead_tried |= b.arg.rfind("_max_stamp_ahead:=", 0) == 0;
+  }
+  EXPECT_TRUE(max_stamp_ahead_tried);
+  std::string out;
+  EXPECT_EQ(walker_ros_utils::runCapturing(
+                walker_ros_utils::siblingExecutable("walker_control_node"), args, &out, 30.0),
+            1)
+      << out;
+  for (const auto& b : bad) {
+    EXPECT_NE(out.find(b.expected), std::string::npos)
+        << b.arg << ": '" << b.expected << "' not in:\n"
+        << out;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
