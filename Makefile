@@ -2,10 +2,12 @@
 #   make demo          install the Debian packages, build, run the main job
 #   make test          install the Debian packages, build, run every check and test
 #   make bench         build and run every benchmark executable (*_bench*)
+#   make install       build, then install into PREFIX (default build/install)
 #   make format        clang-format every C++ file;  make format-check  only check
 # Each step is skipped when its inputs did not change, so re-running is fast.
 #
-# Variables: BUILD_DIR (build), JOBS (2), CMAKE_ARGS (extra cmake arguments),
+# Variables: BUILD_DIR (build), JOBS (2), CMAKE_ARGS (extra cmake arguments), PREFIX (where
+# make install installs: build/install),
 # SKIP_PACKAGES (catkin packages not to build, e.g. SKIP_PACKAGES="walker_driver walker_sim").
 
 SHELL := /bin/bash
@@ -31,7 +33,7 @@ CONFIGURED := $(BUILD_DIR)/.configured
 INPUTS := $(BUILD_DIR)/.configure-inputs
 DEVEL_SETUP := $(BUILD_DIR)/devel/setup.bash
 
-.PHONY: demo test bench format format-check deps configure build clean help FORCE
+.PHONY: demo test bench install format format-check deps configure build clean help FORCE
 
 help:
 	@sed -n 's/^#   //p' $(firstword $(MAKEFILE_LIST))
@@ -73,6 +75,25 @@ bench: build
 	  found=1; echo "== $$exe"; "$$exe"; \
 	done; \
 	if [ $$found -eq 0 ]; then echo "bench: no benchmark executables (*_bench*) in $(BUILD_DIR)/devel/lib/*/"; fi
+
+# The install space, as `catkin_make install` makes it: setup.bash, bin/lib/share/include, no
+# path into the source tree or build/. The prefix is a cmake setting (catkin writes it into
+# setup.sh, the .pc and Config.cmake files), so a new PREFIX reconfigures build/ (nothing is
+# recompiled). The workspace's own devel space is dropped from CMAKE_PREFIX_PATH for that, or
+# the install space would extend it.
+PREFIX ?= $(BUILD_DIR)/install
+INSTALL_PREFIX = $(abspath $(PREFIX))
+install: build
+	@set -eo pipefail; \
+	configured=$$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' $(BUILD_DIR)/CMakeCache.txt); \
+	if [[ $$configured != "$(INSTALL_PREFIX)" ]]; then \
+	  echo "== configuring $(BUILD_DIR) to install into $(INSTALL_PREFIX)"; \
+	  prefixes=$$(tr : '\n' <<<"$${CMAKE_PREFIX_PATH:-}" | grep -vx "$(abspath $(BUILD_DIR))/devel/\?" | paste -sd: || true); \
+	  CMAKE_PREFIX_PATH=$$prefixes cmake -S . -B $(BUILD_DIR) "-DCMAKE_INSTALL_PREFIX=$(INSTALL_PREFIX)" >/dev/null; \
+	fi; \
+	echo "== installing into $(INSTALL_PREFIX)"; \
+	cmake --build $(BUILD_DIR) --target install -- -j$(JOBS) | { grep -v '^-- \(Installing\|Up-to-date\|Set runtime path\)' || true; }; \
+	echo "Installed: source $(INSTALL_PREFIX)/setup.bash"
 
 format:
 	@tools/format.sh

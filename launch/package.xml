@@ -2,19 +2,22 @@
 <package format="3">
   <name>walker_launch</name>
   <version>0.1.0</version>
-  <description>System launch files of the walker suite: common.launch (robot_description, robot_state_publisher, the controller walker_control), shared by the simulation and the hardware launch; record.launch (a bag of every suite topic); walker_bound and libwalker_bind.so, which keep every listening socket of the processes they start on one address; walker_firewall, the nftables rules that admit only listed peers over the robot's link; walker_roslaunch, roslaunch that exits with the status of a required node that fails.</description>
+  <description>The walker suite's top: hardware.launch (walker_driver's hardware launch, under the name users start), and the system tests that start several packages' launch files (a model:= that is not a walker model in every launch file that takes it; the nodes registering again after a master restart, in simulation and on the emulated hardware). No package depends on this one.</description>
   <maintainer email="walker@example.org">walker developers</maintainer>
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
 
-  <exec_depend>robot_state_publisher</exec_depend>
-  <exec_depend>walker_description</exec_depend>
-  <exec_depend>walker_control</exec_depend>
-  <exec_depend>nodelet</exec_depend>
-  <exec_depend>rosbag</exec_depend>
-  <exec_depend>roslaunch</exec_depend>  <!-- scripts/walker_roslaunch -->
+  <exec_depend>walker_driver</exec_depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
+  <!-- test/test_bad_model.py, test/test_master_restart.py: the launch files they start -->
+  <test_depend>walker_sim</test_depend>
+  <test_depend>walker_control</test_depend>
+  <test_depend>walker_description</test_depend>
+  <!-- test_master_restart: a master of its own, a new subscriber, a service call -->
+  <test_depend>rosmaster</test_depend>
+  <test_depend>rostopic</test_depend>
+  <test_depend>rosservice</test_depend>
 </package>

@@ -3,8 +3,11 @@
 # with the summary line "N passed, N failed". Exit status 1 if anything failed.
 #
 # Checks, each a JUnit result under $BUILD_DIR/test_results/ (read by catkin_test_results):
-#   walker_checks/  format-check (clang-format), catkin_lint on every package, hostname_check
-#                   (a rostest under an unresolvable hostname: tools/hostname-check.sh)
+#   walker_checks/  format-check (clang-format), catkin_lint on every package, package_graph (no
+#                   dependency cycle, every launch file roslaunch-checked), hostname_check
+#                   (a rostest under an unresolvable hostname: tools/hostname-check.sh),
+#                   install_test (make install into a temporary prefix, then the install space
+#                   alone: tools/install-test.sh)
 #   <package>/      the packages' catkin tests (gtest, rosunit, roslaunch-check, rostest)
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -77,6 +80,10 @@ for pkg_xml in "${package_xmls[@]}"; do
 done
 printf '  %s\n' "${lint_summary[@]}"
 
+echo "== package_graph"
+# No dependency cycle among the packages (build, exec or test), every launch file roslaunch-checked.
+"${junit[@]}" "$checks/package_graph.xml" walker_checks package_graph -- /usr/bin/python3 tools/check-package-graph.py
+
 echo "== catkin run_tests"
 # Package by package (run_tests_<package>), so one package's broken test build does not hide
 # the others' results. -j1: rostests share rostest's default master port.
@@ -99,6 +106,16 @@ echo "== hostname_check"
 if ! is_skipped walker_sim; then
   (set +u && source "$build_dir/devel/setup.bash" &&
     "${junit[@]}" "$checks/hostname_check.xml" walker_checks hostname_check -- tools/hostname-check.sh)
+fi
+
+echo "== install_test"
+# make install into a temporary prefix; there, with nothing of the source or devel space, the
+# analysis tool, a lockstep walk and the emulated hardware walk. Needs every package.
+if [[ ${#skip_packages[@]} -eq 0 ]]; then
+  BUILD_DIR=$build_dir JOBS=$jobs \
+    "${junit[@]}" "$checks/install_test.xml" walker_checks install_test -- tools/install-test.sh
+else
+  echo "skipped: SKIP_PACKAGES is set"
 fi
 
 echo "== catkin_test_results"

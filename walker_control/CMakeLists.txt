@@ -26,7 +26,7 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES walker_control_law walker_control_urdf
-  CATKIN_DEPENDS dynamic_reconfigure nodelet roscpp sensor_msgs walker_msgs walker_ros_utils
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure nodelet roscpp sensor_msgs walker_msgs walker_ros_utils
   DEPENDS urdfdom
 )
 
@@ -48,6 +48,12 @@ install(TARGETS walker_control_law walker_control_urdf
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+# genmsg and dynamic_reconfigure install the .pyc files compiled in the devel space, which name
+# it: compile the installed modules again, naming where they are installed (under $DESTDIR).
+#catkin_lint: ignore_once env_var
+install(CODE "execute_process(COMMAND \"${PYTHON_EXECUTABLE}\" -m compileall -q -f
+  -d \"\${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION}\"
+  \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION}\")")
 
 # ---- The controller node: ControllerNodelet (plugin) and walker_control_node (its Loader).
 add_library(walker_control_nodelet
@@ -66,20 +72,33 @@ add_executable(walker_control_node src/ros/controller_node.cpp)
 target_include_directories(walker_control_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_control_node ${catkin_LIBRARIES})
 target_compile_options(walker_control_node PRIVATE -Wall -Wextra)
+# ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed binaries name
+# no path of the machine that built them (tools/install-test.sh checks).
+foreach(_target ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node)
+  target_compile_options(${_target} PRIVATE
+    -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
+    -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
+endforeach()
 
 install(TARGETS walker_control_node walker_control_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# launch/common.launch: robot_description, robot_state_publisher and this controller, what the
+# simulation (walker_sim.launch) and the hardware launch (walker_driver's hardware.launch) share.
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
+
   catkin_add_gtest(test_self_excitation_law test/test_self_excitation_law.cpp test/gtest_main.cpp)
   target_link_libraries(test_self_excitation_law walker_control_law)
 
   # The limits on URDF text and files before urdfdom parses them.
   catkin_add_gtest(test_xml_limits test/test_xml_limits.cpp test/gtest_main.cpp)
+  target_include_directories(test_xml_limits PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_xml_limits walker_control_law)
 
   # The controller node's logic without a master: message validation, pairing, the law.

@@ -16,6 +16,11 @@
   <depend>walker_msgs</depend>
   <depend>walker_ros_utils</depend>
   <depend>urdfdom</depend>
+  <!-- launch/common.launch: robot_description (walker_description's load.launch) and
+       robot_state_publisher beside the controller -->
+  <exec_depend>walker_description</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
 

@@ -67,7 +67,12 @@ endif()
 # side of the protocol (DeviceLogic: the emulator's firmware), the serial port and the pty.
 add_library(${PROJECT_NAME}_core
   src/device_logic.cpp
+  src/driver_config.cpp
   src/driver_core.cpp
+  src/driver_diagnostics.cpp
+  src/driver_operator.cpp
+  src/driver_state.cpp
+  src/serial_link.cpp
   src/serial_port.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core ${PROJECT_NAME}_protocol)
@@ -80,25 +85,31 @@ target_link_libraries(${PROJECT_NAME}_emulation ${PROJECT_NAME}_core ${walker_si
 target_compile_options(${PROJECT_NAME}_emulation PRIVATE -Wall -Wextra -Wshadow)
 
 # The nodes: thin roscpp wrappers.
-add_executable(${PROJECT_NAME}_node src/ros/driver_node.cpp)
+add_executable(${PROJECT_NAME}_node src/ros/driver_diagnostics.cpp src/ros/driver_io.cpp
+  src/ros/driver_node.cpp src/ros/driver_options.cpp)
 target_include_directories(${PROJECT_NAME}_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
 target_compile_options(${PROJECT_NAME}_node PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
 
-add_executable(walker_emulator src/ros/emulator_node.cpp)
+add_executable(walker_emulator src/ros/emulator_node.cpp src/ros/emulator_options.cpp)
 target_include_directories(walker_emulator PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
 target_link_libraries(walker_emulator ${PROJECT_NAME}_emulation ${walker_sim_LIBRARIES} ${catkin_LIBRARIES} Threads::Threads)
 target_compile_options(walker_emulator PRIVATE -Wall -Wextra)
 add_dependencies(walker_emulator ${catkin_EXPORTED_TARGETS})
+# ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed binaries name
+# no path of the machine that built them (tools/install-test.sh checks).
+foreach(_target ${PROJECT_NAME}_node walker_emulator)
+  target_compile_options(${_target} PRIVATE
+    -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
+    -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
+endforeach()
 
 # Section 5 on the core alone (no ROS): does the robot walk at k = 7 on 0.8 deg with the 0.94
 # heel-strike factor and the eq.-(10) estimate, and from which starts.
 add_executable(walker_section5_core tools/section5_core.cpp)
 target_include_directories(walker_section5_core PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
 target_link_libraries(walker_section5_core ${walker_sim_LIBRARIES})
-target_compile_definitions(walker_section5_core PRIVATE
-  WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
 
 # The latency and CPU figures at 1 kHz over a pty (a master of its own, the driver node, a fake
 # device and a controller stand-in): `make bench` runs it.
@@ -149,13 +160,23 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(${PROJECT_NAME}_no_alloc_test ${PROJECT_NAME}_protocol)
 
   # DriverCore without ROS: one TEST per safety behaviour.
-  catkin_add_gtest(${PROJECT_NAME}_core_test test/gtest_main.cpp test/test_driver_core.cpp)
+  catkin_add_gtest(${PROJECT_NAME}_core_test test/gtest_main.cpp test/test_driver_core.cpp
+    test/test_driver_core_operator.cpp)
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
+
+  # The safety state machine's transitions and the diagnostics' summaries: one TEST per behaviour.
+  catkin_add_gtest(${PROJECT_NAME}_state_machine_test test/gtest_main.cpp
+    test/test_driver_state_machine.cpp)
+  target_link_libraries(${PROJECT_NAME}_state_machine_test ${PROJECT_NAME}_core)
 
   # The device side (the emulator's firmware), the pty and the serial port.
   catkin_add_gtest(${PROJECT_NAME}_device_test test/gtest_main.cpp test/test_device_logic.cpp
     test/test_serial_pty.cpp)
   target_link_libraries(${PROJECT_NAME}_device_test ${PROJECT_NAME}_core)
+
+  # SerialLink (the I/O loop's waiting, reading and reopening) over pseudo-terminals and a socketpair.
+  catkin_add_gtest(${PROJECT_NAME}_serial_link_test test/gtest_main.cpp test/test_serial_link.cpp)
+  target_link_libraries(${PROJECT_NAME}_serial_link_test ${PROJECT_NAME}_core Threads::Threads)
 
   # Driver core + device + emulated robot in one process, no ROS: the whole chain.
   catkin_add_gtest(${PROJECT_NAME}_emulation_test test/gtest_main.cpp test/test_emulation_chain.cpp)

@@ -41,6 +41,9 @@
   <exec_depend>walker_sim</exec_depend>
   <exec_depend>walker_control</exec_depend>
   <exec_depend>walker_ros_utils</exec_depend>
+  <!-- launch/hardware.launch: walker_control's common.launch (robot_description, robot_state_publisher) -->
+  <exec_depend>walker_description</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
 
   <!-- Optional, found with find_package(benchmark QUIET): Google Benchmark (Debian's
        libbenchmark-dev) for walker_driver_protocol_bench; clang with libFuzzer (clang,
@@ -49,6 +52,4 @@
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
-  <!-- The hardware-in-the-loop rostests also start walker_launch hardware.launch; walker_launch
-       exec-depends on this package, so it is not declared here (a cycle for catkin). -->
 </package>

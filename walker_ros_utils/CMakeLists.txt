@@ -9,7 +9,9 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS roscpp xmlrpcpp)
 
-# Header-only: the simulator, the controller and the driver include these.
+# The helpers are header-only: the simulator, the controller and the driver include these.
+# The one library, libwalker_bind.so, is preloaded by walker_bound, never linked: not exported.
+#catkin_lint: ignore missing_export_lib
 catkin_package(
   INCLUDE_DIRS include
   CATKIN_DEPENDS roscpp xmlrpcpp
@@ -17,6 +19,29 @@ catkin_package(
 
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# libwalker_bind.so, preloaded by scripts/walker_bound (and so by walker_sim's walker_demo): every
+# wildcard bind() of the processes it starts goes to one address. Not exported (nothing links
+# it): it sits beside the package's programs, in lib/walker_ros_utils/.
+add_library(walker_bind MODULE src/walker_bind.c)
+set_target_properties(walker_bind PROPERTIES
+  C_STANDARD 11 C_STANDARD_REQUIRED ON
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+target_compile_options(walker_bind PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(walker_bind ${CMAKE_DL_LIBS} pthread)
+
+install(TARGETS walker_bind
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# walker_bound (every listening socket on one address), walker_firewall (nftables: only listed
+# peers over the robot's link).
+install(PROGRAMS scripts/walker_bound scripts/walker_firewall
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# walker_roslaunch: roslaunch that exits with the status of a required node that fails.
+catkin_install_python(PROGRAMS scripts/walker_roslaunch
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 
 if(CATKIN_ENABLE_TESTING)
   # Total arithmetic on received stamps; the one command source.
@@ -28,4 +53,14 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_callback_queues test/test_callback_queues.cpp)
   target_include_directories(test_callback_queues PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_callback_queues ${catkin_LIBRARIES})
+
+  # libwalker_bind.so and walker_bound; walker_firewall in network namespaces of its own (root;
+  # skipped otherwise). rosunit writes the JUnit results.
+  foreach(_test walker_bind walker_firewall)
+    set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-${_test}.xml")
+    catkin_run_tests_target(rosunit ${_test} rosunit-${_test}.xml
+      COMMAND "timeout --signal=TERM --kill-after=30 300 ${CMAKE_CURRENT_SOURCE_DIR}/test/${_test}_test.py --library=${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/libwalker_bind.so --gtest_output=xml:${_xml}"
+      DEPENDENCIES walker_bind
+    )
+  endforeach()
 endif()

@@ -27,7 +27,8 @@ find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES walker_sim_core walker_sim_urdf walker_sim_analysis walker_sim_ros_messages
+  LIBRARIES walker_sim_core walker_sim_closed_loop walker_sim_urdf walker_sim_analysis
+    walker_sim_ros_messages
   CATKIN_DEPENDS walker_control walker_msgs walker_ros_utils roscpp nodelet sensor_msgs geometry_msgs
     visualization_msgs rosgraph_msgs std_srvs tf2_ros diagnostic_updater
   DEPENDS EIGEN3 urdfdom
@@ -35,26 +36,36 @@ catkin_package(
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
 
-# The ROS-free hybrid-dynamics core: model, integrators, events, metrics.
+# The ROS-free hybrid-dynamics core: model, integrators, events, metrics. The hip torque is an
+# input (torque_source.h): the core knows no controller and does not see walker_control.
 add_library(walker_sim_core
   src/parameters.cpp
   src/walker_model.cpp
   src/simulator.cpp
   src/simulator_impacts.cpp
   src/state_checks.cpp
-  src/torque_source.cpp
+  src/simulation_session.cpp
 )
-target_include_directories(walker_sim_core PUBLIC ${walker_control_INCLUDE_DIRS})
-target_link_libraries(walker_sim_core ${walker_control_LIBRARIES})
 target_compile_options(walker_sim_core PRIVATE -Wall -Wextra)
 
+# The closed loop (ROS-free): the core driven by walker_control's law (closed_loop.h), for the
+# analysis, the simulation node and the emulator. catkin_INCLUDE_DIRS is for walker_control's
+# headers here and below (walker_control_INCLUDE_DIRS is a part of it).
+add_library(walker_sim_closed_loop src/closed_loop.cpp)
+target_include_directories(walker_sim_closed_loop PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_sim_closed_loop walker_sim_core ${walker_control_LIBRARIES})
+target_compile_options(walker_sim_closed_loop PRIVATE -Wall -Wextra)
+
 # Building the model from a URDF, in its own unit (urdfdom).
-add_library(walker_sim_urdf src/urdf_loader.cpp)
-target_include_directories(walker_sim_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(walker_sim_urdf walker_sim_core ${urdfdom_LIBRARIES})
+add_library(walker_sim_urdf src/package_files.cpp src/urdf_loader.cpp)
+# (walker_control's xml_limits.h checks the text before urdfdom parses it.)
+target_include_directories(walker_sim_urdf PRIVATE ${catkin_INCLUDE_DIRS}
+  ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(walker_sim_urdf walker_sim_core ${walker_control_LIBRARIES}
+  ${urdfdom_LIBRARIES})
 target_compile_options(walker_sim_urdf PRIVATE -Wall -Wextra)
 
-install(TARGETS walker_sim_core walker_sim_urdf
+install(TARGETS walker_sim_core walker_sim_closed_loop walker_sim_urdf
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -72,9 +83,12 @@ endforeach()
 
 if(benchmark_FOUND)
   add_executable(walker_sim_core_bench test/bench_core.cpp)
-  target_link_libraries(walker_sim_core_bench walker_sim_urdf walker_sim_core benchmark::benchmark)
+  target_include_directories(walker_sim_core_bench PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(walker_sim_core_bench walker_sim_closed_loop walker_sim_core
+    benchmark::benchmark)
   set_target_properties(walker_sim_core_bench PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS walker_sim_core_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
 if(CATKIN_ENABLE_TESTING)
@@ -89,9 +103,19 @@ if(CATKIN_ENABLE_TESTING)
     test/test_kdl_dynamics.cpp
     test/test_no_allocation.cpp
     test/test_events.cpp
+    test/test_joint_dissipation.cpp
     test/gtest_main.cpp
   )
   target_compile_definitions(test_walker_core PRIVATE WALKER_URDF_DIR="${WALKER_URDF_DIR}")
-  target_include_directories(test_walker_core PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(test_walker_core walker_sim_urdf walker_sim_core ${orocos_kdl_LIBRARIES})
+  target_include_directories(test_walker_core PRIVATE ${catkin_INCLUDE_DIRS}
+    ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(test_walker_core walker_sim_closed_loop walker_sim_urdf walker_sim_core
+    ${orocos_kdl_LIBRARIES})
+  # findPackageFile: walker_description's files found at run time (source, devel, install space).
+  catkin_add_gtest(test_package_files test/test_package_files.cpp test/gtest_main.cpp)
+  target_link_libraries(test_package_files ${PROJECT_NAME}_urdf)
+  # The simulation node's session (its states, timeouts, falls, resets) without a master.
+  catkin_add_gtest(test_simulation_session test/test_simulation_session.cpp test/gtest_main.cpp)
+  target_compile_definitions(test_simulation_session PRIVATE WALKER_URDF_DIR="${WALKER_URDF_DIR}")
+  target_link_libraries(test_simulation_session walker_sim_urdf walker_sim_core)
 endif()

@@ -26,15 +26,18 @@
   <depend>roslaunch</depend>
   <!-- walker_analysis: reading JSON back (report.cpp); header-only -->
   <build_depend>nlohmann-json-dev</build_depend>
-  <exec_depend>walker_launch</exec_depend>
+  <!-- walker_sim.launch: walker_control's common.launch (robot_description from walker_description)
+       and rviz; walker_demo: walker_ros_utils' walker_bound and walker_roslaunch; the URDFs are read
+       by the node, walker_analysis, walker_plots and walker_bag_report (matplotlib, numpy) -->
+  <exec_depend>walker_description</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
-  <!-- test_master_restart: a master of its own, a new subscriber, a service call -->
+  <!-- walker_suite_bench: a master of its own -->
   <test_depend>rosmaster</test_depend>
-  <test_depend>rostopic</test_depend>
-  <test_depend>rosservice</test_depend>
   <test_depend>orocos_kdl</test_depend>
-  <test_depend>walker_description</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -1,61 +1,11 @@
 <?xml version="1.0"?>
-<!-- The walker on its hardware: walker_launch common.launch (robot_description,
-     robot_state_publisher, the unchanged controller walker_control with theta3_source: estimate,
-     eq. 10, as the robot has no absolute angle sensor) plus the servo driver walker_driver,
-     which stands where walker_sim stands in walker_sim.launch (same /joint_states, same
-     walker/hip_torque). With emulated:=true the robot is walker_emulator on a pseudo-terminal.
-     ROS 1 cannot authenticate, and a plain roslaunch leaves every roscpp node's XML-RPC port on
-     0.0.0.0: on the robot, start it through walker_bound on the address of the robot's dedicated
-     link (every socket of roslaunch, the master and the nodes on that address only) and admit
-     only the laptop with walker_firewall (README.md, "Network", says what remains exposed):
-       export ROS_MASTER_URI=http://10.42.0.1:11311 ROS_IP=10.42.0.1
-       (as root) rosrun walker_launch walker_firewall apply, interface eth1, allowing 10.42.0.2
-       rosrun walker_launch walker_bound roslaunch walker_launch hardware.launch port:=/dev/ttyUSB0
-         rosservice call /walker_driver/enable                           # (after ~calibrate)
-     Emulated, on loopback only (ROS_MASTER_URI=http://127.0.0.1:11311 ROS_IP=127.0.0.1):
-       rosrun walker_launch walker_bound roslaunch walker_launch hardware.launch emulated:=true model:=uniform
-       roslaunch walker_launch hardware.launch emulated:=true slope_deg:=0.8 heel_strike_velocity_factor:=0.94
-     To see it: rosrun rviz rviz -d $(rospack find walker_description)/rviz/walker.rviz (the
-     emulator publishes its ground-truth world -> base_link; on the robot, rviz shows the legs). -->
+<!-- The walker on its hardware (or, emulated:=true, on walker_driver's emulator): this is
+     walker_driver's launch/hardware.launch, which declares and documents every argument; each one
+     given here is passed on unchanged.
+       roslaunch walker_launch hardware.launch port:=/dev/ttyUSB0            # the robot
+       roslaunch walker_launch hardware.launch emulated:=true model:=uniform # no robot
+     The arguments and their defaults: walker_driver/launch/hardware.launch.
+     On the robot, through walker_ros_utils' walker_bound (README.md, "Network"). -->
 <launch>
-  <arg name="port" default="/dev/ttyUSB0" doc="the robot's serial device (emulated:=true uses the emulator's instead)"/>
-  <arg name="baud" default="921600" doc="8N1 baud rate of the link"/>
-  <arg name="emulated" default="false" doc="start walker_emulator and point the driver at its pseudo-terminal"/>
-  <arg name="model" default="robot" doc="robot (Table 2, walker.urdf) or uniform (Table 1): robot_description and the emulated robot"/>
-  <arg name="k" default="$(eval 7.0 if model == 'robot' else 5.0)"
-       doc="self-excitation gain, N m/rad: 7 is Section 5.3's robot; with the eq.-(10) estimate the uniform model walks robustly at 4.8 .. 5 (6 is its basin's edge)"/>
-  <arg name="controller" default="true" doc="start walker_control"/>
-  <arg name="auto_enable" default="$(arg emulated)" doc="the driver enables by itself (the robot: false, call ~enable)"/>
-  <arg name="emulator_link" default="/tmp/$(anon walker_emulator_pty)" doc="emulated: the pseudo-terminal's symlink"/>
-  <arg name="slope_deg" default="0.0" doc="emulated: floor slope, deg"/>
-  <arg name="heel_strike_velocity_factor" default="1.0" doc="emulated: Section 5.3's 0.94 for the robot"/>
-  <arg name="step_length" default="0.22" doc="emulated: the start's step length, m"/>
-  <arg name="omega_ratio" default="7.53" doc="emulated: the start's theta1' / theta0, 1/s"/>
-  <arg name="stance" default="inner" doc="emulated: the leg that stands first (inner or outer)"/>
-  <arg name="launch_prefix" default=""
-       doc="prefix of the driver (and emulator) processes, e.g. the path of walker_driver/scripts/rt_exec and 40: SCHED_FIFO 40"/>
-
-  <include file="$(find walker_launch)/launch/common.launch">
-    <arg name="model" value="$(arg model)"/>
-    <arg name="k" value="$(arg k)"/>
-    <arg name="theta3_source" value="estimate"/>
-    <arg name="controller" value="$(arg controller)"/>
-  </include>
-
-  <include if="$(arg emulated)" file="$(find walker_driver)/launch/emulator.launch">
-    <arg name="link" value="$(arg emulator_link)"/>
-    <arg name="slope_deg" value="$(arg slope_deg)"/>
-    <arg name="heel_strike_velocity_factor" value="$(arg heel_strike_velocity_factor)"/>
-    <arg name="step_length" value="$(arg step_length)"/>
-    <arg name="omega_ratio" value="$(arg omega_ratio)"/>
-    <arg name="stance" value="$(arg stance)"/>
-    <arg name="launch_prefix" value="$(arg launch_prefix)"/>
-  </include>
-
-  <include file="$(find walker_driver)/launch/driver.launch">
-    <arg name="port" value="$(eval emulator_link if emulated else port)"/>
-    <arg name="baud" value="$(arg baud)"/>
-    <arg name="auto_enable" value="$(arg auto_enable)"/>
-    <arg name="launch_prefix" value="$(arg launch_prefix)"/>
-  </include>
+  <include file="$(find walker_driver)/launch/hardware.launch" pass_all_args="true"/>
 </launch>

@@ -1,5 +1,6 @@
 // The limits on URDF text before urdfdom parses it, and the limited file reader.
 #include <gtest/gtest.h>
+#include <walker_ros_utils/temp_dir.h>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -30,19 +31,9 @@ std::string descriptionFile(const std::string& name) {
   return here.substr(0, here.rfind("/walker_control/")) + "/walker_description/urdf/" + name;
 }
 
-class TempDir {
+class TempDir : public walker_ros_utils::TempDir {
  public:
-  TempDir() {
-    char pattern[] = "/tmp/walker_xml_limits_XXXXXX";
-    const char* made = mkdtemp(pattern);
-    EXPECT_NE(made, nullptr);
-    path_ = made ? made : "/tmp";
-  }
-  ~TempDir() { std::system(("rm -rf '" + path_ + "'").c_str()); }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
+  TempDir() : walker_ros_utils::TempDir("walker_xml_limits") {}
 };
 
 void write(const std::string& path, const std::string& text) {

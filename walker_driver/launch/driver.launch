@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- The hardware servo driver alone: /joint_states from the robot's encoders, walker/hip_torque
      to its hip motor, services ~enable ~disable ~estop ~reset_estop ~calibrate, diagnostics.
-     walker_launch hardware.launch includes it with common.launch (robot_description, the
+     hardware.launch includes it with walker_control's common.launch (robot_description, the
      controller).
        roslaunch walker_driver driver.launch port:=/dev/ttyUSB0 [auto_enable:=false] -->
 <launch>

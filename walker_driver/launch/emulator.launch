@@ -3,7 +3,7 @@
      of doc/protocol.md, with walker_sim's core on robot_description's robot in real time. Ground
      truth on /walker_emulator/ground_truth and /walker_emulator/gait_event (the driver never
      uses them); fault injection by parameters and the services ~disconnect ~stall ~set_estop
-     ~set_amplifier_alarm ~reset. Needs robot_description (walker_launch common.launch).
+     ~set_amplifier_alarm ~reset. Needs robot_description (walker_control common.launch).
        roslaunch walker_driver emulator.launch link:=/tmp/walker_pty -->
 <launch>
   <arg name="link" default="/tmp/walker_emulator_pty" doc="the symlink to the pseudo-terminal's slave (the driver's port)"/>

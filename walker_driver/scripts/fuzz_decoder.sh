@@ -82,10 +82,12 @@ case "${target}" in
     )
     headers=("${root_dir}"/walker_control/include/walker_control/*.h
              "${root_dir}"/walker_control/include/walker_control/ros/*.h
+             "${root_dir}"/walker_ros_utils/include/walker_ros_utils/*.h
              "${root_dir}"/walker_sim/include/walker_sim/*.h "${root_dir}"/walker_sim/include/walker_sim/ros/*.h)
-    flags=(-I"${root_dir}/walker_control/include" -I"${root_dir}/walker_sim/include"
+    flags=(-I"${root_dir}/walker_control/include" -I"${root_dir}/walker_ros_utils/include"
+           -I"${root_dir}/walker_sim/include"
            -I"${devel_include}" -I/usr/include/eigen3)
-    libs=(-lrostime -lroscpp_serialization -lurdfdom_model)
+    libs=(-lrostime -lroscpp_serialization -lurdfdom_model -lconsole_bridge)
     max_len=1024
     ;;
   *) echo "fuzz_decoder.sh: unknown --target '${target}' (decoder or messages)" >&2; exit 2 ;;

@@ -17,25 +17,9 @@ using protocol::StateFrame;
 using protocol::TorqueCommand;
 namespace status = protocol::status;
 
-namespace {
-
 using protocol::kPi;
 
-// Finite and in [lo, hi] (open ends where asked).
-bool inRange(double x, double lo, double hi, bool lo_open = false, bool hi_open = false) {
-  if (!std::isfinite(x)) {
-    return false;
-  }
-  const bool above = lo_open ? x > lo : x >= lo;
-  const bool below = hi_open ? x < hi : x <= hi;
-  return above && below;
-}
-
-std::string rangeError(const char* field, double value, const char* range, const char* unit) {
-  std::ostringstream s;
-  s << field << " = " << value << " is out of range: allowed " << range << " " << unit;
-  return s.str();
-}
+namespace {
 
 std::int32_t countDifference(std::int32_t a, std::int32_t b) {
   // Two's complement wrap (protocol.md 8): differences are taken modulo 2^32.
@@ -44,105 +28,18 @@ std::int32_t countDifference(std::int32_t a, std::int32_t b) {
 
 }  // namespace
 
-const char* stateName(DriverState state) {
-  switch (state) {
-    case DriverState::kDisconnected:
-      return "disconnected";
-    case DriverState::kConnectedDisabled:
-      return "connected, disabled";
-    case DriverState::kEnabled:
-      return "enabled";
-    case DriverState::kFault:
-      return "fault";
-    case DriverState::kEstop:
-      return "e-stop";
-  }
-  return "?";
-}
-
-const char* jointName(int joint) {
-  switch (joint) {
-    case kHip:
-      return "hip";
-    case kInnerKnee:
-      return "inner_knee";
-    case kOuterKnee:
-      return "outer_knee";
-    default:
-      return "?";
-  }
-}
-
-std::string DriverConfig::validate() const {
-  if (!inRange(units.knee_counts_per_rev, 0.0, 1e9, true)) {
-    return rangeError("knee_counts_per_rev", units.knee_counts_per_rev, "(0, 1e9]", "counts/rev");
-  }
-  if (!inRange(units.motor_counts_per_rev, 0.0, 1e9, true)) {
-    return rangeError("motor_counts_per_rev", units.motor_counts_per_rev, "(0, 1e9]", "counts/rev");
-  }
-  if (!inRange(units.gear_ratio, 0.0, 1000.0, true)) {
-    return rangeError("gear_ratio", units.gear_ratio, "(0, 1000]", "motor turns per hip turn");
-  }
-  if (!inRange(units.torque_constant_nm_per_a, 0.0, 100.0, true)) {
-    return rangeError("torque_constant", units.torque_constant_nm_per_a, "(0, 100]", "N m/A");
-  }
-  for (int j = 0; j < kJointCount; ++j) {
-    if (signs[j] != 1 && signs[j] != -1) {
-      return std::string("sign of ") + jointName(j) + " must be +1 or -1";
-    }
-    if (!std::isfinite(calibration.pose_rad[j])) {
-      return std::string("calibration pose of ") + jointName(j) + " is not finite";
-    }
-  }
-  if (current_sign != 1 && current_sign != -1) {
-    return "current_sign must be +1 or -1";
-  }
-  if (!inRange(reject_torque_nm, 0.0, 1000.0, true)) {
-    return rangeError("reject_torque", reject_torque_nm, "(0, 1000]", "N m");
-  }
-  if (!inRange(max_torque_nm, 0.0, reject_torque_nm, true)) {
-    std::ostringstream range;
-    range << "(0, reject_torque = " << reject_torque_nm << "]";
-    return rangeError("max_torque", max_torque_nm, range.str().c_str(), "N m");
-  }
-  if (!inRange(max_torque_rate_nm_per_s, 0.0, 1e6, true)) {
-    return rangeError("max_torque_rate", max_torque_rate_nm_per_s, "(0, 1e6]", "N m/s");
-  }
-  if (!inRange(command_timeout_s, kCommandLinkMarginS, 1.0, true)) {
-    return rangeError("command_timeout", command_timeout_s, "(0.002, 1]", "s");
-  }
-  if (!inRange(device_timeout_s, 0.002, 1.0)) {
-    return rangeError("device_timeout", device_timeout_s, "[0.002, 1]", "s");
-  }
-  if (!inRange(heartbeat_period_s, 0.0, kMaxHeartbeatPeriodS, true)) {
-    return rangeError("heartbeat_period", heartbeat_period_s, "(0, 0.010]", "s");
-  }
-  if (!inRange(ack_timeout_s, 0.005, 1.0)) {
-    return rangeError("ack_timeout", ack_timeout_s, "[0.005, 1]", "s");
-  }
-  if (request_attempts < 1 || request_attempts > 100) {
-    return rangeError("request_attempts", request_attempts, "[1, 100]", "");
-  }
-  if (!inRange(velocity_cutoff_hz, 0.0, 1e4, true)) {
-    return rangeError("velocity_cutoff", velocity_cutoff_hz, "(0, 1e4]", "Hz");
-  }
-  return "";
-}
-
 DriverCore::DriverCore(const DriverConfig& config) : config_(config) {}
 
 // ---------------------------------------------------------------- link
 
 void DriverCore::onPortOpened(double now_s) {
   (void)now_s;
-  port_open_ = true;
-  device_alive_ = false;
+  apply(SafetyEvent::kPortOpened);
   decoder_.reset();
   ++counters_.connections;
   send_delimiter_ = true;  // protocol.md 2.4: end whatever partial frame the device holds
   last_tx_s_ = -1e9;       // a heartbeat goes out at once
   auto_enable_done_ = false;
-  want_enabled_ = false;
   have_last_cmd_seq_ = false;
   have_sample_ = false;
   device_status_ = 0;
@@ -154,13 +51,11 @@ void DriverCore::onPortOpened(double now_s) {
 
 void DriverCore::onPortClosed(double now_s) {
   (void)now_s;
-  loseDevice();
-  port_open_ = false;
+  loseDevice(SafetyEvent::kPortClosed);
 }
 
-void DriverCore::loseDevice() {
-  device_alive_ = false;
-  want_enabled_ = false;
+void DriverCore::loseDevice(SafetyEvent event) {
+  apply(event);
   output_nm_ = 0.0;
   sent_ma_ = 0;
   have_sample_ = false;
@@ -180,13 +75,28 @@ bool DriverCore::handleFrame(const Frame& frame, double now_s) {
   return false;
 }
 
+bool DriverCore::apply(SafetyEvent event) {
+  const SafetyTransition t = transition(safety_, event);
+  if (t.accepted && t.next != safety_) {
+    safety_ = t.next;
+    safety_reason_ = t.reason;
+  }
+  return t.accepted;
+}
+
 void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_s) {
   ++counters_.state_frames;
-  if (device_alive_ && state_period_s_ > 0.0 &&
+  if (answering() && state_period_s_ > 0.0 &&
       now_s - last_state_s_ > kLateFrameFactor * state_period_s_) {
     ++counters_.late_state_frames;
   }
+  const double dt_s = trackStatePeriod(s, seq, now_s);
+  applyDeviceReport(s, now_s);
+  measureRoundTrip(s, now_s);
+  updateJoints(s, dt_s, now_s);
+}
 
+double DriverCore::trackStatePeriod(const StateFrame& s, std::uint16_t seq, double now_s) {
   // Interval since the previous sample on the device's clock, and the frames it spans.
   double dt_s = 0.0;
   if (have_sample_) {
@@ -199,32 +109,33 @@ void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_
     }
   }
   last_state_seq_ = seq;
-
-  if (!device_alive_) {
+  if (!answering()) {
     auto_enable_done_ = false;  // a new episode of the device answering: auto_enable re-arms
+    apply(SafetyEvent::kStateFrame);
   }
-  device_alive_ = true;
   last_state_s_ = now_s;
+  return dt_s;
+}
 
+void DriverCore::applyDeviceReport(const StateFrame& s, double now_s) {
   const bool had_fault = (device_faults_ != 0) || (device_status_ & status::kFault);
   const bool fault = (s.faults != 0) || (s.status & status::kFault);
+  const bool device_estop = (s.status & status::kEstop) != 0;
   if (fault && !had_fault) {
     ++counters_.device_faults;
   }
-  if ((fault || (s.status & status::kEstop)) && !request_.active) {
-    want_enabled_ = false;  // a fault or the e-stop disabled the amplifier: it stays off
+  if ((fault || device_estop) && !request_.active) {
+    apply(SafetyEvent::kDeviceFault);  // a fault or the e-stop disabled the amplifier: it stays off
   }
-  if (s.status & status::kEstop) {
-    // The device's e-stop circuit is open: after its release torque comes back only by an
-    // explicit enable, never by auto_enable (as after the host's e-stop).
-    host_off_ = true;
+  if (device_estop) {
+    // After its release torque comes back only by an explicit enable, never by auto_enable.
+    apply(SafetyEvent::kDeviceEstop);
   }
-  // The amplifier went off by itself (its watchdog, a fault, the e-stop, a reboot): the host no
-  // longer wants it on, and auto_enable may try again (autoEnableDue() refuses e-stops and
-  // faults other than the watchdog's).
+  // The amplifier went off by itself (its watchdog, a fault, a reboot): auto_enable may try
+  // again (autoEnableDue() refuses e-stops and faults other than the watchdog's).
   const bool was_enabled = (device_status_ & status::kEnabled) != 0;
-  if (was_enabled && !(s.status & status::kEnabled) && !host_off_) {
-    want_enabled_ = false;
+  const bool device_enabled = (s.status & status::kEnabled) != 0;
+  if (was_enabled && !device_enabled && apply(SafetyEvent::kAmplifierOff)) {
     auto_enable_done_ = false;
   }
   device_status_ = s.status;
@@ -234,10 +145,9 @@ void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_
   measured_ma_ = s.motor_current_ma;
 
   // The state tells the outcome of a request whose Ack was lost.
-  const bool device_enabled = (s.status & status::kEnabled) != 0;
   if (request_.active && request_.attempts > 0) {
     if (request_.type == FrameType::kEnable && device_enabled && !fault) {
-      want_enabled_ = true;
+      apply(SafetyEvent::kEnableAccepted);
       finishRequest(true, "enabled");
     } else if (request_.type == FrameType::kDisable && !device_enabled) {
       finishRequest(true, "disabled");
@@ -246,7 +156,7 @@ void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_
   // An amplifier enabled that the host does not want enabled (the driver restarted, or the device
   // was silent longer than the device timeout): disabled, or with auto_enable taken over by an
   // Enable (idempotent) when a controller is there.
-  if (device_enabled && !want_enabled_ && !request_.active) {
+  if (device_enabled && !torqueWanted(safety_.arming) && !request_.active) {
     if (autoEnableDue(now_s)) {
       auto_enable_done_ = true;
       startRequest(FrameType::kEnable);
@@ -254,24 +164,27 @@ void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_
       startRequest(FrameType::kDisable);
     }
   }
+}
 
-  // Round trip: the first State that shows a host frame's seq in last_command_seq.
-  if (s.status & status::kCommandValid) {
-    if (!have_last_cmd_seq_ || s.last_command_seq != last_seen_cmd_seq_) {
-      const Sent& sent = sent_[s.last_command_seq & 0xFF];
-      if (sent.time_s >= 0.0 && sent.seq == s.last_command_seq && s.last_command_age_us != 0xFFFF) {
-        const double rtt = now_s - sent.time_s;
-        if (rtt >= 0.0 && rtt < 1.0) {
-          round_trip_.add(rtt);
-          line_time_.add(std::max(0.0, rtt - s.last_command_age_us * 1e-6));
-        }
-      }
-      last_seen_cmd_seq_ = s.last_command_seq;
-      have_last_cmd_seq_ = true;
+void DriverCore::measureRoundTrip(const StateFrame& s, double now_s) {
+  // The first State that shows a host frame's seq in last_command_seq.
+  if (!(s.status & status::kCommandValid) ||
+      (have_last_cmd_seq_ && s.last_command_seq == last_seen_cmd_seq_)) {
+    return;
+  }
+  const Sent& sent = sent_[s.last_command_seq & 0xFF];
+  if (sent.time_s >= 0.0 && sent.seq == s.last_command_seq && s.last_command_age_us != 0xFFFF) {
+    const double rtt = now_s - sent.time_s;
+    if (rtt >= 0.0 && rtt < 1.0) {
+      round_trip_.add(rtt);
+      line_time_.add(std::max(0.0, rtt - s.last_command_age_us * 1e-6));
     }
   }
+  last_seen_cmd_seq_ = s.last_command_seq;
+  have_last_cmd_seq_ = true;
+}
 
-  // Joints.
+void DriverCore::updateJoints(const StateFrame& s, double dt_s, double now_s) {
   raw_counts_ = {{s.motor_counts, s.inner_knee_counts, s.outer_knee_counts}};
   const double tau = 1.0 / (2.0 * kPi * config_.velocity_cutoff_hz);
   const bool filter = have_sample_ && dt_s > 0.0 && dt_s <= 0.1;
@@ -309,12 +222,12 @@ void DriverCore::handleAck(const Ack& a) {
     return;
   }
   if (a.result == static_cast<std::uint8_t>(AckResult::kAccepted)) {
-    want_enabled_ = true;
+    apply(SafetyEvent::kEnableAccepted);
     finishRequest(true, "enabled");
     return;
   }
   ++counters_.enables_rejected;
-  want_enabled_ = false;
+  apply(SafetyEvent::kEnableRefused);
   finishRequest(false, a.result == static_cast<std::uint8_t>(AckResult::kRejectedEstop)
                            ? "the device refused Enable: its e-stop circuit is open"
                            : "the device refused Enable: a fault's cause is still present");
@@ -350,7 +263,7 @@ void DriverCore::onCommandStampRejected() {
 }
 
 bool DriverCore::autoEnableDue(double now_s) const {
-  if (!config_.auto_enable || auto_enable_done_ || host_estop_ || host_off_ || !device_alive_ ||
+  if (!config_.auto_enable || auto_enable_done_ || enableRequired(safety_.arming) || !answering() ||
       !commandFresh(now_s) || (device_status_ & status::kEstop)) {
     return false;
   }
@@ -370,9 +283,9 @@ double DriverCore::targetTorque(double now_s) const {
 }
 
 void DriverCore::updateTimeouts(double now_s) {
-  if (port_open_ && device_alive_ && now_s - last_state_s_ > config_.device_timeout_s) {
+  if (answering() && now_s - last_state_s_ > config_.device_timeout_s) {
     ++counters_.device_timeouts;
-    loseDevice();
+    loseDevice(SafetyEvent::kDeviceTimeout);
   }
   if (have_command_ && !command_expired_ && !commandFresh(now_s)) {
     command_expired_ = true;
@@ -399,7 +312,7 @@ std::size_t DriverCore::send(const protocol::Payload& payload, double now_s, std
 
 std::size_t DriverCore::poll(double now_s, std::uint8_t* out, std::size_t capacity) {
   updateTimeouts(now_s);
-  if (!port_open_) {
+  if (safety_.link == Link::kPortClosed) {
     return 0;
   }
   std::size_t n = 0;
@@ -408,100 +321,116 @@ std::size_t DriverCore::poll(double now_s, std::uint8_t* out, std::size_t capaci
     ++counters_.bytes_sent;
     send_delimiter_ = false;
   }
-
   if (autoEnableDue(now_s) && !request_.active) {
     auto_enable_done_ = true;
     startRequest(FrameType::kEnable);
   }
-
-  // Enable / Disable, re-sent without an Ack.
-  if (request_.active &&
-      (request_.attempts == 0 || now_s - request_.sent_s >= config_.ack_timeout_s)) {
-    if (request_.attempts >= config_.request_attempts) {
-      if (request_.type == FrameType::kEnable) {
-        ++counters_.enables_rejected;
-      }
-      std::ostringstream why;
-      why << "no Ack from the device after " << request_.attempts << " "
-          << protocol::typeName(request_.type) << " frames";
-      finishRequest(false, why.str());
-    } else {
-      const bool enable = request_.type == FrameType::kEnable;
-      const std::uint16_t seq = encoder_.nextSequence();
-      const std::size_t k = enable ? send(Enable{}, now_s, out + n, capacity - n)
-                                   : send(Disable{}, now_s, out + n, capacity - n);
-      if (k > 0) {
-        n += k;
-        request_.seqs[static_cast<std::size_t>(request_.attempts) % request_.seqs.size()] = seq;
-        ++request_.attempts;
-        request_.sent_s = now_s;
-        ++(enable ? counters_.enable_attempts : counters_.disable_attempts);
-      }
-    }
-  }
-
-  const bool due = now_s - last_tx_s_ >= config_.heartbeat_period_s;
+  n += sendRequestFrame(now_s, out + n, capacity - n);
   if (state() == DriverState::kEnabled) {
-    const double target = targetTorque(now_s);
-    double torque = target;
-    bool limited = false;
-    if (commandFresh(now_s) && !safety_zero_) {
-      const double dt = std::clamp(now_s - output_time_s_, 0.0, kRateLimitMaxIntervalS);
-      const double step = config_.max_torque_rate_nm_per_s * dt;
-      if (std::fabs(target - output_nm_) > step) {
-        torque = output_nm_ + std::copysign(step, target - output_nm_);
-        limited = true;
-      }
-    }
-    // else: timeout, NaN, out of range: zero at once, not ramped.
-    output_nm_ = torque;
-    output_time_s_ = now_s;
-    const std::int16_t ma = currentForTorque(torque);
-    if (command_dirty_ || ma != sent_ma_ || due) {
-      const std::size_t k = send(TorqueCommand{ma}, now_s, out + n, capacity - n);
-      if (k > 0) {
-        n += k;
-        sent_ma_ = ma;
-        command_dirty_ = false;
-        ++counters_.torque_frames_sent;
-        if (limited) {
-          ++counters_.commands_rate_limited;
-        }
-      }
-    }
+    n += sendTorque(now_s, out + n, capacity - n);
   } else {
-    output_nm_ = 0.0;
-    output_time_s_ = now_s;
-    command_dirty_ = false;
-    const bool device_enabled = device_alive_ && (device_status_ & status::kEnabled);
-    if ((device_enabled && sent_ma_ != 0) || due) {
-      std::size_t k = 0;
-      if (device_enabled) {  // never a heartbeat that would keep an old torque alive
-        k = send(TorqueCommand{0}, now_s, out + n, capacity - n);
-        if (k > 0) {
-          ++counters_.torque_frames_sent;
-        }
-      } else {
-        k = send(Heartbeat{}, now_s, out + n, capacity - n);
-        if (k > 0) {
-          ++counters_.heartbeats_sent;
-        }
-      }
-      if (k > 0) {
-        n += k;
-        sent_ma_ = 0;
-      }
-    }
+    n += sendZeroOrHeartbeat(now_s, out + n, capacity - n);
   }
   return n;
 }
 
+// Enable / Disable, re-sent without an Ack.
+std::size_t DriverCore::sendRequestFrame(double now_s, std::uint8_t* out, std::size_t capacity) {
+  if (!request_.active ||
+      (request_.attempts != 0 && now_s - request_.sent_s < config_.ack_timeout_s)) {
+    return 0;
+  }
+  if (request_.attempts >= config_.request_attempts) {
+    if (request_.type == FrameType::kEnable) {
+      ++counters_.enables_rejected;
+    }
+    std::ostringstream why;
+    why << "no Ack from the device after " << request_.attempts << " "
+        << protocol::typeName(request_.type) << " frames";
+    finishRequest(false, why.str());
+    return 0;
+  }
+  const bool enable = request_.type == FrameType::kEnable;
+  const std::uint16_t seq = encoder_.nextSequence();
+  const std::size_t k =
+      enable ? send(Enable{}, now_s, out, capacity) : send(Disable{}, now_s, out, capacity);
+  if (k > 0) {
+    request_.seqs[static_cast<std::size_t>(request_.attempts) % request_.seqs.size()] = seq;
+    ++request_.attempts;
+    request_.sent_s = now_s;
+    ++(enable ? counters_.enable_attempts : counters_.disable_attempts);
+  }
+  return k;
+}
+
+// Enabled: the command, saturated and rate-limited; a safety zero (timeout, NaN, out of range)
+// at once, not ramped.
+std::size_t DriverCore::sendTorque(double now_s, std::uint8_t* out, std::size_t capacity) {
+  const bool due = now_s - last_tx_s_ >= config_.heartbeat_period_s;
+  const double target = targetTorque(now_s);
+  double torque = target;
+  bool limited = false;
+  if (commandFresh(now_s) && !safety_zero_) {
+    const double dt = std::clamp(now_s - output_time_s_, 0.0, kRateLimitMaxIntervalS);
+    const double step = config_.max_torque_rate_nm_per_s * dt;
+    if (std::fabs(target - output_nm_) > step) {
+      torque = output_nm_ + std::copysign(step, target - output_nm_);
+      limited = true;
+    }
+  }
+  output_nm_ = torque;
+  output_time_s_ = now_s;
+  const std::int16_t ma = currentForTorque(torque);
+  if (!command_dirty_ && ma == sent_ma_ && !due) {
+    return 0;
+  }
+  const std::size_t k = send(TorqueCommand{ma}, now_s, out, capacity);
+  if (k > 0) {
+    sent_ma_ = ma;
+    command_dirty_ = false;
+    ++counters_.torque_frames_sent;
+    if (limited) {
+      ++counters_.commands_rate_limited;
+    }
+  }
+  return k;
+}
+
+// Not enabled: zero. An amplifier that is on gets TorqueCommand 0, never a heartbeat that
+// would keep an old torque alive; otherwise heartbeats keep the link up.
+std::size_t DriverCore::sendZeroOrHeartbeat(double now_s, std::uint8_t* out, std::size_t capacity) {
+  const bool due = now_s - last_tx_s_ >= config_.heartbeat_period_s;
+  output_nm_ = 0.0;
+  output_time_s_ = now_s;
+  command_dirty_ = false;
+  const bool device_enabled = answering() && (device_status_ & status::kEnabled);
+  if (!(device_enabled && sent_ma_ != 0) && !due) {
+    return 0;
+  }
+  std::size_t k = 0;
+  if (device_enabled) {
+    k = send(TorqueCommand{0}, now_s, out, capacity);
+    if (k > 0) {
+      ++counters_.torque_frames_sent;
+    }
+  } else {
+    k = send(Heartbeat{}, now_s, out, capacity);
+    if (k > 0) {
+      ++counters_.heartbeats_sent;
+    }
+  }
+  if (k > 0) {
+    sent_ma_ = 0;
+  }
+  return k;
+}
+
 double DriverCore::nextWakeup(double now_s) const {
-  if (!port_open_) {
+  if (safety_.link == Link::kPortClosed) {
     return now_s + 1.0;
   }
   double t = last_tx_s_ + config_.heartbeat_period_s;
-  if (device_alive_) {
+  if (answering()) {
     t = std::min(t, last_state_s_ + config_.device_timeout_s + 1e-6);
   }
   if (request_.active) {
@@ -519,145 +448,10 @@ double DriverCore::nextWakeup(double now_s) const {
   return std::max(t, now_s);
 }
 
-// ---------------------------------------------------------------- requests
-
-std::uint32_t DriverCore::startRequest(FrameType type) {
-  if (request_.active) {
-    finishRequest(false, "superseded by a newer request");
-  }
-  request_ = Request{};
-  request_.active = true;
-  request_.id = ++next_request_id_;
-  request_.type = type;
-  history_[request_.id % history_.size()] = {request_.id, {RequestOutcome::kPending, ""}};
-  return request_.id;
-}
-
-void DriverCore::finishRequest(bool success, const std::string& message) {
-  if (!request_.active) {
-    return;
-  }
-  request_.active = false;
-  history_[request_.id % history_.size()] = {
-      request_.id, {success ? RequestOutcome::kSucceeded : RequestOutcome::kFailed, message}};
-}
-
-RequestStatus DriverCore::requestStatus(std::uint32_t id) const {
-  const auto& entry = history_[id % history_.size()];
-  if (id == 0 || entry.first != id) {
-    return {RequestOutcome::kNone, "unknown request"};
-  }
-  return entry.second;
-}
-
-std::uint32_t DriverCore::requestEnable(double now_s, std::string* why) {
-  (void)now_s;
-  if (host_estop_) {
-    *why = "the host e-stop is latched: call reset_estop first";
-    return 0;
-  }
-  if (!port_open_ || !device_alive_) {
-    *why = "the device is not connected (no State frames)";
-    return 0;
-  }
-  if (device_status_ & status::kEstop) {
-    *why = "the device's e-stop circuit is open";
-    return 0;
-  }
-  host_off_ = false;
-  return startRequest(FrameType::kEnable);
-}
-
-std::uint32_t DriverCore::requestDisable(double now_s) {
-  (void)now_s;
-  host_off_ = true;  // auto_enable leaves it off until the operator's enable
-  want_enabled_ = false;
-  output_nm_ = 0.0;
-  const std::uint32_t id = startRequest(FrameType::kDisable);
-  if (!port_open_) {
-    finishRequest(true, "not connected: torque is zero");
-  }
-  return id;
-}
-
-void DriverCore::estop(double now_s) {
-  host_estop_ = true;
-  requestDisable(now_s);
-}
-
-bool DriverCore::resetEstop(std::string* why) {
-  if (!host_estop_) {
-    *why = "no host e-stop was latched";
-    return true;
-  }
-  host_estop_ = false;
-  *why = "host e-stop reset; call enable to enable";
-  return true;
-}
-
-bool DriverCore::calibrate(std::string* why) {
-  if (!have_sample_ || !device_alive_) {
-    *why = "no State frame from the device yet";
-    return false;
-  }
-  if (want_enabled_ || state() == DriverState::kEnabled) {
-    *why = "disable first: the zero must not move under a running controller";
-    return false;
-  }
-  config_.calibration.counts_at_pose = raw_counts_;
-  for (int j = 0; j < kJointCount; ++j) {
-    sample_.position_rad[j] = jointAngle(j, raw_counts_[j]);
-    sample_.velocity_radps[j] = 0.0;
-  }
-  std::ostringstream s;
-  s << "calibrated: counts at the pose hip " << raw_counts_[kHip] << ", inner_knee "
-    << raw_counts_[kInnerKnee] << ", outer_knee " << raw_counts_[kOuterKnee];
-  *why = s.str();
-  return true;
-}
-
-// ---------------------------------------------------------------- queries
+// ---------------------------------------------------------------- conversions and state
 
 DriverState DriverCore::state() const {
-  if (!port_open_ || !device_alive_) {
-    return DriverState::kDisconnected;
-  }
-  if (host_estop_ || (device_status_ & status::kEstop)) {
-    return DriverState::kEstop;
-  }
-  if (device_faults_ != 0 || (device_status_ & status::kFault)) {
-    return DriverState::kFault;
-  }
-  if ((device_status_ & status::kEnabled) && want_enabled_) {
-    return DriverState::kEnabled;
-  }
-  return DriverState::kConnectedDisabled;
-}
-
-DriverSnapshot DriverCore::snapshot(double now_s) const {
-  DriverSnapshot s;
-  s.state = state();
-  s.port_open = port_open_;
-  s.device_alive = device_alive_;
-  s.want_enabled = want_enabled_;
-  s.host_estop = host_estop_;
-  s.enable_required = host_off_;
-  s.have_command = have_command_;
-  s.command_fresh = commandFresh(now_s);
-  s.request_pending = request_.active;
-  s.device_status = device_status_;
-  s.device_faults = device_faults_;
-  s.device_rx_errors = device_rx_errors_;
-  s.applied_current_ma = applied_ma_;
-  s.measured_current_ma = measured_ma_;
-  s.sent_current_ma = sent_ma_;
-  s.output_torque_nm = torqueForCurrent(sent_ma_);
-  s.state_period_s = state_period_s_;
-  s.last_state_host_s = last_state_s_;
-  s.link = decoder_.stats();
-  s.counters = counters_;
-  s.calibration = config_.calibration;
-  return s;
+  return driverStateOf(safety_, device_status_, device_faults_);
 }
 
 double DriverCore::jointAngle(int joint, std::int32_t counts) const {

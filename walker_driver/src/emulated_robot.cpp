@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "walker_sim/closed_loop.h"
+
 namespace walker_driver {
 namespace {
 

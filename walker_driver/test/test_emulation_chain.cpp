@@ -11,6 +11,7 @@
 #include "walker_driver/device_logic.h"
 #include "walker_driver/driver_core.h"
 #include "walker_driver/emulated_robot.h"
+#include "walker_sim/closed_loop.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace walker_driver {

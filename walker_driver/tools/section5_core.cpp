@@ -10,6 +10,9 @@
 // It searches a grid of starts (paperInitialState: step length, theta1'/theta0, stance leg) and
 // prints, for the starts that walk, the steady gait: period (two steps), step length, speed.
 //
+// --urdf defaults to walker_description's urdf/walker.urdf, found in the source, devel or install
+// space (walker_sim/package_files.h).
+//
 //   walker_section5_core [--urdf FILE] [--k 7] [--slope-deg 0.8] [--heel-factor 0.94]
 //                        [--controller hardware|ideal] [--steps 60] [--verbose]
 #include <cmath>
@@ -20,9 +23,10 @@
 #include <vector>
 
 #include "walker_control/self_excitation_law.h"
+#include "walker_sim/closed_loop.h"
 #include "walker_sim/constants.h"
+#include "walker_sim/package_files.h"
 #include "walker_sim/simulator.h"
-#include "walker_sim/torque_source.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace {
@@ -99,38 +103,67 @@ Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware, doubl
   return o;
 }
 
-}  // namespace
+// walker_description's urdf/walker.urdf; false (with a message naming where it looked) if absent.
+bool findRobotUrdf(std::string* urdf) {
+  std::vector<std::string> searched;
+  *urdf = walker_sim::findPackageFile("walker_description", "urdf/walker.urdf", &searched);
+  if (!urdf->empty()) return true;
+  std::string dirs;
+  for (const std::string& dir : searched) dirs += "\n  " + dir;
+  std::fprintf(stderr,
+               "walker_section5_core: walker_description's urdf/walker.urdf not found (pass --urdf "
+               "FILE or source the workspace's setup.bash); searched:%s\n",
+               dirs.empty() ? " nothing" : dirs.c_str());
+  return false;
+}
 
-int main(int argc, char** argv) {
-  std::string urdf = std::string(WALKER_URDF_DIR) + "/walker.urdf";
+struct Options {
+  std::string urdf;  // empty: walker_description's walker.urdf
   double k = 7.0, slope_deg = 0.8, heel = 0.94;
   bool hardware = true, verbose = false;
   int max_steps = 60;
+};
+
+// False (after the usage line) on an unknown argument.
+bool parseOptions(int argc, char** argv, Options* o) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : ""; };
     if (a == "--urdf")
-      urdf = next();
+      o->urdf = next();
     else if (a == "--k")
-      k = std::atof(next());
+      o->k = std::atof(next());
     else if (a == "--slope-deg")
-      slope_deg = std::atof(next());
+      o->slope_deg = std::atof(next());
     else if (a == "--heel-factor")
-      heel = std::atof(next());
+      o->heel = std::atof(next());
     else if (a == "--controller")
-      hardware = std::strcmp(next(), "ideal") != 0;
+      o->hardware = std::strcmp(next(), "ideal") != 0;
     else if (a == "--steps")
-      max_steps = std::atoi(next());
+      o->max_steps = std::atoi(next());
     else if (a == "--verbose")
-      verbose = true;
+      o->verbose = true;
     else {
       std::printf(
           "usage: %s [--urdf FILE] [--k K] [--slope-deg DEG] [--heel-factor F] "
           "[--controller hardware|ideal] [--steps N] [--verbose]\n",
           argv[0]);
-      return 2;
+      return false;
     }
   }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (!parseOptions(argc, argv, &options)) return 2;
+  if (options.urdf.empty() && !findRobotUrdf(&options.urdf)) return 1;
+  const std::string& urdf = options.urdf;
+  const double k = options.k, slope_deg = options.slope_deg, heel = options.heel;
+  const bool hardware = options.hardware, verbose = options.verbose;
+  const int max_steps = options.max_steps;
   walker_sim::WalkerParameters p = walker_sim::loadWalkerFromUrdfFile(urdf);
   p.slope_rad = slope_deg * kPi / 180.0;
   p.heel_strike_velocity_factor = heel;

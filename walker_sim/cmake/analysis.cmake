@@ -1,7 +1,6 @@
 # walker_sim's analysis part: the ROS-free library walker_sim_analysis, the walker_analysis tool,
 # its tests and benchmarks, and the figure script. Included by walker_sim/CMakeLists.txt after
 # catkin_package(); paths are relative to walker_sim/.
-get_filename_component(WALKER_ANALYSIS_DESCRIPTION_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../walker_description" ABSOLUTE)
 find_package(Threads REQUIRED)
 # Debian 12: nlohmann-json3-dev (/usr/share/cmake/nlohmann_json), libcli11-dev (/usr/share/cmake/CLI11).
 find_package(nlohmann_json 3 REQUIRED)
@@ -33,11 +32,9 @@ add_library(walker_sim_analysis
   src/analysis/commands/simulate.cpp
 )
 target_include_directories(walker_sim_analysis PUBLIC include)
-target_compile_definitions(walker_sim_analysis PRIVATE
-  WALKER_DESCRIPTION_SOURCE_DIR="${WALKER_ANALYSIS_DESCRIPTION_DIR}"
-  WALKER_DESCRIPTION_INSTALL_DIR="${CMAKE_INSTALL_PREFIX}/share/walker_description")
-target_link_libraries(walker_sim_analysis walker_sim_urdf walker_sim_core Threads::Threads
-  nlohmann_json::nlohmann_json)
+target_include_directories(walker_sim_analysis PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_sim_analysis walker_sim_closed_loop walker_sim_urdf walker_sim_core
+  Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
 
 add_executable(walker_analysis src/analysis/walker_analysis_main.cpp)
@@ -54,6 +51,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_gait_statistics.cpp
   )
   if(TARGET test_walker_analysis)
+    target_include_directories(test_walker_analysis PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_walker_analysis walker_sim_analysis)
     add_dependencies(test_walker_analysis walker_analysis)
     target_compile_definitions(test_walker_analysis PRIVATE
@@ -65,6 +63,7 @@ endif()
 # find_package(benchmark) is done by walker_sim/CMakeLists.txt
 if(benchmark_FOUND)
   add_executable(walker_analysis_bench test/analysis/bench_analysis.cpp)
+  target_include_directories(walker_analysis_bench PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(walker_analysis_bench walker_sim_analysis benchmark::benchmark)
   set_target_properties(walker_analysis_bench PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})

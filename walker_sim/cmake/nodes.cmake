@@ -14,12 +14,14 @@ add_library(walker_sim_ros_messages
   src/nodes/world_geometry.cpp
 )
 target_include_directories(walker_sim_ros_messages PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(walker_sim_ros_messages walker_sim_core ${catkin_LIBRARIES})
+target_link_libraries(walker_sim_ros_messages walker_sim_closed_loop walker_sim_core ${catkin_LIBRARIES})
 target_compile_options(walker_sim_ros_messages PRIVATE -Wall -Wextra)
 add_dependencies(walker_sim_ros_messages ${catkin_EXPORTED_TARGETS})
 
 add_library(walker_sim_nodelet
   src/nodes/sim_nodelet.cpp
+  src/nodes/sim_nodelet_commands.cpp
+  src/nodes/sim_nodelet_loop.cpp
   src/nodes/sim_options.cpp
   src/nodes/command_checks.cpp
 )
@@ -32,6 +34,13 @@ add_executable(walker_sim_node src/nodes/sim_node.cpp)
 target_include_directories(walker_sim_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_sim_node ${catkin_LIBRARIES})
 target_compile_options(walker_sim_node PRIVATE -Wall -Wextra)
+# ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed binaries name
+# no path of the machine that built them (tools/install-test.sh checks).
+foreach(_target ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node)
+  target_compile_options(${_target} PRIVATE
+    -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
+    -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
+endforeach()
 
 # A recorder with deep subscriber queues (record.launch), on rosbag_storage and topic_tools.
 # (rosbag brings rosbag_storage and topic_tools; walker_bag_report uses rosbag's Python API.)
@@ -39,7 +48,9 @@ find_package(rosbag REQUIRED)
 add_executable(walker_record src/nodes/record_node.cpp)
 target_include_directories(walker_record PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
 target_link_libraries(walker_record ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
-target_compile_options(walker_record PRIVATE -Wall -Wextra)
+target_compile_options(walker_record PRIVATE -Wall -Wextra
+  -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
+  -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
 
 # The bare roscpp round trip (walker_suite_bench's baseline).
 add_executable(walker_pingpong src/nodes/pingpong_node.cpp)
@@ -64,9 +75,7 @@ catkin_install_python(PROGRAMS
 install(PROGRAMS scripts/walker_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 find_package(roslaunch REQUIRED)  # the launch file checks
-# walker_sim.launch includes walker_launch's common.launch and record.launch.
-
-# (walker_launch is an exec_depend: run time only)
+# walker_sim.launch includes walker_control's common.launch and this package's record.launch.
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
@@ -102,23 +111,13 @@ if(CATKIN_ENABLE_TESTING)
       hostile_stamp second_publisher plant_torque_limit reconfigure_refused absurd_reset)
     add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
   endforeach()
-  # walker_launch's walker_roslaunch (and walker_demo) exit with a failed required node's status.
+  # walker_ros_utils' walker_roslaunch (and walker_demo) exit with a failed required node's status.
   add_rostest(test/ros/required_exit.test)
-  # The network exposure of walker_demo (it runs walker_launch's walker_bound).
+  # The network exposure of walker_demo (it runs walker_ros_utils' walker_bound).
   add_rostest(test/ros/demo_loopback.test)
   add_rostest(test/ros/demo_netns.test)
 
-  # Python unittests without a rostest master (rosunit writes their JUnit results):
-  # bad_model (model:= that is not a walker model: one line, no master), master_restart (its
-  # own master, killed and started again: the nodes say so and register again).
-  foreach(_test bad_model:180 master_restart:420)
-    string(REPLACE ":" ";" _test "${_test}")
-    list(GET _test 0 _name)
-    list(GET _test 1 _limit)
-    set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-${_name}.xml")
-    catkin_run_tests_target(rosunit ${_name} rosunit-${_name}.xml
-      COMMAND "timeout --signal=TERM --kill-after=30 ${_limit} ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_${_name}.py --gtest_output=xml:${_xml}")
-  endforeach()
+  # bad_model and master_restart, which start the hardware launch too, are walker_launch's tests.
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
   # bag_report_errors (walker_bag_report on bad bags and outputs; ~20 s).
   set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-bag_report_errors.xml")

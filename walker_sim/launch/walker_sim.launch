@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The simulated walker: walker_launch common.launch (robot_description,
+<!-- The simulated walker: walker_control common.launch (robot_description,
      robot_state_publisher, walker_control) plus the simulation node walker_sim, which stands
      where the hardware driver stands in the robot's launch.
        roslaunch walker_sim walker_sim.launch                     # uniform model, k = 6, real time
@@ -11,7 +11,7 @@
   <arg name="mode" default="realtime"
        doc="realtime: paced to the wall clock, commands held for command_timeout; lockstep: /clock, one command per state, as fast as the loop allows"/>
   <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')" doc="start rviz (default: when $DISPLAY is set)"/>
-  <arg name="record" default="false" doc="record every suite topic (walker_launch record.launch)"/>
+  <arg name="record" default="false" doc="record every suite topic (record.launch)"/>
   <arg name="bag" default="" doc="the bag file for record:=true; empty: walker_DATE.bag in ROS_HOME"/>
   <arg name="duration" default="0" doc="shut down after this many seconds of simulated time (0: run until stopped)"/>
   <arg name="theta3_source" default="ground_truth"
@@ -46,7 +46,7 @@
     <param name="num_worker_threads" value="2"/>
   </node>
 
-  <include file="$(find walker_launch)/launch/common.launch">
+  <include file="$(find walker_control)/launch/common.launch">
     <arg name="model" value="$(arg model)"/>
     <arg name="k" value="$(arg k)"/>
     <arg name="theta3_source" value="$(arg theta3_source)"/>
@@ -77,7 +77,7 @@
   <node if="$(arg nodelets)" name="walker_sim" pkg="nodelet" type="nodelet"
         args="load walker_sim/SimNodelet $(arg manager) --no-bond" output="screen" required="true"/>
 
-  <include if="$(arg record)" file="$(find walker_launch)/launch/record.launch">
+  <include if="$(arg record)" file="$(find walker_sim)/launch/record.launch">
     <arg name="bag" value="$(arg bag)"/>
     <arg name="recorder" value="walker"/>
   </include>

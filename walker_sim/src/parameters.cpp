@@ -59,6 +59,14 @@ std::string validate(const WalkerParameters& p) {
   if (!error.str().empty()) return error.str();
   if (!std::isfinite(p.hip_damping_nms) || p.hip_damping_nms < 0.0)
     error << "hip_damping_nms must be >= 0, got " << p.hip_damping_nms;
+  else if (!std::isfinite(p.hip_friction_nm) || p.hip_friction_nm < 0.0)
+    error << "hip_friction_nm must be >= 0, got " << p.hip_friction_nm;
+  else if (!positive(p.hip_friction_rate_scale_radps))
+    error << "hip_friction_rate_scale_radps must be > 0, got " << p.hip_friction_rate_scale_radps;
+  else if (!std::isfinite(p.rotor_inertia_kgm2) || p.rotor_inertia_kgm2 < 0.0)
+    error << "rotor_inertia_kgm2 must be >= 0, got " << p.rotor_inertia_kgm2;
+  else if (!positive(p.hip_gear_ratio) || p.hip_gear_ratio > 1000.0)
+    error << "hip_gear_ratio must be in (0, 1000], got " << p.hip_gear_ratio;
   else if (!std::isfinite(p.slope_rad) || std::abs(p.slope_rad) > 0.3)
     error << "slope_rad must be in [-0.3, 0.3], got " << p.slope_rad;
   else if (!std::isfinite(p.heel_strike_velocity_factor) || p.heel_strike_velocity_factor <= 0.0 ||

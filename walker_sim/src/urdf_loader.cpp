@@ -1,11 +1,14 @@
 #include "walker_sim/urdf_loader.h"
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "walker_control/xml_limits.h"
 
@@ -14,6 +17,27 @@ namespace {
 constexpr double kOffAxisTolerance_m = 1e-6;
 
 Eigen::Vector3d toEigen(const urdf::Vector3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
+
+// urdfdom says why it refuses a text (e.g. a non-numeric <dynamics damping>, naming the joint)
+// only in its console_bridge log: collect the errors for the exception while it parses.
+class ParserErrors : public console_bridge::OutputHandler {
+ public:
+  ParserErrors() : lock_(mutex()) { console_bridge::useOutputHandler(this); }
+  ~ParserErrors() override { console_bridge::restorePreviousOutputHandler(); }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      errors_ += (errors_.empty() ? "" : "; ") + text;
+  }
+  const std::string& text() const { return errors_; }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;  // the log handler is global
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::string errors_;
+};
 
 urdf::LinkConstSharedPtr requireLink(const urdf::ModelInterface& model, const std::string& name) {
   urdf::LinkConstSharedPtr link = model.getLink(name);
@@ -121,14 +145,41 @@ SegmentParameters sumPair(const Segment& a, const Segment& b, const std::string&
   return sum;
 }
 
+struct JointDissipation {
+  double damping_nms = 0.0;  // viscous, N m s/rad
+  double friction_nm = 0.0;  // Coulomb, N m
+};
+
+// A joint's <dynamics damping="" friction=""/> (absent: both 0); each must be finite and >= 0.
+JointDissipation readDynamics(const urdf::Joint& joint) {
+  JointDissipation d;
+  if (joint.dynamics) {
+    d.damping_nms = joint.dynamics->damping;
+    d.friction_nm = joint.dynamics->friction;
+  }
+  for (const auto& [what, value] :
+       {std::make_pair("damping", d.damping_nms), std::make_pair("friction", d.friction_nm)})
+    if (!std::isfinite(value) || value < 0.0) {
+      std::ostringstream bad;
+      bad << "joint '" << joint.name << "': <dynamics " << what << "> must be >= 0, got " << value;
+      throw UrdfError(bad.str());
+    }
+  return d;
+}
+
 void readKnee(const urdf::JointConstSharedPtr& knee, LegParameters* leg) {
   if (!knee->limits)
     throw UrdfError("joint '" + knee->name +
                     "' has no <limit>: its lower limit is the knee stopper");
   leg->knee_offset_rad = -knee->limits->lower;
-  leg->knee_damping_nms = knee->dynamics ? knee->dynamics->damping : 0.0;
-  if (leg->knee_damping_nms < 0.0)
-    throw UrdfError("joint '" + knee->name + "': damping must be >= 0");
+  const JointDissipation d = readDynamics(*knee);
+  leg->knee_damping_nms = d.damping_nms;
+  if (d.friction_nm != 0.0) {
+    std::ostringstream bad;
+    bad << "joint '" << knee->name << "': <dynamics friction> must be 0 (the model has Coulomb "
+        << "friction at the hip only), got " << d.friction_nm;
+    throw UrdfError(bad.str());
+  }
 }
 }  // namespace
 
@@ -138,8 +189,16 @@ WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml) {
   // truncated text.
   const std::string refused = walker_control::checkXmlText(urdf_xml);
   if (!refused.empty()) throw UrdfError(refused);
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
-  if (!model) throw UrdfError("robot description is not a valid URDF (urdfdom could not parse it)");
+  urdf::ModelInterfaceSharedPtr model;
+  std::string parser_errors;
+  {
+    ParserErrors log;
+    model = urdf::parseURDF(urdf_xml);
+    parser_errors = log.text();
+  }
+  if (!model)
+    throw UrdfError("robot description is not a valid URDF (urdfdom could not parse it" +
+                    (parser_errors.empty() ? std::string() : ": " + parser_errors) + ")");
   const urdf::ModelInterface& m = *model;
 
   const urdf::JointConstSharedPtr hip = requireJoint(m, "hip", "base_link", "inner_thigh");
@@ -168,7 +227,9 @@ WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml) {
   outer.shank = sumPair(readSegment(m, "outer_left_shank", ""),
                         readSegment(m, "outer_right_shank", ""), "shank");
   readKnee(outer_knee, &outer);
-  p.hip_damping_nms = hip->dynamics ? hip->dynamics->damping : 0.0;
+  const JointDissipation hip_dynamics = readDynamics(*hip);
+  p.hip_damping_nms = hip_dynamics.damping_nms;
+  p.hip_friction_nm = hip_dynamics.friction_nm;
 
   const std::string error = validate(p);
   if (!error.empty()) throw UrdfError("URDF gives invalid walker parameters: " + error);

@@ -68,8 +68,13 @@ WalkerModel::WalkerModel(const WalkerParameters& parameters)
     // phi0 - phi1 = -phi_off: the locked stance knee's constant coupling.
     c.stance_knee_coupling_cos = c.inertia_matrix(0, 1) * std::cos(s.knee_offset_rad);
     c.stance_knee_coupling_sin = c.inertia_matrix(0, 1) * std::sin(-s.knee_offset_rad);
+    // The rotor's 1/2 J (theta2' - theta1')^2: +J on both thighs' diagonal, -J between them.
+    const double rotor = parameters_.reflectedRotorInertia();
     c.stance_leg_inertia = c.inertia_matrix(0, 0) + c.inertia[0] +
-                           2.0 * c.stance_knee_coupling_cos + c.inertia_matrix(1, 1) + c.inertia[1];
+                           2.0 * c.stance_knee_coupling_cos + c.inertia_matrix(1, 1) +
+                           c.inertia[1] + rotor;
+    c.swing_thigh_inertia = c.inertia_matrix(2, 2) + c.inertia[2] + rotor;
+    c.hip_rotor_coupling = -rotor;
   }
 }
 
@@ -155,9 +160,9 @@ void WalkerModel::evaluate(const Chain& c, const Trig& trig, const Vector4& rate
   const double m02 = d(0, 2) * c02, m03 = d(0, 3) * c03, m12 = d(1, 2) * c12, m13 = d(1, 3) * c13;
   const double m23 = d(2, 3) * c23;
   t->m00 = c.stance_leg_inertia;
-  t->m01 = m02 + m12;
+  t->m01 = m02 + m12 + c.hip_rotor_coupling;
   t->m02 = m03 + m13;
-  t->m11 = d(2, 2) + c.inertia[2];
+  t->m11 = c.swing_thigh_inertia;
   t->m12 = m23;
   t->m22 = d(3, 3) + c.inertia[3];
 
@@ -172,7 +177,9 @@ void WalkerModel::evaluate(const Chain& c, const Trig& trig, const Vector4& rate
   for (int k = 0; k < 4; ++k)
     gravity[k] = g * c.gravity_moment[k] * (s[k] * cos_slope_ + co[k] * sin_slope_);
 
-  const double hip = swing_torque - parameters_.hip_damping_nms * (rate[2] - rate[1]);
+  const double hip_rate = rate[2] - rate[1];
+  double hip = swing_torque - parameters_.hip_damping_nms * hip_rate;
+  if (parameters_.hip_friction_nm != 0.0) hip -= hipFrictionTorque(hip_rate);
   const double knee = -c.swing_knee_damping * (rate[3] - rate[2]);
   const double body_rhs0 = -h0 - gravity[0];
   const double body_rhs1 = -h1 - gravity[1] - hip;
@@ -255,6 +262,23 @@ Vector3 WalkerModel::accelerations(Leg stance, Phase phase, const Vector3& theta
 
 double WalkerModel::kineticEnergy(Leg stance, const Vector3& theta, const Vector3& omega) const {
   return 0.5 * omega.dot(massMatrix(stance, theta) * omega);
+}
+
+double WalkerModel::rotorKineticEnergy(const Vector3& omega) const {
+  const double hip_rate = omega[1] - omega[0];
+  return 0.5 * parameters_.reflectedRotorInertia() * hip_rate * hip_rate;
+}
+
+double WalkerModel::hipFrictionTorque(double hip_rate_radps) const {
+  return parameters_.hip_friction_nm *
+         std::tanh(hip_rate_radps / parameters_.hip_friction_rate_scale_radps);
+}
+
+double WalkerModel::dissipatedPower(Leg stance, const Vector3& omega) const {
+  const double hip_rate = omega[1] - omega[0], knee_rate = omega[2] - omega[1];
+  return parameters_.hip_damping_nms * hip_rate * hip_rate +
+         hip_rate * hipFrictionTorque(hip_rate) +
+         chain(stance).swing_knee_damping * knee_rate * knee_rate;
 }
 
 double WalkerModel::potentialEnergy(Leg stance, const Vector3& theta) const {
@@ -423,6 +447,11 @@ HeelStrikeResult WalkerModel::heelStrike(Leg stance, const Vector3& theta,
     for (int b = 0; b < 4; ++b) weighted += after.mass[b] * after.d_com(b, k) * new_velocity.col(b);
     momentum[k] = after.inertia[k] * new_rate[k] + directionRate(new_phi[k]).dot(weighted);
   }
+  // The rotor's momentum J (phi2' - phi1') on the new thighs (zero in the sum: no angular
+  // momentum).
+  const double rotor_momentum = parameters_.reflectedRotorInertia() * (new_rate[2] - new_rate[1]);
+  momentum[1] -= rotor_momentum;
+  momentum[2] += rotor_momentum;
   HeelStrikeResult result;
   result.theta_rad = Vector3(new_phi[1] + kPi, new_phi[2], new_phi[3]);
   const Matrix3 m = massMatrix(new_stance, result.theta_rad);

@@ -1,6 +1,7 @@
 // Benchmarks of the core: the uniform model walking at k = 6, simulated with each integrator.
 // The counter real_time_factor is simulated seconds per wall-clock second.
 #include <benchmark/benchmark.h>
+#include <walker_sim/closed_loop.h>
 #include <walker_sim/simulator.h>
 
 namespace {

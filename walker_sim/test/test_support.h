@@ -1,6 +1,7 @@
 // Shared fixtures of the core's tests.
 #pragma once
 
+#include <walker_sim/closed_loop.h>
 #include <walker_sim/constants.h>
 #include <walker_sim/events.h>
 #include <walker_sim/simulator.h>

@@ -31,6 +31,15 @@ std::string edit(std::string xml, const std::string& anchor, const std::string& 
   return xml.replace(pos, from.size(), to);
 }
 
+// Replaces the <dynamics .../> element of a joint.
+std::string withDynamics(std::string urdf, const std::string& joint, const std::string& dynamics) {
+  const size_t at = urdf.find("<joint name=\"" + joint + "\"");
+  const size_t from = urdf.find("<dynamics", at);
+  const size_t to = urdf.find("/>", from);
+  EXPECT_TRUE(at != std::string::npos && from != std::string::npos && to != std::string::npos);
+  return urdf.replace(from, to + 2 - from, dynamics);
+}
+
 std::string refusal(const std::string& xml) {
   try {
     loadWalkerFromUrdfString(xml);
@@ -117,7 +126,8 @@ TEST(UrdfLoader, RefusesNonPhysicalInertials) {
   EXPECT_EQ(refusal("<robot"),
             "not well-formed XML at line 1, column 1: start tag <robot not closed");
   EXPECT_EQ(refusal("<robot name=\"w\"/>"),
-            "robot description is not a valid URDF (urdfdom could not parse it)");
+            "robot description is not a valid URDF (urdfdom could not parse it: No link "
+            "elements found in urdf file)");
 }
 
 // A robot_description nested 100000 deep overflowed the stack in urdfdom's XML parser (the
@@ -167,6 +177,38 @@ TEST(UrdfLoader, RefusesFilesThatAreNotSmallRegularFiles) {
             "URDF file '" + big + "': larger than 1048576 bytes (at most 1048576 allowed)");
   std::remove(big.c_str());
   rmdir(dir);
+}
+
+TEST(UrdfLoader, ReadsTheJointsDynamicsAndRefusesBadValuesNamingTheJoint) {
+  std::ifstream file(urdfPath("walker.urdf"));
+  std::stringstream text;
+  text << file.rdbuf();
+  const std::string urdf = text.str();
+  std::string edited = withDynamics(urdf, "hip", "<dynamics damping=\"0.04\" friction=\"0.07\"/>");
+  edited = withDynamics(edited, "inner_knee", "<dynamics damping=\"0.11\" friction=\"0\"/>");
+  edited = withDynamics(edited, "outer_knee", "<dynamics damping=\"0.13\"/>");
+  const WalkerParameters p = loadWalkerFromUrdfString(edited);
+  EXPECT_EQ(p.hip_damping_nms, 0.04);
+  EXPECT_EQ(p.hip_friction_nm, 0.07);
+  EXPECT_EQ(p.leg(Leg::kInner).knee_damping_nms, 0.11);
+  EXPECT_EQ(p.leg(Leg::kOuter).knee_damping_nms, 0.13);
+  EXPECT_EQ(p.rotor_inertia_kgm2, 0.0);  // no place in a URDF
+
+  const struct {
+    const char *joint, *dynamics, *expected;
+  } refused[] = {
+      {"hip", "<dynamics damping=\"-0.1\"/>", "joint 'hip': <dynamics damping> must be >= 0"},
+      {"hip", "<dynamics friction=\"-1e-3\"/>", "joint 'hip': <dynamics friction> must be >= 0"},
+      {"inner_knee", "<dynamics damping=\"-2\"/>", "joint 'inner_knee': <dynamics damping>"},
+      {"outer_knee", "<dynamics friction=\"0.2\"/>", "joint 'outer_knee': <dynamics friction>"},
+      // urdfdom refuses a non-numeric value itself; its reason is in the message.
+      {"hip", "<dynamics friction=\"nan\"/>", "for joint [hip]"},
+      {"inner_knee", "<dynamics damping=\"inf\"/>", "for joint [inner_knee]"},
+  };
+  for (const auto& r : refused) {
+    const std::string why = refusal(withDynamics(urdf, r.joint, r.dynamics));
+    EXPECT_NE(why.find(r.expected), std::string::npos) << r.dynamics << ": '" << why << "'";
+  }
 }
 
 }  // namespace walker_sim::test

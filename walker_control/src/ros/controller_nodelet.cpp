@@ -48,7 +48,7 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
   if (!getNodeHandle().getParam(description_param, urdf))
     p.fail(description_param.empty() ? "robot_description" : description_param,
            "(the URDF, whose knee lower limits are the stoppers) is not set or not a string; "
-           "walker_launch common.launch loads it");
+           "walker_control common.launch loads it");
   else {
     // resolveName through the public handle, as the URDF lives there.
     const std::string why = kneeStoppersFromUrdf(urdf, &options->phase.inner_stopper_rad,

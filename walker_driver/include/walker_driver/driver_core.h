@@ -1,8 +1,10 @@
-// The host side of the walker's servo link without ROS: the safety state machine, the torque
-// path (validation, limit, rate limit, timeout, conversion to motor current), the joint
-// conversion (counts to radians with the gear, the encoder resolutions and the calibration,
-// velocities by a filtered difference), Enable/Disable with re-sending, heartbeats, and the link
-// statistics (decoder counters, late frames, round-trip latency from last_command_seq).
+// The host side of the walker's servo link without ROS: the safety state machine (its states,
+// events and transitions: driver_state.h), the torque path (validation, limit, rate limit,
+// timeout, conversion to motor current), the joint conversion (counts to radians with the gear,
+// the encoder resolutions and the calibration, velocities by a filtered difference),
+// Enable/Disable with re-sending, heartbeats, and the link statistics (decoder counters, late
+// frames, round-trip latency from last_command_seq). The diagnostics' texts and levels are pure
+// functions of a DriverSnapshot (driver_diagnostics.h).
 //
 // DriverCore owns the protocol Encoder and Decoder: it takes the bytes read from the port and
 // returns the bytes to write, so the ROS node (walker_driver_node) only moves bytes and maps
@@ -20,6 +22,7 @@
 #include <string>
 #include <utility>
 
+#include "walker_driver/driver_state.h"
 #include "walker_driver/latency_window.h"
 #include "walker_driver/protocol.h"
 #include "walker_driver/units.h"
@@ -59,15 +62,6 @@ constexpr double kDefaultVelocityCutoffHz = 50.0;
 // A State frame that arrives more than this many nominal periods after the previous one is
 // counted as late.
 constexpr double kLateFrameFactor = 2.0;
-
-enum class DriverState : std::uint8_t {
-  kDisconnected,       // port closed, or no valid State frame within the device timeout
-  kConnectedDisabled,  // device answers; amplifier off (torque zero)
-  kEnabled,            // device enabled on the host's request; commands applied
-  kFault,              // the device reports a latched fault (torque zero until an Enable)
-  kEstop,              // host e-stop latched (reset_estop) or the device's e-stop circuit open
-};
-const char* stateName(DriverState state);
 
 // Joint order in arrays: hip, inner_knee, outer_knee (docs/conventions.md).
 enum JointIndex : int { kHip = 0, kInnerKnee = 1, kOuterKnee = 2, kJointCount = 3 };
@@ -143,6 +137,8 @@ struct DriverCounters {
 // What the diagnostics show; a copy is cheap.
 struct DriverSnapshot {
   DriverState state = DriverState::kDisconnected;
+  SafetyState safety;              // the host's state (driver_state.h); the fields below follow
+  const char* safety_reason = "";  // why `safety` last changed
   bool port_open = false;
   bool device_alive = false;
   bool want_enabled = false;
@@ -218,6 +214,7 @@ class DriverCore {
 
   // ---- State.
   DriverState state() const;
+  const SafetyState& safetyState() const { return safety_; }
   DriverSnapshot snapshot(double now_s) const;
   const JointSample& lastSample() const { return sample_; }
   bool haveSample() const { return have_sample_; }
@@ -249,7 +246,17 @@ class DriverCore {
 
   bool handleFrame(const protocol::Frame& frame, double now_s);
   void handleState(const protocol::StateFrame& s, std::uint16_t seq, double now_s);
+  // The parts of a State frame: the interval on the device's clock since the previous one (0
+  // without one), the safety events of the device's report, the round trip, the joints.
+  double trackStatePeriod(const protocol::StateFrame& s, std::uint16_t seq, double now_s);
+  void applyDeviceReport(const protocol::StateFrame& s, double now_s);
+  void measureRoundTrip(const protocol::StateFrame& s, double now_s);
+  void updateJoints(const protocol::StateFrame& s, double dt_s, double now_s);
   void handleAck(const protocol::Ack& a);
+  // The one place safety_ changes: transition() of the state and the event (safety_reason_
+  // keeps the reason of the last change). Returns whether the event was accepted.
+  bool apply(SafetyEvent event);
+  bool answering() const { return safety_.link == Link::kAnswering; }
   void updateTimeouts(double now_s);
   bool commandFresh(double now_s) const;
   bool autoEnableDue(double now_s) const;
@@ -258,18 +265,27 @@ class DriverCore {
   std::uint32_t startRequest(protocol::FrameType type);
   std::size_t send(const protocol::Payload& payload, double now_s, std::uint8_t* out,
                    std::size_t capacity);
-  void loseDevice();
+  // poll()'s parts; each returns the bytes it wrote to out.
+  std::size_t sendRequestFrame(double now_s, std::uint8_t* out, std::size_t capacity);
+  std::size_t sendTorque(double now_s, std::uint8_t* out, std::size_t capacity);
+  std::size_t sendZeroOrHeartbeat(double now_s, std::uint8_t* out, std::size_t capacity);
+  // The port closed or the device timed out: torque zero, the pending request failed.
+  void loseDevice(SafetyEvent event);
 
   DriverConfig config_;
   protocol::Encoder encoder_;
   protocol::Decoder decoder_{protocol::Direction::kDeviceToHost};
 
+  // The safety state (driver_state.h): the link and the host's intent for the amplifier.
+  SafetyState safety_;
+  const char* safety_reason_ = "";
+
   // link
-  bool port_open_ = false;
-  bool device_alive_ = false;
   bool send_delimiter_ = false;
   double last_state_s_ = 0.0;
   double last_tx_s_ = -1e9;
+  // auto_enable sends Enable once per episode: re-armed when the device answers again and when
+  // the amplifier went off by itself.
   bool auto_enable_done_ = false;
 
   // device's latest report
@@ -287,12 +303,7 @@ class DriverCore {
   bool have_last_cmd_seq_ = false;
   std::uint16_t last_seen_cmd_seq_ = 0;
 
-  // host intent
-  bool want_enabled_ = false;
-  bool host_estop_ = false;
-  // The operator disabled, or an e-stop (the host's or the device's circuit) opened: no
-  // auto_enable until an explicit enable (requestEnable).
-  bool host_off_ = false;
+  // requests
   Request request_;
   std::uint32_t next_request_id_ = 0;
   std::array<std::pair<std::uint32_t, RequestStatus>, 8> history_{};  // the latest requests

@@ -7,10 +7,11 @@
 // and noise, and fault injection (corrupt or drop bytes at a rate, stall, disconnect and come
 // back). Its ground truth goes to ~ground_truth (walker_msgs/WalkerState), ~gait_event and TF
 // (world -> base_link), filled by walker_sim's message library (walker_sim_ros_messages: the
-// simulator's own messages); the driver never uses them.
+// simulator's own messages); the driver never uses them. The pseudo-terminal is waited on, read
+// and reopened by SerialLink (serial_link.h), the driver's own link; the parameters are read by
+// emulator_options.cpp.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
-#include <poll.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 #include <std_srvs/SetBool.h>
@@ -20,7 +21,6 @@
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/WalkerState.h>
 #include <walker_ros_utils/master_watch.h>
-#include <walker_ros_utils/param_checks.h>
 
 #include <atomic>
 #include <chrono>
@@ -31,151 +31,24 @@
 #include <thread>
 #include <vector>
 
-#include "emulator_params.h"
+#include "emulator_options.h"
 #include "walker_driver/device_logic.h"
 #include "walker_driver/emulated_robot.h"
-#include "walker_driver/serial_port.h"
-#include "walker_sim/constants.h"
+#include "walker_driver/serial_link.h"
 #include "walker_sim/ros/ros_messages.h"
 #include "walker_sim/ros/world_geometry.h"
-#include "walker_sim/urdf_loader.h"
 
 namespace walker_driver {
 namespace {
-
-using walker_sim::kPi;
 
 double steadyNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-enum class FaultDirection { kBoth, kToHost, kToDevice };
+// A failed opening of the pseudo-terminal is tried again this much later.
+constexpr double kReopenRetryS = 0.5;
 
 }  // namespace
-
-// What the parameters (emulatorParams(), emulator_params.h: names, defaults, ranges) give.
-struct EmulatorOptions {
-  std::string link;  // symlink to the slave; empty: none
-  double state_rate_hz = 0.0;
-  int ground_truth_decimation = 1;  // ground truth every this many state ticks
-  double tf_rate_hz = 0.0;
-  std::string urdf_file;
-  std::string robot_description_param;
-  double slope_deg = 0.0;
-  double heel_strike_velocity_factor = 0.0;
-  bool auto_reset = false;
-  double auto_reset_delay_s = 0.0;
-  // The operator holds the robot in its start pose until the amplifier is enabled and the
-  // first TorqueCommand arrives, then lets go (as walker_sim's wait_for_command).
-  bool hold_until_enabled = true;
-  EmulatedRobotOptions robot;
-  DeviceConfig device;
-  double state_latency_s = 0.0;
-  double command_latency_s = 0.0;
-  double corrupt_byte_rate = 0.0;
-  double drop_byte_rate = 0.0;
-  FaultDirection fault_direction = FaultDirection::kBoth;
-  double disconnect_duration_s = 0.0;
-  double stall_duration_s = 0.0;
-  std::string world_frame;
-  std::string base_frame;
-};
-
-bool loadEmulatorOptions(ros::NodeHandle& pnh, EmulatorOptions* o, walker_sim::WalkerParameters* w,
-                         std::string* error) {
-  using walker_ros_utils::ParamChecker;
-  const walker_ros_utils::ParamTable& table = emulatorParams();
-  auto spec = [&table](const char* name) -> const walker_ros_utils::ParamSpec& {
-    return walker_ros_utils::findParam(table, name);
-  };
-  ros::NodeHandle nh;
-  ParamChecker p(pnh);
-  o->link = p.text(spec("link"));
-  (void)p.text(spec("port"));  // an output (the slave's path, set at each opening): not read
-  o->state_rate_hz = p.number(spec("state_rate"));
-  const double gt_rate = p.number(spec("ground_truth_rate"), o->state_rate_hz);
-  o->ground_truth_decimation =
-      std::max(1, static_cast<int>(std::lround(o->state_rate_hz / gt_rate)));
-  o->tf_rate_hz = p.number(spec("tf_rate"));
-  o->urdf_file = p.text(spec("urdf_file"));
-  o->robot_description_param = p.text(spec("robot_description_param"));
-  o->slope_deg = p.number(spec("slope_deg"));
-  o->heel_strike_velocity_factor = p.number(spec("heel_strike_velocity_factor"));
-  o->auto_reset = p.boolean(spec("auto_reset"));
-  o->auto_reset_delay_s = p.number(spec("auto_reset_delay"));
-  o->hold_until_enabled = p.boolean(spec("hold_until_enabled"));
-  EmulatedRobotOptions& r = o->robot;
-  r.integration_step_s = p.number(spec("integration_step"));
-  const double tick = 1.0 / o->state_rate_hz;
-  if (p.ok() &&
-      std::fabs(std::round(tick / r.integration_step_s) * r.integration_step_s - tick) > 1e-9) {
-    p.fail("integration_step",
-           "must divide the state period 1/~state_rate = " + std::to_string(tick) + " s");
-  }
-  r.initial_step_length_m = p.number(spec("initial_step_length"));
-  const std::string stance = p.choice(spec("initial_stance"));
-  r.initial_stance = stance == "outer" ? walker_sim::Leg::kOuter : walker_sim::Leg::kInner;
-  r.initial_omega_ratio = p.number(spec("initial_omega_ratio"));
-  r.motor_counts_per_rev = p.number(spec("motor_counts_per_rev"));
-  r.gear_ratio = p.number(spec("gear_ratio"));
-  r.knee_counts_per_rev = p.number(spec("knee_counts_per_rev"));
-  const char* pose_names[3] = {"hip_counts_at_pose", "inner_knee_counts_at_pose",
-                               "outer_knee_counts_at_pose"};
-  for (int j = 0; j < 3; ++j) {
-    r.counts_at_pose[j] = p.integer(spec(pose_names[j]));
-  }
-  r.torque_constant_nm_per_a = p.number(spec("torque_constant"));
-  r.motor_peak_torque_nm = p.number(spec("motor_peak_torque"));
-  r.encoder_noise_counts = p.number(spec("encoder_noise"));
-  r.current_noise_ma = p.number(spec("current_noise"));
-  r.seed = static_cast<unsigned>(p.integer(spec("seed")));
-  o->device.current_limit_ma = static_cast<std::int16_t>(p.integer(spec("current_limit")));
-  o->device.watchdog_timeout_us =
-      static_cast<std::uint32_t>(std::lround(1e6 * p.number(spec("watchdog_timeout"))));
-  o->state_latency_s = p.number(spec("state_latency"));
-  o->command_latency_s = p.number(spec("command_latency"));
-  o->corrupt_byte_rate = p.number(spec("corrupt_byte_rate"));
-  o->drop_byte_rate = p.number(spec("drop_byte_rate"));
-  const std::string dir = p.choice(spec("fault_direction"));
-  o->fault_direction = dir == "to_host"     ? FaultDirection::kToHost
-                       : dir == "to_device" ? FaultDirection::kToDevice
-                                            : FaultDirection::kBoth;
-  o->disconnect_duration_s = p.number(spec("disconnect_duration"));
-  o->stall_duration_s = p.number(spec("stall_duration"));
-  o->world_frame = p.text(spec("world_frame"));
-  o->base_frame = p.text(spec("base_frame"));
-
-  if (p.ok()) {
-    try {
-      if (!o->urdf_file.empty()) {
-        *w = walker_sim::loadWalkerFromUrdfFile(o->urdf_file);
-      } else {
-        std::string urdf;
-        if (!nh.getParam(o->robot_description_param, urdf)) {
-          p.fail(o->robot_description_param,
-                 "(the URDF of the robot to emulate) is not set and ~urdf_file is empty; "
-                 "walker_launch common.launch loads it");
-        } else {
-          *w = walker_sim::loadWalkerFromUrdfString(urdf);
-        }
-      }
-    } catch (const std::exception& e) {
-      p.fail(o->urdf_file.empty() ? o->robot_description_param : "urdf_file",
-             std::string("is not a usable walker URDF: ") + e.what());
-    }
-    w->slope_rad = o->slope_deg * kPi / 180.0;
-    w->heel_strike_velocity_factor = o->heel_strike_velocity_factor;
-    const std::string why = walker_sim::validate(*w);
-    if (p.ok() && !why.empty()) {
-      p.fail("slope_deg", "gives a walker the core rejects: " + why);
-    }
-  }
-  for (const auto& name : p.unknownParameters()) {
-    ROS_WARN("walker_emulator: unknown parameter %s (ignored; a typo?)", name.c_str());
-  }
-  *error = p.errorText();
-  return p.ok();
-}
 
 class EmulatorNode {
  public:
@@ -187,6 +60,8 @@ class EmulatorNode {
         robot_(parameters, options.robot),
         world_(robot_.model()),
         device_(options.device),
+        pty_end_(options.link),
+        link_(&pty_end_, kReopenRetryS),
         rng_(options.robot.seed + 17u),
         updater_(nh, pnh) {}
 
@@ -197,9 +72,38 @@ class EmulatorNode {
     truth_pub_ = pnh_.advertise<walker_msgs::WalkerState>("ground_truth", 100);
     event_pub_ = pnh_.advertise<walker_msgs::GaitEvent>("gait_event", 100);
     robot_.simulator().onEvent([this](const walker_sim::GaitEventRecord& r) { publishEvent(r); });
-    if (!openPty(error)) {
+    if (!link_.open(steadyNow(), error)) {
       return false;
     }
+    onLinkOpened();
+    advertiseServices();
+    updater_.setHardwareID("walker emulator");
+    updater_.add("device", this, &EmulatorNode::diagnose);
+    diag_timer_ = nh_.createSteadyTimer(
+        ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) { updater_.update(); });
+    held_ = options_.hold_until_enabled;
+    running_ = true;
+    loop_ = std::thread([this] { run(); });
+    return true;
+  }
+
+  void stop() {
+    if (running_.exchange(false)) {
+      loop_.join();
+    }
+    link_.close();
+    if (!options_.link.empty()) {
+      ::unlink(options_.link.c_str());
+    }
+  }
+
+ private:
+  struct Delayed {
+    double release_s;
+    std::vector<std::uint8_t> bytes;
+  };
+
+  void advertiseServices() {
     services_.push_back(
         pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
             "disconnect", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -243,49 +147,18 @@ class EmulatorNode {
               res.message = req.data ? "amplifier alarm active" : "amplifier alarm cleared";
               return true;
             }));
-    updater_.setHardwareID("walker emulator");
-    updater_.add("device", this, &EmulatorNode::diagnose);
-    diag_timer_ = nh_.createSteadyTimer(
-        ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) { updater_.update(); });
-    held_ = options_.hold_until_enabled;
-    running_ = true;
-    loop_ = std::thread([this] { run(); });
-    return true;
   }
 
-  void stop() {
-    if (running_.exchange(false)) {
-      loop_.join();
-    }
-    pty_.close();
-    if (!options_.link.empty()) {
-      ::unlink(options_.link.c_str());
-    }
-  }
-
- private:
-  struct Delayed {
-    double release_s;
-    std::vector<std::uint8_t> bytes;
-  };
-
-  bool openPty(std::string* error) {
-    if (!pty_.open(error)) {
-      return false;
-    }
-    if (!options_.link.empty() && !replaceSymlink(pty_.slavePath(), options_.link, error)) {
-      pty_.close();
-      return false;
-    }
+  // A new pseudo-terminal (at the start, or after ~disconnect): the device starts afresh on it.
+  void onLinkOpened() {
     device_.onLinkReset();
     link_up_ = true;
-    pnh_.setParam("port", pty_.slavePath());
+    pnh_.setParam("port", pty_end_.slavePath());
     std_msgs::String m;
-    m.data = options_.link.empty() ? pty_.slavePath() : options_.link;
+    m.data = options_.link.empty() ? pty_end_.slavePath() : options_.link;
     port_pub_.publish(m);
-    ROS_INFO("walker_emulator: device on %s%s", pty_.slavePath().c_str(),
+    ROS_INFO("walker_emulator: device on %s%s", pty_end_.slavePath().c_str(),
              options_.link.empty() ? "" : (" (link " + options_.link + ")").c_str());
-    return true;
   }
 
   bool injectFaults(bool to_host) const {
@@ -330,11 +203,12 @@ class EmulatorNode {
   }
 
   void rawWrite(const std::uint8_t* data, std::size_t n) {
-    if (!pty_.isOpen() || stalled_) {
+    if (!link_.isOpen() || stalled_) {
       return;
     }
-    const ssize_t w = ::write(pty_.masterFd(), data, n);
-    if (w < static_cast<ssize_t>(n)) {
+    std::string unused;  // the device's end is never lost (PseudoTerminalEnd)
+    const long w = pty_end_.write(data, n, &unused);
+    if (w < static_cast<long>(n)) {
       ++bytes_unsent_;  // nobody reads the slave: its buffer is full
     }
   }
@@ -367,13 +241,12 @@ class EmulatorNode {
   }
 
   void handleRequests(double now) {
-    if (request_disconnect_.exchange(false) && pty_.isOpen()) {
-      pty_.close();
+    if (request_disconnect_.exchange(false) && link_.isOpen()) {
+      link_.closeFor(now, options_.disconnect_duration_s);
       link_up_ = false;
       if (!options_.link.empty()) {
         ::unlink(options_.link.c_str());
       }
-      reopen_at_ = now + options_.disconnect_duration_s;
       ++disconnects_;
       ROS_WARN("walker_emulator: disconnected (pseudo-terminal closed) for %.2f s",
                options_.disconnect_duration_s);
@@ -398,19 +271,27 @@ class EmulatorNode {
     if (alarm >= 0) {
       device_.setFaultCause(protocol::fault::kAmplifierAlarm, alarm == 1);
     }
-    if (!pty_.isOpen() && reopen_at_ >= 0.0 && now >= reopen_at_) {
-      std::string error;
-      if (openPty(&error)) {
-        reopen_at_ = -1.0;
-      } else {
-        ROS_ERROR_THROTTLE(1.0, "walker_emulator: cannot reopen the pseudo-terminal: %s",
-                           error.c_str());
-        reopen_at_ = now + 0.5;
-      }
-    }
+    reopenIfDue(now);
     if (stalled_ && now >= stall_until_) {
       stalled_ = false;
       ROS_INFO("walker_emulator: link stall over");
+    }
+  }
+
+  // After ~disconnect: a new pseudo-terminal when disconnect_duration is over (a failed try
+  // again every kReopenRetryS).
+  void reopenIfDue(double now) {
+    std::string error;
+    switch (link_.openIfDue(now, &error)) {
+      case SerialLink::Opening::kOpened:
+        onLinkOpened();
+        break;
+      case SerialLink::Opening::kFailed:
+        ROS_ERROR_THROTTLE(1.0, "walker_emulator: cannot reopen the pseudo-terminal: %s",
+                           error.c_str());
+        break;
+      case SerialLink::Opening::kNone:
+        break;
     }
   }
 
@@ -419,68 +300,22 @@ class EmulatorNode {
     t0_ = steadyNow();
     std::uint64_t k = 0;  // ticks done
     double next_tick = t0_ + tick;
-    std::vector<std::uint8_t> rx(4096);
-    std::uint8_t frame[2 * protocol::kMaxWireFrameSize];
     while (running_) {
       double now = steadyNow();
       handleRequests(now);
       double wake = next_tick;
       if (!to_host_.empty()) wake = std::min(wake, to_host_.front().release_s);
       if (!to_device_.empty()) wake = std::min(wake, to_device_.front().release_s);
-      const double wait = std::clamp(wake - now, 0.0, 0.01);
-      timespec ts;
-      ts.tv_sec = 0;
-      ts.tv_nsec = static_cast<long>(wait * 1e9);
-      pollfd fd{pty_.isOpen() && !stalled_ ? pty_.masterFd() : -1, POLLIN, 0};
-      ppoll(&fd, 1, &ts, nullptr);
+      const SerialLink::Events events = link_.wait(now, wake, 0.01, !stalled_);
       now = steadyNow();
-      if (fd.fd >= 0 && (fd.revents & POLLIN)) {
-        for (;;) {
-          const ssize_t n = ::read(pty_.masterFd(), rx.data(), rx.size());
-          if (n <= 0) break;
-          bytes_from_host_ += static_cast<std::uint64_t>(n);
-          last_host_bytes_s_ = now;
-          const std::size_t m = inject(rx.data(), static_cast<std::size_t>(n), false);
-          if (options_.command_latency_s > 0.0) {
-            to_device_.push_back({now + options_.command_latency_s,
-                                  std::vector<std::uint8_t>(rx.begin(), rx.begin() + m)});
-          } else if (m > 0) {
-            fromHost(rx.data(), m, now);
-          }
-          if (static_cast<std::size_t>(n) < rx.size()) break;
-        }
+      if (events.readable) {
+        readFromHost(now);
       }
-      while (!to_device_.empty() && to_device_.front().release_s <= now) {
-        Delayed d = std::move(to_device_.front());
-        to_device_.pop_front();
-        fromHost(d.bytes.data(), d.bytes.size(), now);
-      }
-      while (!to_host_.empty() && to_host_.front().release_s <= now) {
-        rawWrite(to_host_.front().bytes.data(), to_host_.front().bytes.size());
-        to_host_.pop_front();
-      }
+      releaseDelayed(now);
       if (now < next_tick) {
         continue;
       }
-      // A state tick: watchdog, physics to now, sample, send, ground truth.
-      const std::uint32_t now_us = deviceUs(now);
-      advancePhysics(now);
-      device_.tick(now_us);
-      ++k;
-      if (pty_.isOpen() && !stalled_) {
-        const DeviceSample sample = robot_.sample(device_.appliedCurrentMa());
-        const std::size_t n = device_.makeState(now_us, sample, frame, sizeof(frame));
-        writeToHost(frame, n, now);
-      }
-      if (k % static_cast<std::uint64_t>(options_.ground_truth_decimation) == 0) {
-        publishTruth();
-      }
-      if (options_.tf_rate_hz > 0.0 && now - last_tf_s_ >= 1.0 / options_.tf_rate_hz) {
-        last_tf_s_ = now;
-        publishTf();
-      }
-      checkFall(now);
-      held_flag_ = held_;
+      stateTick(now, ++k);
       next_tick += tick;
       if (now - next_tick > 0.05) {  // far behind (the machine is busy): skip, do not race
         const double skipped = std::floor((now - next_tick) / tick);
@@ -488,6 +323,60 @@ class EmulatorNode {
         next_tick += skipped * tick;
       }
     }
+  }
+
+  // The host's bytes, through the fault injection, to the device now or after command_latency.
+  void readFromHost(double now) {
+    std::string unused;  // the device's end is never lost (PseudoTerminalEnd)
+    link_.readAll(
+        now,
+        [this, now](std::uint8_t* data, std::size_t n) {
+          bytes_from_host_ += static_cast<std::uint64_t>(n);
+          last_host_bytes_s_ = now;
+          const std::size_t m = inject(data, n, false);
+          if (options_.command_latency_s > 0.0) {
+            to_device_.push_back(
+                {now + options_.command_latency_s, std::vector<std::uint8_t>(data, data + m)});
+          } else if (m > 0) {
+            fromHost(data, m, now);
+          }
+        },
+        &unused);
+  }
+
+  // The bytes whose latency is over, both ways.
+  void releaseDelayed(double now) {
+    while (!to_device_.empty() && to_device_.front().release_s <= now) {
+      Delayed d = std::move(to_device_.front());
+      to_device_.pop_front();
+      fromHost(d.bytes.data(), d.bytes.size(), now);
+    }
+    while (!to_host_.empty() && to_host_.front().release_s <= now) {
+      rawWrite(to_host_.front().bytes.data(), to_host_.front().bytes.size());
+      to_host_.pop_front();
+    }
+  }
+
+  // A state tick (the k-th): watchdog, physics to now, sample, send, ground truth.
+  void stateTick(double now, std::uint64_t k) {
+    const std::uint32_t now_us = deviceUs(now);
+    advancePhysics(now);
+    device_.tick(now_us);
+    if (link_.isOpen() && !stalled_) {
+      std::uint8_t frame[2 * protocol::kMaxWireFrameSize];
+      const DeviceSample sample = robot_.sample(device_.appliedCurrentMa());
+      const std::size_t n = device_.makeState(now_us, sample, frame, sizeof(frame));
+      writeToHost(frame, n, now);
+    }
+    if (k % static_cast<std::uint64_t>(options_.ground_truth_decimation) == 0) {
+      publishTruth();
+    }
+    if (options_.tf_rate_hz > 0.0 && now - last_tf_s_ >= 1.0 / options_.tf_rate_hz) {
+      last_tf_s_ = now;
+      publishTf();
+    }
+    checkFall(now);
+    held_flag_ = held_;
   }
 
   void checkFall(double now) {
@@ -574,7 +463,8 @@ class EmulatorNode {
   EmulatedRobot robot_;              // loop thread
   walker_sim::WorldGeometry world_;  // on robot_'s model
   DeviceLogic device_;               // loop thread
-  PseudoTerminal pty_;               // loop thread
+  PseudoTerminalEnd pty_end_;        // loop thread, through link_
+  SerialLink link_;                  // loop thread
   std::mt19937 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   std::uniform_int_distribution<int> byte_{0, 254};
@@ -592,7 +482,6 @@ class EmulatorNode {
   bool held_ = true;  // loop thread
   std::atomic<bool> held_flag_{true};
   double stall_until_ = 0.0;
-  double reopen_at_ = -1.0;
   double t0_ = 0.0;
   double last_tf_s_ = 0.0;
   double fell_at_ = -1.0;

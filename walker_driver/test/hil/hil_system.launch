@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The system under test of the hardware-in-the-loop rostests: walker_launch hardware.launch
+<!-- The system under test of the hardware-in-the-loop rostests: launch/hardware.launch
      emulated:=true (emulator, driver, robot_description, robot_state_publisher) and the unchanged
      controller (walker_control_node with its own config/controller.yaml and theta3_source:
      estimate), started here rather than by common.launch so that a test can kill it (not
@@ -17,7 +17,7 @@
   <arg name="stance" default="inner"/>
   <arg name="rt" default="$(find walker_driver)/scripts/rt_exec 40" doc="a launch prefix for the emulator, the driver and the controller"/>
 
-  <include file="$(find walker_launch)/launch/hardware.launch">
+  <include file="$(find walker_driver)/launch/hardware.launch">
     <arg name="emulated" value="true"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="k" value="$(arg k)"/>

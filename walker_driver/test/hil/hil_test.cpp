@@ -1,6 +1,6 @@
 // walker_driver_hil_test: the test node of the hardware-in-the-loop rostests (test/hil/*.test,
 // one .test per behaviour, each picking its case with --gtest_filter and carrying its own time
-// limit). The system under test is walker_launch hardware.launch emulated:=true: the emulator
+// limit). The system under test is launch/hardware.launch emulated:=true: the emulator
 // on a pseudo-terminal, the driver, and the unchanged controller. The test observes the
 // emulator's ground truth (~ground_truth, ~gait_event: the device's view, which the driver never
 // uses), /joint_states, walker/hip_torque and /diagnostics, and calls the services. Every wait

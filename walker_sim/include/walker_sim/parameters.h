@@ -35,10 +35,20 @@ struct LegParameters {
 struct WalkerParameters {
   std::array<LegParameters, 2> legs;  // indexed by Leg
   double hip_damping_nms = 0.0;       // viscous, on the relative hip rate
-  double slope_rad = 0.0;             // floor inclination; > 0 descends in the walking direction
+  // Coulomb friction of the hip's gear train, regularized: -F tanh(rate / scale) on the relative
+  // hip rate (docs/model.md: the scale keeps the equations smooth for the adaptive integrator).
+  double hip_friction_nm = 0.0;
+  double hip_friction_rate_scale_radps = 0.01;
+  // The hip motor's rotor, seen through its gear: kinetic energy 1/2 n^2 J_r (relative hip rate)^2.
+  double rotor_inertia_kgm2 = 0.0;  // J_r, the rotor's own (the motor's data sheet)
+  double hip_gear_ratio = 10.0;     // n: rotor turns per hip turn (the robot's 1:10)
+  double slope_rad = 0.0;           // floor inclination; > 0 descends in the walking direction
   double heel_strike_velocity_factor = 1.0;  // Section 5.3's 0.94; 1 = the analytical model
   double gravity_mps2 = 9.81;
 
+  double reflectedRotorInertia() const {
+    return hip_gear_ratio * hip_gear_ratio * rotor_inertia_kgm2;
+  }
   const LegParameters& leg(Leg which) const { return legs[index(which)]; }
   LegParameters& leg(Leg which) { return legs[index(which)]; }
 

@@ -1,7 +1,9 @@
 // Builds the walker's parameters from its URDF (walker_description/urdf/*.urdf or any URDF of the
 // same tree, docs/conventions.md): the outer pair summed into one planar leg, lengths from the
 // joint origins, centres of mass projected on the leg axis, pitch inertias about the centre of
-// mass, knee offsets from the knee joints' lower limits, damping from <dynamics>.
+// mass, knee offsets from the knee joints' lower limits, the hip's and the knees' damping and the
+// hip's friction from <dynamics> (knee friction is refused: the model has none). The URDF has no
+// place for the hip motor's rotor inertia and gear ratio: they stay at their defaults.
 #pragma once
 
 #include <stdexcept>

@@ -72,7 +72,13 @@ class WalkerModel {
   Vector3 accelerations(Leg stance, Phase phase, const Vector3& theta, const Vector3& omega,
                         double hip_torque_nm) const;
 
+  // Includes the hip rotor's rotorKineticEnergy.
   double kineticEnergy(Leg stance, const Vector3& theta, const Vector3& omega) const;
+  double rotorKineticEnergy(const Vector3& omega) const;
+  // The rate at which the hip and knee dampers and the hip friction remove energy (>= 0).
+  double dissipatedPower(Leg stance, const Vector3& omega) const;
+  // The regularized Coulomb torque that opposes a relative hip rate.
+  double hipFrictionTorque(double hip_rate_radps) const;
   // Relative to the stance foot; add footPotentialEnergy for the slope's share.
   double potentialEnergy(Leg stance, const Vector3& theta) const;
   double footPotentialEnergy(double stance_foot_m) const;
@@ -139,6 +145,8 @@ class WalkerModel {
     double swing_knee_damping;
     double sin_stance_offset, cos_stance_offset;
     double stance_knee_coupling_cos, stance_knee_coupling_sin, stance_leg_inertia;
+    double swing_thigh_inertia;  // both include the hip rotor's reflected inertia
+    double hip_rotor_coupling;
   };
   struct Terms;
   struct Trig  // sines and cosines of the four body angles

@@ -201,22 +201,64 @@ void describeLimitCycle(GaitSystem& system, const LimitCycleOptions& options, Li
   }
 }
 
+namespace {
+// The Newton residual f = P(z) - z of the step map P, one map evaluation counted in c; false
+// (with what stopped the walker in *why when given) when the map fails or f is not finite.
+bool stepMapResidual(GaitSystem& system, const Section& z, LimitCycle* c, Section* f,
+                     EventType* why) {
+  const StepMapResult r = system.map(z);
+  ++c->map_evaluations;
+  if (!r.ok) {
+    if (why) *why = r.failure;
+    return false;
+  }
+  *f = r.x - z;
+  return f->allFinite();
+}
+
+// Newton's matrix DP - I at x, DP by central differences (8 map evaluations).
+bool newtonMatrix(GaitSystem& system, const Section& x, double fd_step, LimitCycle* c,
+                  SectionJacobian* a) {
+  SectionJacobian j;
+  c->map_evaluations += 8;
+  if (!system.jacobianCentral(x, fd_step, &j)) return false;
+  *a = j - SectionJacobian::Identity();
+  return true;
+}
+
+// The Newton step -A^-1 f, cut to at most 0.3 in the max norm; false when it is not finite.
+bool newtonStep(const SectionJacobian& a, const Section& f, Section* dx) {
+  *dx = -a.partialPivLu().solve(f);
+  if (!dx->allFinite()) return false;
+  const double size = dx->lpNorm<Eigen::Infinity>();
+  if (size > 0.3) *dx *= 0.3 / size;
+  return true;
+}
+
+// Backtracking: the first of x + dx, x + dx/2, ... (8 tries) whose residual is below r.
+bool backtrack(GaitSystem& system, const Section& x, const Section& dx, double r, LimitCycle* c,
+               Section* xn, Section* fn) {
+  double lambda = 1.0;
+  for (int ls = 0; ls < 8; ++ls, lambda *= 0.5) {
+    *xn = x + lambda * dx;
+    if (stepMapResidual(system, *xn, c, fn, nullptr) && fn->lpNorm<Eigen::Infinity>() < r)
+      return true;
+  }
+  return false;
+}
+
+// Broyden's rank-one update of A after the step s = xn - x, which changed the residual by y.
+void broydenUpdate(const Section& s, const Section& y, SectionJacobian* a) {
+  *a += ((y - *a * s) * s.transpose()) / s.squaredNorm();
+}
+}  // namespace
+
 LimitCycle solveLimitCycle(GaitSystem& system, const Section& seed, const LimitCycleOptions& o) {
   LimitCycle c;
   Section x = seed;
-  auto eval = [&](const Section& z, Section* f, EventType* why) {
-    const StepMapResult r = system.map(z);
-    ++c.map_evaluations;
-    if (!r.ok) {
-      if (why) *why = r.failure;
-      return false;
-    }
-    *f = r.x - z;
-    return f->allFinite();
-  };
   Section f;
   EventType why = EventType::kHeelStrike;
-  if (!eval(x, &f, &why)) {
+  if (!stepMapResidual(system, x, &c, &f, &why)) {
     c.failure = std::string("the step map fails at the seed: ") + eventName(why);
     return c;
   }
@@ -235,34 +277,19 @@ LimitCycle solveLimitCycle(GaitSystem& system, const Section& seed, const LimitC
       return c;
     }
     if (!have_a) {
-      SectionJacobian j;
-      c.map_evaluations += 8;
-      if (!system.jacobianCentral(x, o.fd_step, &j)) {
+      if (!newtonMatrix(system, x, o.fd_step, &c, &a)) {
         c.failure = "the step map fails next to the iterate (no Jacobian)";
         return c;
       }
-      a = j - SectionJacobian::Identity();
       have_a = true;
       fresh = true;
     }
-    Section dx = -a.partialPivLu().solve(f);
-    if (!dx.allFinite()) {
+    Section dx, xn, fn;
+    if (!newtonStep(a, f, &dx)) {
       c.failure = "singular Jacobian";
       return c;
     }
-    const double size = dx.lpNorm<Eigen::Infinity>();
-    if (size > 0.3) dx *= 0.3 / size;
-    bool accepted = false;
-    Section xn, fn;
-    double lambda = 1.0;
-    for (int ls = 0; ls < 8; ++ls, lambda *= 0.5) {
-      xn = x + lambda * dx;
-      if (eval(xn, &fn, nullptr) && fn.lpNorm<Eigen::Infinity>() < r) {
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) {
+    if (!backtrack(system, x, dx, r, &c, &xn, &fn)) {
       if (!fresh) {
         have_a = false;  // a stale Broyden matrix: recompute and retry
         continue;
@@ -271,9 +298,7 @@ LimitCycle solveLimitCycle(GaitSystem& system, const Section& seed, const LimitC
       return c;
     }
     if (o.broyden) {
-      const Section s = xn - x;
-      const Section y = fn - f;
-      a += ((y - a * s) * s.transpose()) / s.squaredNorm();
+      broydenUpdate(xn - x, fn - f, &a);
       fresh = false;
     } else
       have_a = false;

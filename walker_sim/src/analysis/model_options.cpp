@@ -10,14 +10,8 @@
 
 #include "walker_control/xml_limits.h"
 #include "walker_sim/constants.h"
+#include "walker_sim/package_files.h"
 #include "walker_sim/urdf_loader.h"
-
-#ifndef WALKER_DESCRIPTION_SOURCE_DIR
-#define WALKER_DESCRIPTION_SOURCE_DIR ""
-#endif
-#ifndef WALKER_DESCRIPTION_INSTALL_DIR
-#define WALKER_DESCRIPTION_INSTALL_DIR ""
-#endif
 
 namespace walker_sim {
 namespace analysis {
@@ -33,19 +27,22 @@ bool exists(const std::string& path) {
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
+
+std::string joinSearched(const std::vector<std::string>& dirs) {
+  std::string text;
+  for (const std::string& dir : dirs) text += (text.empty() ? "" : ", ") + dir;
+  return text.empty() ? "nothing" : text;
+}
 }  // namespace
 
-std::string findDescriptionUrdf(const std::string& file_name) {
-  std::vector<std::string> dirs;
-  if (const char* env = std::getenv("WALKER_DESCRIPTION_DIR")) dirs.push_back(env);
-  dirs.push_back(WALKER_DESCRIPTION_SOURCE_DIR);
-  dirs.push_back(WALKER_DESCRIPTION_INSTALL_DIR);
-  for (const std::string& dir : dirs) {
-    if (dir.empty()) continue;
-    const std::string path = dir + "/urdf/" + file_name;
+std::string findDescriptionUrdf(const std::string& file_name, std::vector<std::string>* searched) {
+  const char* env = std::getenv("WALKER_DESCRIPTION_DIR");
+  if (env && *env) {
+    if (searched) searched->push_back(env);
+    const std::string path = std::string(env) + "/urdf/" + file_name;
     if (exists(path)) return path;
   }
-  return "";
+  return findPackageFile("walker_description", "urdf/" + file_name, searched);
 }
 
 namespace {
@@ -71,11 +68,13 @@ GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
     m.parameters = WalkerParameters::paperUniform();
     m.name = "uniform (Table 1, gamma3 = 0.15)";
   } else if (spec.model == "robot") {
-    const std::string path = findDescriptionUrdf("walker.urdf");
-    require(
-        !path.empty(),
-        "--model robot: walker_description/urdf/walker.urdf not found; set WALKER_DESCRIPTION_DIR "
-        "to the walker_description folder or pass --urdf PATH");
+    std::vector<std::string> searched;
+    const std::string path = findDescriptionUrdf("walker.urdf", &searched);
+    require(!path.empty(),
+            "--model robot: walker_description/urdf/walker.urdf not found; set "
+            "WALKER_DESCRIPTION_DIR to the walker_description folder or pass --urdf PATH "
+            "(searched: " +
+                joinSearched(searched) + ")");
     m.parameters = loadWalkerFromUrdfFile(path);
     m.name = "robot (Table 2 after improvement, " + path + ")";
     *robot_like = true;
@@ -130,6 +129,22 @@ void applyOverrides(const ModelSpec& spec, WalkerParameters* model) {
   }
 }
 
+// The per-leg knee options and the hip's; the model's validate() checks the ranges.
+void applyJointOverrides(const ModelSpec& spec, WalkerParameters* p) {
+  const auto set = [](double value, double scale, double* field) {
+    if (!std::isnan(value)) *field = value * scale;
+  };
+  set(spec.inner_knee_offset_deg, kDeg, &p->leg(Leg::kInner).knee_offset_rad);
+  set(spec.outer_knee_offset_deg, kDeg, &p->leg(Leg::kOuter).knee_offset_rad);
+  set(spec.inner_knee_damping_nms, 1.0, &p->leg(Leg::kInner).knee_damping_nms);
+  set(spec.outer_knee_damping_nms, 1.0, &p->leg(Leg::kOuter).knee_damping_nms);
+  set(spec.hip_damping_nms, 1.0, &p->hip_damping_nms);
+  set(spec.hip_friction_nm, 1.0, &p->hip_friction_nm);
+  set(spec.hip_friction_rate_scale_radps, 1.0, &p->hip_friction_rate_scale_radps);
+  set(spec.rotor_inertia_kgm2, 1.0, &p->rotor_inertia_kgm2);
+  set(spec.gear_ratio, 1.0, &p->hip_gear_ratio);
+}
+
 void setControl(const ModelSpec& spec, bool robot_like,
                 walker_control::SelfExcitationConfig* control) {
   const double k = std::isnan(spec.k) ? (robot_like ? 3.0 : 6.0) : spec.k;
@@ -156,6 +171,7 @@ GaitModel buildModel(const ModelSpec& spec) {
   bool robot_like = false;
   GaitModel m = loadModel(spec, &robot_like);
   applyOverrides(spec, &m.parameters);
+  applyJointOverrides(spec, &m.parameters);
   setControl(spec, robot_like, &m.control);
   const std::string error = validate(m.parameters);
   if (!error.empty()) throw std::invalid_argument("model parameters: " + error);

@@ -397,11 +397,44 @@ BasinCell classifyStart(GaitSystem& system, const HybridState& start,
   return cell;
 }
 
-BasinResult runBasin(const GaitModel& base, const BasinOptions& o) {
+namespace {
+void checkBasinGrid(const BasinOptions& o) {
   if (o.length_count < 1 || o.rate_count < 1)
     throw std::invalid_argument("basin: the grid needs at least one point on each axis");
   if (!(o.length_from > 0.0) || o.length_to < o.length_from || o.rate_to < o.rate_from)
     throw std::invalid_argument("basin: bad grid bounds");
+}
+
+// Point i of count evenly spaced from a to b (a alone when count is 1).
+double gridPoint(double a, double b, size_t count, size_t i) {
+  return count == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(count - 1);
+}
+
+// Cell i of the grid (row-major, step length outer): the run from paperInitialState with
+// theta1' replaced by the cell's rate.
+BasinCell basinCell(GaitSystem& system, const std::vector<Section>& orbit, const BasinOptions& o,
+                    size_t i) {
+  const size_t li = i / o.rate_count, ri = i % o.rate_count;
+  const double length = gridPoint(o.length_from, o.length_to, o.length_count, li);
+  const double rate = gridPoint(o.rate_from, o.rate_to, o.rate_count, ri);
+  HybridState start;
+  BasinCell cell;
+  try {
+    start = paperInitialState(system.model(), length);
+    start.omega_radps[0] = rate;
+    cell = classifyStart(system, start, orbit, o.max_steps, o.distance);
+  } catch (const std::invalid_argument& e) {
+    cell.outcome = "invalid start";
+  }
+  cell.index = i;
+  cell.step_length_m = length;
+  cell.omega1_radps = rate;
+  return cell;
+}
+}  // namespace
+
+BasinResult runBasin(const GaitModel& base, const BasinOptions& o) {
+  checkBasinGrid(o);
   BasinResult result;
   {
     GaitSystem system(base.parameters, base.control);
@@ -424,9 +457,6 @@ BasinResult runBasin(const GaitModel& base, const BasinOptions& o) {
   const size_t threads = std::max<size_t>(1, o.threads);
   std::vector<std::unique_ptr<GaitSystem>> systems(threads);
   ProgressBar progress("basin", end - begin, o.progress);
-  auto axis = [](double a, double b, size_t count, size_t i) {
-    return count == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(count - 1);
-  };
   // Chunks of cells, handed out dynamically (cells differ a lot in cost).
   const size_t chunk = 16;
   const size_t chunks = (end - begin + chunk - 1) / chunk;
@@ -436,22 +466,7 @@ BasinResult runBasin(const GaitModel& base, const BasinOptions& o) {
                                                      analysisSimulatorOptions(o.tolerance));
     GaitSystem& system = *systems[worker];
     for (size_t i = begin + c * chunk; i < std::min(end, begin + (c + 1) * chunk); ++i) {
-      const size_t li = i / o.rate_count, ri = i % o.rate_count;
-      const double length = axis(o.length_from, o.length_to, o.length_count, li);
-      const double rate = axis(o.rate_from, o.rate_to, o.rate_count, ri);
-      HybridState start;
-      BasinCell cell;
-      try {
-        start = paperInitialState(system.model(), length);
-        start.omega_radps[0] = rate;
-        cell = classifyStart(system, start, orbit, o.max_steps, o.distance);
-      } catch (const std::invalid_argument& e) {
-        cell.outcome = "invalid start";
-      }
-      cell.index = i;
-      cell.step_length_m = length;
-      cell.omega1_radps = rate;
-      result.cells[i - begin] = cell;
+      result.cells[i - begin] = basinCell(system, orbit, o, i);
       progress.advance();
     }
   });

@@ -13,6 +13,53 @@ namespace walker_sim {
 namespace analysis {
 namespace {
 constexpr double kArm = 1e-9;
+using SwingIntegrator = Dopri5<4>;
+using SwingState = SwingIntegrator::State;  // theta2, theta3, omega2, omega3
+
+void checkSwingOptions(const SwingSimOptions& o) {
+  if (!(o.duration_s > 0.0) || !(o.sample_period_s > 0.0))
+    throw std::invalid_argument("swing simulation: duration and sample period must be > 0");
+  if (o.stopper && o.theta3_rad < o.theta2_rad)
+    throw std::invalid_argument(
+        "swing simulation: the knee starts bent past its stopper (theta3 < theta2)");
+}
+
+Dopri5Options swingIntegratorOptions(const SwingSimOptions& o) {
+  Dopri5Options io;
+  io.tolerance = o.tolerance;
+  io.absolute_tolerance = o.tolerance;
+  io.max_step_s = std::min(0.01, o.sample_period_s * 4.0);
+  return io;
+}
+
+// The swing leg's equations of motion: eq. (2) with the knee free, one link with it locked.
+void swingRates(const SwingLegModel& model, bool locked, double torque_nm, const SwingState& y,
+                SwingState* dy) {
+  (*dy)[0] = y[2];
+  (*dy)[1] = y[3];
+  if (locked) {
+    const double a = model.accelerationLocked(y[0]);
+    (*dy)[2] = a;
+    (*dy)[3] = a;
+    return;
+  }
+  const Eigen::Vector2d a = model.accelerationsFree(y.head<2>(), y.tail<2>(), torque_nm);
+  (*dy)[2] = a[0];
+  (*dy)[3] = a[1];
+}
+
+// Plastic knee strike: both links take the mean of their angles and the rate that keeps the leg's
+// angular momentum about the fixed hip; the strike and the energy it loses are counted in out.
+SwingState kneeStrike(const SwingLegModel& model, const SwingState& y, SwingSimulation* out) {
+  const double e_before = model.energy(y.head<2>(), y.tail<2>());
+  const double phi = 0.5 * (y[0] + y[1]);
+  const double rate = model.kneeStrikeRate(y.tail<2>());
+  SwingState after;
+  after << phi, phi, rate, rate;
+  out->energy_lost_at_knee_j += e_before - model.energy(after.head<2>(), after.tail<2>());
+  ++out->knee_strikes;
+  return after;
+}
 }  // namespace
 
 SwingLegParameters SwingLegParameters::fromLeg(const LegParameters& leg, double gravity_mps2) {
@@ -159,6 +206,10 @@ double SwingLegModel::accelerationLocked(double phi) const {
   return -(k11_ + k22_) * std::sin(phi) / (a11_ + 2.0 * a12_ + a22_);
 }
 
+double SwingLegModel::kneeStrikeRate(const Eigen::Vector2d& omega) const {
+  return ((a11_ + a12_) * omega[0] + (a12_ + a22_) * omega[1]) / (a11_ + 2.0 * a12_ + a22_);
+}
+
 double SwingLegModel::stopperTorque(double phi, double phi_rate) const {
   // The shank's equation with theta2 = theta3 = phi: the torque the stopper must apply to it.
   (void)phi_rate;  // the Coriolis terms vanish at beta = 0
@@ -172,34 +223,13 @@ double SwingLegModel::energy(const Eigen::Vector2d& theta, const Eigen::Vector2d
 }
 
 SwingSimulation SwingLegModel::simulate(const SwingSimOptions& o) const {
-  if (!(o.duration_s > 0.0) || !(o.sample_period_s > 0.0))
-    throw std::invalid_argument("swing simulation: duration and sample period must be > 0");
-  if (o.stopper && o.theta3_rad < o.theta2_rad)
-    throw std::invalid_argument(
-        "swing simulation: the knee starts bent past its stopper (theta3 < theta2)");
-  using Integrator = Dopri5<4>;
-  using State = Integrator::State;
+  checkSwingOptions(o);
+  using State = SwingState;
   bool locked = false;
   const double gain = o.gain_nm_per_rad;
   auto torque = [&](const State& y) { return locked ? 0.0 : -gain * y[1]; };
-  auto f = [&](double, const State& y, State* dy) {
-    (*dy)[0] = y[2];
-    (*dy)[1] = y[3];
-    if (locked) {
-      const double a = accelerationLocked(y[0]);
-      (*dy)[2] = a;
-      (*dy)[3] = a;
-      return;
-    }
-    const Eigen::Vector2d a = accelerationsFree(y.head<2>(), y.tail<2>(), torque(y));
-    (*dy)[2] = a[0];
-    (*dy)[3] = a[1];
-  };
-  Dopri5Options io;
-  io.tolerance = o.tolerance;
-  io.absolute_tolerance = o.tolerance;
-  io.max_step_s = std::min(0.01, o.sample_period_s * 4.0);
-  Integrator integrator(io);
+  auto f = [&](double, const State& y, State* dy) { swingRates(*this, locked, torque(y), y, dy); };
+  SwingIntegrator integrator(swingIntegratorOptions(o));
   State y0(o.theta2_rad, o.theta3_rad, o.omega2_radps, o.omega3_radps);
   integrator.reset(f, 0.0, y0);
   bool armed = o.stopper && (o.theta3_rad - o.theta2_rad) > kArm;
@@ -236,23 +266,15 @@ SwingSimulation SwingLegModel::simulate(const SwingSimOptions& o) const {
       continue;
     }
     State y = t_event >= t1 ? yb : dense(t_event);
-    if (!locked) {
-      // Plastic knee strike: the leg's angular momentum about the fixed hip is kept.
-      const double e_before = energy(y.head<2>(), y.tail<2>());
-      const double phi = 0.5 * (y[0] + y[1]);
-      const double rate =
-          ((a11_ + a12_) * y[2] + (a12_ + a22_) * y[3]) / (a11_ + 2.0 * a12_ + a22_);
-      y << phi, phi, rate, rate;
-      out.energy_lost_at_knee_j += e_before - energy(y.head<2>(), y.tail<2>());
-      ++out.knee_strikes;
-      locked = stopperTorque(phi, rate) > 0.0;
-      armed = false;
-      if (!locked) ++out.knee_releases;
-    } else {
+    if (locked) {  // the stopper releases the shank
       locked = false;
-      armed = false;
       ++out.knee_releases;
+    } else {
+      y = kneeStrike(*this, y, &out);
+      locked = stopperTorque(y[0], y[2]) > 0.0;
+      if (!locked) ++out.knee_releases;
     }
+    armed = false;
     integrator.reset(f, t_event, y);
   }
   return out;

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <cstdio>
 
+#include "walker_sim/closed_loop.h"
+
 namespace walker_sim {
 void fillJointState(const WalkerModel& model, const HybridState& state, double hip_torque_nm,
                     sensor_msgs::JointState* msg) {

@@ -1,5 +1,6 @@
 // Every subcommand's --json output parsed back, the report renderers, and the option errors.
 #include <gtest/gtest.h>
+#include <walker_ros_utils/temp_dir.h>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -256,19 +257,9 @@ TEST(Executable, PrintsJsonAndExitsTwoOnBadOptions) {
 }
 
 namespace {
-class TempDir {
+class TempDir : public walker_ros_utils::TempDir {
  public:
-  TempDir() {
-    char pattern[] = "/tmp/walker_analysis_test_XXXXXX";
-    const char* made = mkdtemp(pattern);
-    EXPECT_NE(made, nullptr);
-    path_ = made ? made : "/tmp";
-  }
-  ~TempDir() { std::system(("rm -rf '" + path_ + "'").c_str()); }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
+  TempDir() : walker_ros_utils::TempDir("walker_analysis_test") {}
 };
 
 struct ToolRun {

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""rostest node: walker_launch's walker_roslaunch (and walker_demo, which runs it) exits with the
+"""rostest node: walker_ros_utils' walker_roslaunch (and walker_demo, which runs it) exits with the
 status of a required node that ends with a non-zero one (plain roslaunch exits 0 then): a bad
 parameter (k:=99 stops walker_control with 1), a simulator killed by SIGKILL (128 + 9); a launch
 that ends cleanly (duration:=) or by Ctrl-C still exits 0. Each launch has a master of its own."""
@@ -86,7 +86,7 @@ class Launch:
         shutil.rmtree(self.home, ignore_errors=True)
 
 
-WALKER_ROSLAUNCH = ['rosrun', 'walker_launch', 'walker_roslaunch', 'walker_sim', 'walker_sim.launch']
+WALKER_ROSLAUNCH = ['rosrun', 'walker_ros_utils', 'walker_roslaunch', 'walker_sim', 'walker_sim.launch']
 WALKER_DEMO = ['rosrun', 'walker_sim', 'walker_demo']  # walker_sim.launch
 
 

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "walker_sim/closed_loop.h"
 #include "walker_sim/simulator.h"
-#include "walker_sim/torque_source.h"
 #include "walker_sim/walker_model.h"
 
 namespace walker_sim {

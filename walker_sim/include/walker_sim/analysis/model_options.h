@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <walker_control/self_excitation_law.h>
 
@@ -22,7 +23,17 @@ struct ModelSpec {
   double slope_deg = std::numeric_limits<double>::quiet_NaN();
   double restitution = std::numeric_limits<double>::quiet_NaN();      // heel-strike factor (0.94)
   double knee_offset_deg = std::numeric_limits<double>::quiet_NaN();  // both knee stoppers
-  std::string theta3;                                                 // "", "true" or "estimate"
+  // One leg's knee (after gamma_nms and knee_offset_deg), the hip (docs/model.md); NaN: unchanged.
+  double inner_knee_offset_deg = std::numeric_limits<double>::quiet_NaN();
+  double outer_knee_offset_deg = std::numeric_limits<double>::quiet_NaN();
+  double inner_knee_damping_nms = std::numeric_limits<double>::quiet_NaN();
+  double outer_knee_damping_nms = std::numeric_limits<double>::quiet_NaN();
+  double hip_damping_nms = std::numeric_limits<double>::quiet_NaN();
+  double hip_friction_nm = std::numeric_limits<double>::quiet_NaN();
+  double hip_friction_rate_scale_radps = std::numeric_limits<double>::quiet_NaN();
+  double rotor_inertia_kgm2 = std::numeric_limits<double>::quiet_NaN();  // J_r, the rotor's own
+  double gear_ratio = std::numeric_limits<double>::quiet_NaN();
+  std::string theta3;  // "", "true" or "estimate"
   double max_torque_nm = 20.0;
   // Section 4.3's link changes (NaN: unchanged); the legs become uniform bars when one is set.
   double leg_length_m = std::numeric_limits<double>::quiet_NaN();
@@ -45,9 +56,11 @@ struct GaitModel {
 // Throws std::invalid_argument with a message that names the option and its allowed values.
 GaitModel buildModel(const ModelSpec& spec);
 
-// Where walker_description's URDFs are: $WALKER_DESCRIPTION_DIR/urdf, then the source tree and
-// the install prefix this tool was built with. Empty when none has the file.
-std::string findDescriptionUrdf(const std::string& file_name);
+// Where walker_description's URDFs are: $WALKER_DESCRIPTION_DIR/urdf, then walker_description's
+// urdf/ in a source, devel or install space (walker_sim/package_files.h). Empty when none has
+// the file; `searched` (optional) gets every directory looked in.
+std::string findDescriptionUrdf(const std::string& file_name,
+                                std::vector<std::string>* searched = nullptr);
 
 // Section 4.3's parameter changes, applied to both legs; the links become uniform bars (the
 // paper computes "the center of mass and the moment of inertia ... assuming a uniform mass

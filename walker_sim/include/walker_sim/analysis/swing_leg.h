@@ -110,6 +110,8 @@ class SwingLegModel {
   // Knee locked (theta2 = theta3 = phi): phi'' of the single link, and the stopper's torque on
   // the shank (>= 0 while the stopper holds it; it releases when this falls through zero).
   double accelerationLocked(double phi) const;
+  // Plastic knee strike: the locked leg's rate that keeps its angular momentum about the hip.
+  double kneeStrikeRate(const Eigen::Vector2d& omega) const;
   double stopperTorque(double phi, double phi_rate) const;
   double energy(const Eigen::Vector2d& theta, const Eigen::Vector2d& omega) const;
 

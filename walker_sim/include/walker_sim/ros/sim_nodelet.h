@@ -21,6 +21,10 @@
 // nodelet manager) and crosses to the loop through a RealtimeBuffer; in lockstep mode the loop
 // thread itself serves the command queue while it waits for the answer to its state.
 // Services and diagnostics run on the nodelet's callback queue and take the loop's mutex.
+//
+// What the walker does (the session's states: waiting for a command, walking, fallen, stopped;
+// a pause on top; timeouts, falls, resets) is walker_sim::SimulationSession's, ROS-free. The node
+// paces it, gates the commands, builds and publishes the messages and ends its process.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -51,6 +55,7 @@
 #include "walker_sim/ros/latency_stats.h"
 #include "walker_sim/ros/sim_options.h"
 #include "walker_sim/ros/world_geometry.h"
+#include "walker_sim/simulation_session.h"
 #include "walker_sim/simulator.h"
 
 namespace walker_sim {
@@ -70,73 +75,85 @@ class SimNodelet : public nodelet::Nodelet {
     bool valid = false;
   };
 
+  // ---- Start, services, the end (sim_nodelet.cpp).
   void onInit() override;
-  void loop();
-  bool waitForPeers();
-  // One tick: physics to tick_ (with the command chosen for it), messages built. Under mutex_.
-  void advanceTick();
-  void publishTick();
-  // Lockstep: serve the command queue until the answer to stamp arrives. false: it did not.
-  bool waitForAnswer(const ros::Time& stamp);
+  void readOptions();
+  void buildModel();
+  void buildSession();
+  void advertise();
+  void logStart() const;
+  // Under mutex_. A reset to s at the current tick; message on failure.
+  bool resetTo(const HybridState& s, std::string* message);
+  // Under mutex_: the node's side of a reset (commands, markers).
+  void afterReset();
+  bool resetService(walker_msgs::Reset::Request& req, walker_msgs::Reset::Response& res);
+  // The state a reset request asks for; false and why when the request is refused.
+  bool requestedState(const walker_msgs::Reset::Request& req, HybridState* s, std::string* why);
+  // MODE_LIMIT_CYCLE: the reference cycle's start (found on first use); false and why if none.
+  bool limitCycleStart(Leg stance, HybridState* s, std::string* why);
+  bool pauseService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool resumeService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void stop(const std::string& why, bool error);
   void endProcess();
 
-  ros::Time stampOf(long long tick) const;
-  double tickSeconds(long long tick) const { return static_cast<double>(tick) * period_ns_ * 1e-9; }
-  HybridState initialState() const;
-  // Under mutex_. A reset to s at the current tick; message on failure.
-  bool resetTo(HybridState s, std::string* message);
-  void onCoreEvent(const GaitEventRecord& record);
-  void onCoreStep(const StepRecord& record);
-  std::string statusText() const;
+  // ---- Pacing and the tick (sim_nodelet_loop.cpp).
+  void loop();
+  // One lockstep cycle / realtime tick; false: the loop ends.
+  bool lockstepCycle(SteadyClock::time_point* start);
+  void realtimeTick(SteadyClock::time_point* start);
+  bool durationReached();
+  bool waitForPeers();
+  // Lockstep: serve the command queue until the answer to stamp arrives. false: it did not.
+  bool waitForAnswer(const ros::Time& stamp);
+  // One tick: physics to the session's tick (with the command chosen for it), messages built.
+  // Under mutex_.
+  void advanceTick();
+  TickCommand commandForTick();
+  void reportTick(const TickOutcome& outcome);
+  void reportIntegrationFailure();
+  void buildMessages(const TickOutcome& outcome);
+  void publishTick();
+  void onGaitEvent(const GaitEventRecord& record, double tick_time_s);
 
+  // ---- Commands, diagnostics and the run's figures (sim_nodelet_commands.cpp).
   void commandCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event);
-  // Under mutex_: the core's state after an advance left the integrable states (or threw): the
-  // walk stops at the last good state, as after a fall.
-  void integrationFailed(const std::string& why);
-  bool resetService(walker_msgs::Reset::Request& req, walker_msgs::Reset::Response& res);
-  bool pauseService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
-  bool resumeService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  // The gate's verdict, counted and logged; true when the command is to be obeyed.
+  bool admitCommand(const ros::MessageEvent<walker_msgs::HipTorque const>& event,
+                    const ros::Time& ros_now, SteadyClock::time_point now);
+  void takeLockstepAnswer(const walker_msgs::HipTorque& msg, SteadyClock::time_point now);
+  void takeRealtimeCommand(const walker_msgs::HipTorque& msg, const ros::Time& ros_now,
+                           SteadyClock::time_point now);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  // Under mutex_: the status line, most urgent first.
+  void summarize(diagnostic_updater::DiagnosticStatusWrapper& status, int publishers,
+                 const std::string& foreign_source, bool foreign_recently);
+  // Under mutex_: latencies, the lockstep throughput or the realtime loop's lateness.
+  void addPacingFields(diagnostic_updater::DiagnosticStatusWrapper& status,
+                       const LatencyStats::Summary& latency, SteadyClock::time_point now,
+                       std::uint64_t cycles);
+  void logRunFigures() const;
+
+  ros::Time stampOf(long long tick) const;
+  bool lockstep() const { return options_.mode == SimMode::kLockstep; }
 
   SimNodeOptions options_;
   long long period_ns_ = 1000000;
   std::unique_ptr<WalkerModel> model_;
   std::unique_ptr<WorldGeometry> world_;
-  std::unique_ptr<Simulator> sim_;
-  HeldTorque held_;
+  std::unique_ptr<SimulationSession> session_;  // under mutex_
   std::unique_ptr<GaitMarkers> markers_;
 
-  // ---- The loop's state; mutex_ guards it against services and diagnostics.
+  // ---- The loop's state; mutex_ guards it (and session_) against services and diagnostics.
   mutable std::mutex mutex_;
   std::condition_variable resume_cv_;
   std::atomic<bool> running_{false};
   std::atomic<bool> unloading_{false};
   std::thread thread_;
-  SteadyClock::time_point init_done_;  // the end of onInit() (endProcess waits for the loader)
-  bool paused_ = false;
-  bool fallen_ = false;
-  bool started_ = false;      // realtime: the first command came (or none is awaited)
-  double fall_time_s_ = 0.0;  // tick time of the fall
-  std::string fall_reason_;
-  int falls_ = 0;
-  long long tick_ = 0;  // ticks since the start; the ROS clock is epoch_ + tick_ * period
-  ros::Time epoch_;
+  SteadyClock::time_point init_done_;   // the end of onInit() (endProcess waits for the loader)
+  ros::Time epoch_;                     // the ROS clock is epoch_ + tick * period
   std::atomic<long long> epoch_ns_{0};  // epoch_ for the command callback's thread
-  double core_offset_s_ = 0.0;  // tick time minus core time (grows while the core is frozen)
   double next_path_sample_s_ = 0.0;
   long long tf_every_ = 0, marker_every_ = 0, clock_every_ = 0;
-  bool command_timed_out_ = false;
-  bool zero_next_tick_ = false;  // set by a reset
-  std::uint64_t command_timeouts_ = 0;
-  std::string stop_reason_;
-  bool stopped_with_error_ = false;
-
-  // Steps (for text and diagnostics).
-  int steps_ = 0;
-  double last_step_length_m_ = 0.0;
-  double last_step_duration_s_[2] = {0.0, 0.0};  // the last two
-  double last_velocity_mps_ = 0.0;
 
   // Messages built in advanceTick() and sent by publishTick() outside the lock.
   std::vector<walker_msgs::GaitEventPtr> pending_events_;
@@ -165,13 +182,11 @@ class SimNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> commands_stale_{0};
   std::atomic<std::uint64_t> commands_rejected_stamp_{0};
   std::atomic<std::uint64_t> commands_rejected_source_{0};
-  std::uint64_t torque_saturated_ticks_ = 0;  // ticks whose command the plant's limit cut
   CommandChecks command_checks_;
   std::mutex gate_mutex_;  // the gate: realtime commands may come on two threads (nodelets)
   walker_ros_utils::CommandSourceGate command_gate_;
   std::string last_foreign_source_;  // under gate_mutex_
   SteadyClock::time_point last_foreign_at_{};
-  HybridState last_good_state_;  // the last state published from the core (integrable)
   std::atomic<std::uint64_t> lockstep_resends_{0};
   std::atomic<std::uint64_t> realtime_overruns_{0};
   std::atomic<std::uint64_t> realtime_late_ticks_{0};

@@ -34,6 +34,17 @@ void addModelOptions(OptionParser& p) {
   p.add("restitution", "FACTOR", "heel-strike velocity factor in (0, 1] (the paper's 0.94)", "1");
   p.add("knee-offset-deg", "DEG", "knee stopper offset phi_off of both knees",
         "0 uniform, 2 robot");
+  p.add("inner-knee-offset-deg", "DEG", "knee stopper offset of the inner leg only");
+  p.add("outer-knee-offset-deg", "DEG", "knee stopper offset of the outer pair only");
+  p.add("inner-knee-damping", "NMS_PER_RAD", "knee damping of the inner leg only");
+  p.add("outer-knee-damping", "NMS_PER_RAD", "knee damping of the outer pair only");
+  p.add("hip-damping", "NMS_PER_RAD", "viscous damping on the relative hip rate", "0 (URDF)");
+  p.add("hip-friction", "NM", "Coulomb friction of the hip's gear train (tanh-smoothed)",
+        "0 (URDF)");
+  p.add("hip-friction-rate-scale", "RADPS", "relative hip rate of the friction's tanh", "0.01");
+  p.add("rotor-inertia", "KGM2", "hip motor rotor inertia J_r (the hip sees gear-ratio^2 J_r)",
+        "0");
+  p.add("gear-ratio", "N", "hip gear ratio n: rotor turns per hip turn", "10");
   p.add("theta3", "true|estimate", "theta3 fed back: the true shank angle or eq. (10)",
         "true uniform, estimate robot");
   p.add("max-torque", "NM", "saturation of |T2|", "20");
@@ -44,6 +55,21 @@ void addModelOptions(OptionParser& p) {
         "constant");
 }
 
+namespace {
+// The per-leg and hip options of the joints (each NaN when absent: the model's value).
+void readJointOptions(const OptionParser& p, ModelSpec* s) {
+  s->inner_knee_offset_deg = p.number("inner-knee-offset-deg", kNotANumber, -20.0, 20.0);
+  s->outer_knee_offset_deg = p.number("outer-knee-offset-deg", kNotANumber, -20.0, 20.0);
+  s->inner_knee_damping_nms = p.number("inner-knee-damping", kNotANumber, 0.0, 100.0);
+  s->outer_knee_damping_nms = p.number("outer-knee-damping", kNotANumber, 0.0, 100.0);
+  s->hip_damping_nms = p.number("hip-damping", kNotANumber, 0.0, 100.0);
+  s->hip_friction_nm = p.number("hip-friction", kNotANumber, 0.0, 100.0);
+  s->hip_friction_rate_scale_radps = p.number("hip-friction-rate-scale", kNotANumber, 1e-6, 100.0);
+  s->rotor_inertia_kgm2 = p.number("rotor-inertia", kNotANumber, 0.0, 1.0);
+  s->gear_ratio = p.number("gear-ratio", kNotANumber, 1e-3, 1000.0);
+}
+}  // namespace
+
 ModelSpec modelSpec(const OptionParser& p) {
   ModelSpec s;
   s.model = p.choice("model", "uniform", {"uniform", "robot"});
@@ -53,6 +79,7 @@ ModelSpec modelSpec(const OptionParser& p) {
   s.slope_deg = p.number("slope-deg", s.slope_deg, -15.0, 15.0);
   s.restitution = p.number("restitution", s.restitution, 1e-6, 1.0);
   s.knee_offset_deg = p.number("knee-offset-deg", s.knee_offset_deg, -20.0, 20.0);
+  readJointOptions(p, &s);
   if (p.has("theta3")) s.theta3 = p.choice("theta3", "true", {"true", "estimate"});
   s.max_torque_nm = p.number("max-torque", 20.0, 1e-6, 1e6);
   s.leg_length_m = p.number("leg-length", s.leg_length_m, 0.05, 5.0);

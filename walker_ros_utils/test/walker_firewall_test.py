@@ -19,7 +19,7 @@ import unittest
 
 import rosunit
 
-PKG = 'walker_launch'
+PKG = 'walker_ros_utils'
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPTS = os.path.join(os.path.dirname(HERE), 'scripts')
 PYTHON = '/usr/bin/python3'

@@ -3,7 +3,7 @@
  * ROS 1 cannot be told where to listen: roscpp's XML-RPC server (XmlRpcSocket::bind) always
  * binds INADDR_ANY / in6addr_any, and roscpp's TCPROS/UDPROS servers and rospy/rosmaster bind
  * the wildcard address unless ROS_IP/ROS_HOSTNAME is a loopback name. Preloaded
- * (LD_PRELOAD, normally through `rosrun walker_launch walker_bound`), this library rewrites
+ * (LD_PRELOAD, normally through `rosrun walker_ros_utils walker_bound`), this library rewrites
  * bind() calls on the wildcard address into the configured one:
  *
  *   WALKER_BIND_ADDRESS   the address (IPv4 or IPv6 literal); when unset or empty, ROS_IP

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Records every topic of the walker suite into one bag, beside any running suite (simulation
      or hardware), or from walker_sim.launch record:=true.
-       roslaunch walker_launch record.launch [bag:=/path/run.bag]
+       roslaunch walker_sim record.launch [bag:=/path/run.bag]
      Then: rosrun walker_sim walker_bag_report /path/run.bag
      recorder:=rosbag (the default here) is rosbag record, which keeps 100 messages per topic and
      on a loaded machine loses some of the suite's 1 kHz messages; recorder:=walker is walker_sim's

@@ -237,4 +237,4 @@ class MasterRestart(unittest.TestCase):
 
 
 if __name__ == '__main__':
-    rosunit.unitrun('walker_sim', 'master_restart', MasterRestart, sys.argv)
+    rosunit.unitrun('walker_launch', 'master_restart', MasterRestart, sys.argv)

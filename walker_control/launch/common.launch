@@ -2,8 +2,9 @@
 <!-- What every walker system launch shares: robot_description, robot_state_publisher (TF of the
      legs from /joint_states) and the self-excitation controller walker_control. A system launch
      includes this file and adds the one node that publishes /joint_states and takes
-     /walker/hip_torque: walker_sim (walker_sim/launch/walker_sim.launch) or the hardware driver.
-       roslaunch walker_launch common.launch [model:=robot|uniform] [k:=6] [controller:=false] -->
+     /walker/hip_torque: walker_sim (walker_sim/launch/walker_sim.launch) or the hardware driver
+     (walker_driver/launch/hardware.launch).
+       roslaunch walker_control common.launch [model:=robot|uniform] [k:=6] [controller:=false] -->
 <launch>
   <arg name="model" default="robot" doc="robot (Table 2, walker.urdf) or uniform (Table 1, walker_uniform.urdf)"/>
   <arg name="controller" default="true" doc="start walker_control"/>

@@ -14,8 +14,9 @@ import rosunit
 
 LAUNCH_FILES = [
     ('walker_sim', 'walker_sim.launch'),
-    ('walker_launch', 'common.launch'),
+    ('walker_control', 'common.launch'),
     ('walker_launch', 'hardware.launch'),
+    ('walker_driver', 'hardware.launch'),
     ('walker_description', 'load.launch'),
     ('walker_description', 'display.launch'),
 ]
@@ -67,4 +68,4 @@ class BadModel(unittest.TestCase):
 
 
 if __name__ == '__main__':
-    rosunit.unitrun('walker_sim', 'bad_model', BadModel, sys.argv)
+    rosunit.unitrun('walker_launch', 'bad_model', BadModel, sys.argv)

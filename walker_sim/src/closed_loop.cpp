@@ -1,4 +1,4 @@
-#include "walker_sim/torque_source.h"
+#include "walker_sim/closed_loop.h"
 
 #include "walker_sim/constants.h"
 

@@ -14,7 +14,7 @@ import unittest
 
 import rosunit
 
-PKG = 'walker_launch'
+PKG = 'walker_ros_utils'
 HERE = os.path.dirname(os.path.abspath(__file__))
 WALKER_BOUND = os.path.join(os.path.dirname(HERE), 'scripts', 'walker_bound')
 PYTHON = '/usr/bin/python3'

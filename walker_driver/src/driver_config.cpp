@@ -1,0 +1,98 @@
+// DriverConfig's validation and the joints' names.
+#include <cmath>
+#include <sstream>
+
+#include "walker_driver/driver_core.h"
+
+namespace walker_driver {
+
+namespace {
+
+// Finite and in [lo, hi] (open ends where asked).
+bool inRange(double x, double lo, double hi, bool lo_open = false, bool hi_open = false) {
+  if (!std::isfinite(x)) {
+    return false;
+  }
+  const bool above = lo_open ? x > lo : x >= lo;
+  const bool below = hi_open ? x < hi : x <= hi;
+  return above && below;
+}
+
+std::string rangeError(const char* field, double value, const char* range, const char* unit) {
+  std::ostringstream s;
+  s << field << " = " << value << " is out of range: allowed " << range << " " << unit;
+  return s.str();
+}
+
+}  // namespace
+
+const char* jointName(int joint) {
+  switch (joint) {
+    case kHip:
+      return "hip";
+    case kInnerKnee:
+      return "inner_knee";
+    case kOuterKnee:
+      return "outer_knee";
+    default:
+      return "?";
+  }
+}
+
+std::string DriverConfig::validate() const {
+  if (!inRange(units.knee_counts_per_rev, 0.0, 1e9, true)) {
+    return rangeError("knee_counts_per_rev", units.knee_counts_per_rev, "(0, 1e9]", "counts/rev");
+  }
+  if (!inRange(units.motor_counts_per_rev, 0.0, 1e9, true)) {
+    return rangeError("motor_counts_per_rev", units.motor_counts_per_rev, "(0, 1e9]", "counts/rev");
+  }
+  if (!inRange(units.gear_ratio, 0.0, 1000.0, true)) {
+    return rangeError("gear_ratio", units.gear_ratio, "(0, 1000]", "motor turns per hip turn");
+  }
+  if (!inRange(units.torque_constant_nm_per_a, 0.0, 100.0, true)) {
+    return rangeError("torque_constant", units.torque_constant_nm_per_a, "(0, 100]", "N m/A");
+  }
+  for (int j = 0; j < kJointCount; ++j) {
+    if (signs[j] != 1 && signs[j] != -1) {
+      return std::string("sign of ") + jointName(j) + " must be +1 or -1";
+    }
+    if (!std::isfinite(calibration.pose_rad[j])) {
+      return std::string("calibration pose of ") + jointName(j) + " is not finite";
+    }
+  }
+  if (current_sign != 1 && current_sign != -1) {
+    return "current_sign must be +1 or -1";
+  }
+  if (!inRange(reject_torque_nm, 0.0, 1000.0, true)) {
+    return rangeError("reject_torque", reject_torque_nm, "(0, 1000]", "N m");
+  }
+  if (!inRange(max_torque_nm, 0.0, reject_torque_nm, true)) {
+    std::ostringstream range;
+    range << "(0, reject_torque = " << reject_torque_nm << "]";
+    return rangeError("max_torque", max_torque_nm, range.str().c_str(), "N m");
+  }
+  if (!inRange(max_torque_rate_nm_per_s, 0.0, 1e6, true)) {
+    return rangeError("max_torque_rate", max_torque_rate_nm_per_s, "(0, 1e6]", "N m/s");
+  }
+  if (!inRange(command_timeout_s, kCommandLinkMarginS, 1.0, true)) {
+    return rangeError("command_timeout", command_timeout_s, "(0.002, 1]", "s");
+  }
+  if (!inRange(device_timeout_s, 0.002, 1.0)) {
+    return rangeError("device_timeout", device_timeout_s, "[0.002, 1]", "s");
+  }
+  if (!inRange(heartbeat_period_s, 0.0, kMaxHeartbeatPeriodS, true)) {
+    return rangeError("heartbeat_period", heartbeat_period_s, "(0, 0.010]", "s");
+  }
+  if (!inRange(ack_timeout_s, 0.005, 1.0)) {
+    return rangeError("ack_timeout", ack_timeout_s, "[0.005, 1]", "s");
+  }
+  if (request_attempts < 1 || request_attempts > 100) {
+    return rangeError("request_attempts", request_attempts, "[1, 100]", "");
+  }
+  if (!inRange(velocity_cutoff_hz, 0.0, 1e4, true)) {
+    return rangeError("velocity_cutoff", velocity_cutoff_hz, "(0, 1e4]", "Hz");
+  }
+  return "";
+}
+
+}  // namespace walker_driver

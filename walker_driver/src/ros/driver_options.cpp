@@ -1,0 +1,231 @@
+// walker_driver_node's parameters: every entry of the table (driver_params.h) read in the
+// table's order into its field of NodeOptions, each followed by its cross-parameter check.
+#include <walker_control/knee_stoppers.h>
+#include <walker_ros_utils/param_checks.h>
+
+#include <functional>
+#include <map>
+#include <variant>
+
+#include "driver_node.h"
+#include "driver_params.h"
+#include "walker_driver/serial_port.h"
+
+namespace walker_driver {
+namespace {
+
+using walker_ros_utils::ParamChecker;
+using walker_ros_utils::ParamSpec;
+
+// Where an entry goes, by the entry's type; std::monostate: read by its check (command_source).
+using Target = std::variant<std::monostate, double*, int*, bool*, std::string*>;
+struct Binding {
+  Target target;
+  const double* default_value = nullptr;  // instead of the table's, known only at start
+};
+
+std::map<std::string, Binding> bindings(NodeOptions* o, std::string* description_param,
+                                        const double* pose_defaults) {
+  DriverConfig& c = o->core;
+  JointCalibration& cal = c.calibration;
+  return {
+      {"port", {&o->port}},
+      {"baud", {&o->baud}},
+      {"reconnect_period", {&o->reconnect_period_s}},
+      {"publish_outer_knee_right", {&o->publish_outer_knee_right}},
+      {"command_source", {std::monostate{}}},
+      {"max_command_stamp_age", {&o->command_stamp_window.max_age_s}},
+      {"max_command_stamp_ahead", {&o->command_stamp_window.max_ahead_s}},
+      {"command_timeout", {&c.command_timeout_s}},
+      {"device_timeout", {&c.device_timeout_s}},
+      {"heartbeat_period", {&c.heartbeat_period_s}},
+      {"ack_timeout", {&c.ack_timeout_s}},
+      {"request_attempts", {&c.request_attempts}},
+      {"reject_torque", {&c.reject_torque_nm}},
+      {"max_torque", {&c.max_torque_nm}},
+      {"max_torque_rate", {&c.max_torque_rate_nm_per_s}},
+      {"gear_ratio", {&c.units.gear_ratio}},
+      {"motor_counts_per_rev", {&c.units.motor_counts_per_rev}},
+      {"knee_counts_per_rev", {&c.units.knee_counts_per_rev}},
+      {"torque_constant", {&c.units.torque_constant_nm_per_a}},
+      {"hip_sign", {&c.signs[kHip]}},
+      {"inner_knee_sign", {&c.signs[kInnerKnee]}},
+      {"outer_knee_sign", {&c.signs[kOuterKnee]}},
+      {"current_sign", {&c.current_sign}},
+      {"velocity_cutoff", {&c.velocity_cutoff_hz}},
+      {"auto_enable", {&c.auto_enable}},
+      {"robot_description_param", {description_param}},
+      {"calibration/hip_counts", {&cal.counts_at_pose[kHip]}},
+      {"calibration/hip_rad", {&cal.pose_rad[kHip], &pose_defaults[kHip]}},
+      {"calibration/inner_knee_counts", {&cal.counts_at_pose[kInnerKnee]}},
+      {"calibration/inner_knee_rad", {&cal.pose_rad[kInnerKnee], &pose_defaults[kInnerKnee]}},
+      {"calibration/outer_knee_counts", {&cal.counts_at_pose[kOuterKnee]}},
+      {"calibration/outer_knee_rad", {&cal.pose_rad[kOuterKnee], &pose_defaults[kOuterKnee]}},
+  };
+}
+
+void readEntry(ParamChecker& p, const ParamSpec& spec, const Binding& b) {
+  if (double* const* x = std::get_if<double*>(&b.target)) {
+    **x = b.default_value != nullptr ? p.number(spec, *b.default_value) : p.number(spec);
+  } else if (int* const* i = std::get_if<int*>(&b.target)) {
+    **i = p.integer(spec);
+  } else if (bool* const* f = std::get_if<bool*>(&b.target)) {
+    **f = p.boolean(spec);
+  } else if (std::string* const* t = std::get_if<std::string*>(&b.target)) {
+    **t = p.text(spec);
+  }
+}
+
+// command_source: a node name, a list of node names (resolved in the driver's namespace, as
+// caller ids are full names), or '' for every publisher. Default: walker_control.
+std::vector<std::string> commandSourceNames(const ros::NodeHandle& pnh, ParamChecker* p) {
+  const std::string kName = "command_source";
+  std::vector<std::string> names;
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.hasParam(kName)) {
+    names.push_back("walker_control");
+  } else if (pnh.getParam(kName, v)) {
+    const char* kUse = "must be a node name, a list of node names, or '' (every publisher)";
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+      const std::string x = static_cast<std::string>(v);
+      if (!x.empty()) {
+        names.push_back(x);
+      }
+    } else if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) {
+      if (v.size() == 0) {
+        p->fail(kName,
+                "is an empty list, which would obey no publisher: name the controller, or "
+                "'' for every publisher");
+      }
+      for (int i = 0; i < v.size(); ++i) {
+        if (v[i].getType() != XmlRpc::XmlRpcValue::TypeString ||
+            static_cast<std::string>(v[i]).empty()) {
+          p->fail(kName, std::string("[") + std::to_string(i) + "] " + kUse);
+        } else {
+          names.push_back(static_cast<std::string>(v[i]));
+        }
+      }
+    } else {
+      p->fail(kName, kUse);
+    }
+  }
+  return names;
+}
+
+std::vector<std::string> loadCommandSources(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
+                                            ParamChecker* p) {
+  std::vector<std::string> resolved;
+  for (const auto& n : commandSourceNames(pnh, p)) {
+    try {
+      resolved.push_back(nh.resolveName(n));
+    } catch (const ros::InvalidNameException& e) {
+      p->fail("command_source", "names '" + n + "', which is not a valid node name: " + e.what());
+    }
+  }
+  return resolved;
+}
+
+// The calibration pose: hip 0 and the knees on their stoppers, whose angles (-phi_off) are the
+// URDF's lower limits of inner_knee and outer_knee (walker_control::kneeStoppersFromUrdf, the
+// controller's reading of them).
+void readKneeStoppers(const ros::NodeHandle& nh, const std::string& description_param,
+                      ParamChecker* p, double* pose_defaults) {
+  double inner_stopper = 0.0;
+  double outer_stopper = 0.0;
+  std::string urdf;
+  if (nh.getParam(description_param, urdf)) {
+    const std::string why =
+        walker_control::kneeStoppersFromUrdf(urdf, &inner_stopper, &outer_stopper);
+    if (!why.empty()) {
+      inner_stopper = outer_stopper = 0.0;
+      p->fail(description_param, "is not a usable walker URDF: " + why);
+    }
+  } else {
+    ROS_WARN("walker_driver: %s is not set: the calibration pose takes the knee stoppers at 0 rad",
+             nh.resolveName(description_param).c_str());
+  }
+  pose_defaults[kHip] = 0.0;
+  pose_defaults[kInnerKnee] = inner_stopper;
+  pose_defaults[kOuterKnee] = outer_stopper;
+}
+
+void requireSign(ParamChecker* p, const char* name, int* sign) {
+  if (*sign == 0) {
+    p->fail(name, "= 0 is not allowed: use 1 or -1");
+    *sign = 1;
+  }
+}
+
+// What is checked right after an entry is read (so the errors come in the table's order).
+std::map<std::string, std::function<void()>> checks(const ros::NodeHandle& nh,
+                                                    const ros::NodeHandle& pnh, ParamChecker* p,
+                                                    NodeOptions* o,
+                                                    const std::string* description_param,
+                                                    double* pose_defaults) {
+  DriverConfig& c = o->core;
+  return {
+      {"port",
+       [=] {
+         if (o->port.empty())
+           p->fail("port", "is empty: name the serial device, e.g. /dev/ttyUSB0");
+       }},
+      {"baud",
+       [=] {
+         if (!isSupportedBaud(o->baud)) {
+           p->fail("baud", "= " + std::to_string(o->baud) +
+                               " is not a supported rate: use one of " + supportedBaudList());
+         }
+       }},
+      {"command_source",
+       [&nh, &pnh, p, o] { o->command_sources = loadCommandSources(nh, pnh, p); }},
+      {"max_torque",
+       [=, &c] {
+         if (p->ok() && !(c.max_torque_nm <= c.reject_torque_nm)) {
+           p->fail("max_torque", "= " + std::to_string(c.max_torque_nm) + " N m must not exceed " +
+                                     p->resolved("reject_torque") + " = " +
+                                     std::to_string(c.reject_torque_nm) + " N m");
+         }
+       }},
+      {"hip_sign", [=, &c] { requireSign(p, "hip_sign", &c.signs[kHip]); }},
+      {"inner_knee_sign", [=, &c] { requireSign(p, "inner_knee_sign", &c.signs[kInnerKnee]); }},
+      {"outer_knee_sign", [=, &c] { requireSign(p, "outer_knee_sign", &c.signs[kOuterKnee]); }},
+      {"current_sign", [=, &c] { requireSign(p, "current_sign", &c.current_sign); }},
+      {"robot_description_param",
+       [&nh, p, description_param, pose_defaults] {
+         readKneeStoppers(nh, *description_param, p, pose_defaults);
+       }},
+  };
+}
+
+}  // namespace
+
+bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std::string* error) {
+  ParamChecker p(pnh);
+  std::string description_param;
+  double pose_defaults[kJointCount] = {0.0, 0.0, 0.0};  // set with robot_description_param
+  const auto targets = bindings(o, &description_param, pose_defaults);
+  const auto after_read = checks(nh, pnh, &p, o, &description_param, pose_defaults);
+  for (const ParamSpec& spec : driverParams()) {
+    readEntry(p, spec, targets.at(spec.name));
+    const auto check = after_read.find(spec.name);
+    if (check != after_read.end()) {
+      check->second();
+    }
+  }
+  if (p.ok()) {
+    const std::string why = o->core.validate();
+    if (!why.empty()) {
+      p.fail("(driver)", why);
+    }
+  }
+  for (const auto& name : p.unknownParameters()) {
+    if (name == pnh.resolveName("command_source")) {
+      continue;  // read by loadCommandSources (a string or a list)
+    }
+    ROS_WARN("walker_driver: unknown parameter %s (ignored; a typo?)", name.c_str());
+  }
+  *error = p.errorText();
+  return p.ok();
+}
+
+}  // namespace walker_driver
