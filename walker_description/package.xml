@@ -25,4 +25,5 @@
   <test_depend>imagemagick</test_depend>
   <test_depend>xvfb</test_depend>
   <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-psutil</test_depend>
 </package>

@@ -35,6 +35,8 @@
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
+  <!-- demo_sockets.py: the process tree of roslaunch -->
+  <test_depend>python3-psutil</test_depend>
   <!-- walker_suite_bench: a master of its own -->
   <test_depend>rosmaster</test_depend>
   <test_depend>orocos_kdl</test_depend>

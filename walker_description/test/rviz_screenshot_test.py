@@ -26,6 +26,7 @@ import unittest
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import psutil
 import rosunit
 
 PKG = 'walker_description'
@@ -132,23 +133,10 @@ def free_port():
 
 def descendants(pid):
     """All live descendants of pid (roslaunch puts its nodes into their own sessions)."""
-    children = {}
-    for entry in os.listdir('/proc'):
-        if not entry.isdigit():
-            continue
-        try:
-            with open('/proc/%s/stat' % entry) as f:
-                stat = f.read()
-            ppid = int(stat[stat.rindex(')') + 2:].split()[1])
-        except (OSError, ValueError, IndexError):
-            continue
-        children.setdefault(ppid, []).append(int(entry))
-    out, todo = [], [pid]
-    while todo:
-        for c in children.get(todo.pop(), []):
-            out.append(c)
-            todo.append(c)
-    return out
+    try:
+        return [c.pid for c in psutil.Process(pid).children(recursive=True)]
+    except psutil.NoSuchProcess:
+        return []
 
 
 def kill_tree(proc, first_signal=signal.SIGINT, timeout=SHUTDOWN_TIMEOUT_S):

@@ -13,6 +13,7 @@ import sys
 import unittest
 
 import rosunit
+from library_argument import library_argument
 
 PKG = 'walker_ros_utils'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -139,12 +140,7 @@ class WalkerBind(unittest.TestCase):
 
 
 if __name__ == '__main__':
-    for arg in list(sys.argv[1:]):
-        if arg.startswith('--library='):
-            LIBRARY = arg.split('=', 1)[1]
-            sys.argv.remove(arg)
-    if not LIBRARY or not os.path.isfile(LIBRARY):
-        sys.exit('walker_bind_test.py: give --library=PATH of a built libwalker_bind.so (got %r)' % LIBRARY)
+    LIBRARY = library_argument('walker_bind_test.py')
     os.environ['CMAKE_PREFIX_PATH'] = os.path.dirname(os.path.dirname(os.path.dirname(LIBRARY))) + ':' + \
         os.environ.get('CMAKE_PREFIX_PATH', '')
     rosunit.unitrun(PKG, 'walker_bind', WalkerBind)

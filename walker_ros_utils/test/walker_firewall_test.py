@@ -18,6 +18,7 @@ import sys
 import unittest
 
 import rosunit
+from library_argument import library_argument
 
 PKG = 'walker_ros_utils'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -202,10 +203,5 @@ class WalkerFirewall(unittest.TestCase):
 
 
 if __name__ == '__main__':
-    for arg in list(sys.argv[1:]):
-        if arg.startswith('--library='):
-            LIBRARY = arg.split('=', 1)[1]
-            sys.argv.remove(arg)
-    if not LIBRARY or not os.path.isfile(LIBRARY):
-        sys.exit('walker_firewall_test.py: give --library=PATH of a built libwalker_bind.so (got %r)' % LIBRARY)
+    LIBRARY = library_argument('walker_firewall_test.py')
     rosunit.unitrun(PKG, 'walker_firewall', WalkerFirewall)

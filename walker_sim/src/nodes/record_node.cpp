@@ -37,13 +37,18 @@ struct Recorder {
     ++messages;
   }
 };
-}  // namespace
 
-int main(int argc, char** argv) {
-  ros::init(argc, argv, "walker_record", ros::init_options::NoSigintHandler);
+struct RecordArguments {
   std::string path;
   int queue = 200000;
   std::vector<std::string> topics;
+};
+
+// The command line; false (with the usage printed) when it is not one.
+bool parseArguments(int argc, char** argv, RecordArguments* args) {
+  std::string& path = args->path;
+  int& queue = args->queue;
+  std::vector<std::string>& topics = args->topics;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-O" && i + 1 < argc)
@@ -60,9 +65,41 @@ int main(int argc, char** argv) {
   }
   if (path.empty() || topics.empty() || queue < 1) {
     std::fprintf(stderr, "usage: walker_record -O BAG | -o PREFIX [--queue N] TOPIC...\n");
-    return 2;
+    return false;
   }
   if (path.size() < 4 || path.compare(path.size() - 4, 4, ".bag") != 0) path += ".bag";
+  return true;
+}
+
+// One deep-queued, any-type subscriber per topic, each writing into the recorder's bag.
+std::vector<ros::Subscriber> subscribeAll(ros::NodeHandle& nh, const RecordArguments& args,
+                                          Recorder& recorder) {
+  std::vector<ros::Subscriber> subscribers;
+  for (const std::string& topic : args.topics) {
+    const std::string resolved = nh.resolveName(topic);
+    boost::function<void(const ros::MessageEvent<topic_tools::ShapeShifter const>&)> callback =
+        [&recorder, resolved](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
+          recorder.write(resolved, e);
+        };
+    ros::SubscribeOptions ops;
+    ops.topic = resolved;
+    ops.queue_size = static_cast<uint32_t>(args.queue);
+    ops.md5sum = ros::message_traits::md5sum<topic_tools::ShapeShifter>();
+    ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
+    ops.helper = boost::make_shared<ros::SubscriptionCallbackHelperT<
+        const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(callback);
+    ops.transport_hints = ros::TransportHints().tcpNoDelay();
+    subscribers.push_back(nh.subscribe(ops));
+  }
+  return subscribers;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "walker_record", ros::init_options::NoSigintHandler);
+  RecordArguments args;
+  if (!parseArguments(argc, argv, &args)) return 2;
+  const std::string& path = args.path;
   Recorder recorder;
   try {
     recorder.bag.open(path + ".active", rosbag::bagmode::Write);
@@ -78,24 +115,8 @@ int main(int argc, char** argv) {
   // On sim time, the receipt times need the clock: wait for it (as rosbag record does).
   while (!g_stop && ros::ok() && !ros::Time::isValid())
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::vector<ros::Subscriber> subscribers;
-  for (const std::string& topic : topics) {
-    const std::string resolved = nh.resolveName(topic);
-    boost::function<void(const ros::MessageEvent<topic_tools::ShapeShifter const>&)> callback =
-        [&recorder, resolved](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
-          recorder.write(resolved, e);
-        };
-    ros::SubscribeOptions ops;
-    ops.topic = resolved;
-    ops.queue_size = static_cast<uint32_t>(queue);
-    ops.md5sum = ros::message_traits::md5sum<topic_tools::ShapeShifter>();
-    ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
-    ops.helper = boost::make_shared<ros::SubscriptionCallbackHelperT<
-        const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(callback);
-    ops.transport_hints = ros::TransportHints().tcpNoDelay();
-    subscribers.push_back(nh.subscribe(ops));
-  }
-  ROS_INFO("walker_record: recording %zu topics into %s", topics.size(), path.c_str());
+  std::vector<ros::Subscriber> subscribers = subscribeAll(nh, args, recorder);
+  ROS_INFO("walker_record: recording %zu topics into %s", args.topics.size(), path.c_str());
   ros::AsyncSpinner spinner(1);
   spinner.start();
   while (!g_stop && ros::ok()) std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -4,6 +4,8 @@
 #include <walker_ros_utils/param_checks.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace walker_sim {
 using walker_ros_utils::ParamChecker;
@@ -96,12 +98,27 @@ const walker_ros_utils::ParamTable& simParams() {
   return table;
 }
 
-bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, std::string* error) {
-  const walker_ros_utils::ParamTable& table = simParams();
-  auto spec = [&table](const char* name) -> const walker_ros_utils::ParamSpec& {
-    return walker_ros_utils::findParam(table, name);
-  };
-  ParamChecker p(private_nh);
+namespace {
+const walker_ros_utils::ParamSpec& spec(const char* name) {
+  return walker_ros_utils::findParam(simParams(), name);
+}
+
+// A space- or comma-separated list of node names; "" obeys any publisher.
+std::vector<std::string> nodeNames(const std::string& list) {
+  std::vector<std::string> names;
+  std::string name;
+  for (char c : list + " ") {
+    if (c == ' ' || c == ',') {
+      if (!name.empty()) names.push_back(name);
+      name.clear();
+    } else {
+      name += c;
+    }
+  }
+  return names;
+}
+
+void readPacingAndCommands(ParamChecker& p, SimNodeOptions* o) {
   const std::string mode = p.choice(spec("mode"));
   o->mode = mode == "lockstep" ? SimMode::kLockstep : SimMode::kRealtime;
   o->publish_rate_hz = p.number(spec("publish_rate"));
@@ -110,20 +127,7 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
   o->command_timeout_s = p.number(spec("command_timeout"));
   o->max_hip_torque_nm = p.number(spec("max_hip_torque"));
   o->hip_torque_limit_nm = p.number(spec("hip_torque_limit"));
-  {
-    // A space- or comma-separated list of node names; "" obeys any publisher.
-    const std::string sources = p.text(spec("command_source"));
-    o->command_sources.clear();
-    std::string name;
-    for (char c : sources + " ") {
-      if (c == ' ' || c == ',') {
-        if (!name.empty()) o->command_sources.push_back(name);
-        name.clear();
-      } else {
-        name += c;
-      }
-    }
-  }
+  o->command_sources = nodeNames(p.text(spec("command_source")));
   o->max_stamp_ahead_s = p.number(spec("max_stamp_ahead"));
   o->max_stamp_age_s = p.number(spec("max_stamp_age"));
   o->lockstep_command_wait_s = p.number(spec("lockstep_command_wait"));
@@ -132,6 +136,9 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
   o->lockstep_resend_s = p.number(spec("lockstep_resend"));
   o->busy_poll_s = p.number(spec("busy_poll"));
   o->max_speed = p.number(spec("max_speed"));
+}
+
+void readStartAndEnd(ParamChecker& p, SimNodeOptions* o) {
   o->initial_step_length_m = p.number(spec("initial_step_length"));
   const std::string stance = p.choice(spec("initial_stance"));
   o->initial_stance = stance == "outer" ? Leg::kOuter : Leg::kInner;
@@ -144,6 +151,9 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
   o->shutdown_on_error = p.boolean(spec("shutdown_on_error"));
   o->start_paused = p.boolean(spec("start_paused"));
   o->wait_for_command = p.boolean(spec("wait_for_command"));
+}
+
+void readOutputs(ParamChecker& p, SimNodeOptions* o) {
   o->tf_rate_hz = p.number(spec("tf_rate"));
   o->marker_rate_hz = p.number(spec("marker_rate"));
   o->clock_period_s = p.number(spec("clock_period"));
@@ -154,27 +164,38 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
   o->world_frame = p.text(spec("world_frame"));
   o->base_frame = p.text(spec("base_frame"));
   o->robot_description_param = p.text(spec("robot_description_param"));
+}
 
-  if (p.ok()) {
-    // The integration step must tile the tick, so every published state lies on the RK4 grid.
-    const double tick = o->periodNs() * 1e-9;
-    const double ratio = tick / o->integration_step_s;
-    if (std::abs(ratio - std::round(ratio)) > 1e-6 || std::round(ratio) < 1.0)
-      p.fail("integration_step",
-             "= " + std::to_string(o->integration_step_s) + " s must divide the " +
-                 (o->mode == SimMode::kLockstep ? "control_period" : "publish period") + " (" +
-                 std::to_string(tick) + " s) a whole number of times");
-    if (o->mode == SimMode::kRealtime && o->command_timeout_s < tick)
-      p.fail("command_timeout", "= " + std::to_string(o->command_timeout_s) +
-                                    " s is shorter than one publish period (" +
-                                    std::to_string(tick) + " s)");
-    if (o->hip_torque_limit_nm > o->max_hip_torque_nm)
-      p.fail("hip_torque_limit", "= " + std::to_string(o->hip_torque_limit_nm) +
-                                     " N m must not exceed ~max_hip_torque (" +
-                                     std::to_string(o->max_hip_torque_nm) + " N m)");
-    if (o->world_frame.empty() || o->base_frame.empty() || o->world_frame == o->base_frame)
-      p.fail("world_frame", "and ~base_frame must be two different, non-empty frame names");
-  }
+// What no single entry's range can say: the parameters against each other.
+void checkTogether(ParamChecker& p, const SimNodeOptions& o) {
+  if (!p.ok()) return;
+  // The integration step must tile the tick, so every published state lies on the RK4 grid.
+  const double tick = o.periodNs() * 1e-9;
+  const double ratio = tick / o.integration_step_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-6 || std::round(ratio) < 1.0)
+    p.fail("integration_step",
+           "= " + std::to_string(o.integration_step_s) + " s must divide the " +
+               (o.mode == SimMode::kLockstep ? "control_period" : "publish period") + " (" +
+               std::to_string(tick) + " s) a whole number of times");
+  if (o.mode == SimMode::kRealtime && o.command_timeout_s < tick)
+    p.fail("command_timeout", "= " + std::to_string(o.command_timeout_s) +
+                                  " s is shorter than one publish period (" + std::to_string(tick) +
+                                  " s)");
+  if (o.hip_torque_limit_nm > o.max_hip_torque_nm)
+    p.fail("hip_torque_limit", "= " + std::to_string(o.hip_torque_limit_nm) +
+                                   " N m must not exceed ~max_hip_torque (" +
+                                   std::to_string(o.max_hip_torque_nm) + " N m)");
+  if (o.world_frame.empty() || o.base_frame.empty() || o.world_frame == o.base_frame)
+    p.fail("world_frame", "and ~base_frame must be two different, non-empty frame names");
+}
+}  // namespace
+
+bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, std::string* error) {
+  ParamChecker p(private_nh);
+  readPacingAndCommands(p, o);
+  readStartAndEnd(p, o);
+  readOutputs(p, o);
+  checkTogether(p, *o);
   for (const auto& name : p.unknownParameters())
     ROS_WARN("walker_sim: unknown parameter %s (ignored; typo?)", name.c_str());
   *error = p.errorText();

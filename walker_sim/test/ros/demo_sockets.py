@@ -20,6 +20,8 @@ import tempfile
 import time
 from xmlrpc.client import ServerProxy
 
+import psutil
+
 START_TIMEOUT_S = 90.0
 STOP_TIMEOUT_S = 30.0
 TCP_LISTEN = '0A'
@@ -103,23 +105,11 @@ def wait_for_inbound(node_uri, topic, timeout=START_TIMEOUT_S):
 
 def process_tree(root):
     """root and every process descended from it."""
-    children = {}
-    for entry in os.listdir('/proc'):
-        if not entry.isdigit():
-            continue
-        try:
-            with open('/proc/%s/stat' % entry) as f:
-                stat = f.read()
-        except OSError:
-            continue
-        ppid = int(stat[stat.rindex(')') + 2:].split()[1])
-        children.setdefault(ppid, []).append(int(entry))
-    tree, todo = [], [root]
-    while todo:
-        pid = todo.pop()
-        tree.append(pid)
-        todo.extend(children.get(pid, []))
-    return sorted(tree)
+    try:
+        children = [c.pid for c in psutil.Process(root).children(recursive=True)]
+    except psutil.NoSuchProcess:
+        children = []
+    return sorted([root] + children)
 
 
 def _address(hex_address, v6):
