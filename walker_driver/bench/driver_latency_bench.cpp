@@ -294,45 +294,42 @@ int main(int argc, char** argv) {
   return rc;
 }
 
-int measure(int argc, char** argv, double duration, double warmup, int realtime_priority) {
-  char tmpl[] = "/tmp/walker_driver_bench_XXXXXX";
-  const std::string tmp = mkdtemp(tmpl);
+namespace {
+
+// ROS_HOME and ROS_LOG_DIR in `tmp`, and a master of our own on a free loopback port (its log in
+// `tmp`). Returns the master's pid.
+pid_t startMaster(const std::string& tmp) {
   setenv("ROS_HOME", (tmp + "/ros_home").c_str(), 1);
   setenv("ROS_LOG_DIR", (tmp + "/ros_log").c_str(), 1);
   const int port = freePort();
   const std::string master_uri = "http://127.0.0.1:" + std::to_string(port);
   setenv("ROS_MASTER_URI", master_uri.c_str(), 1);
   setenv("ROS_IP", "127.0.0.1", 1);
-  const pid_t master =
-      spawn({"rosmaster", "--core", "-p", std::to_string(port)}, tmp + "/master.log");
+  return spawn({"rosmaster", "--core", "-p", std::to_string(port)}, tmp + "/master.log");
+}
 
-  Bench bench;
-  std::string error;
-  if (!bench.pty.open(&error)) {
-    std::fprintf(stderr, "bench: %s\n", error.c_str());
-    stopChild(master);
-    return 1;
+// This process (its threads, created later, inherit it: the stand-in controller; the fake
+// device's threads go back to normal) and the driver started after it (all its threads: no
+// priority inversion inside it).
+bool scheduleRealtime(int realtime_priority) {
+  sched_param sp{};
+  sp.sched_priority = realtime_priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+    std::fprintf(stderr, "bench: SCHED_FIFO %d not permitted\n", realtime_priority);
+    return false;
   }
-  if (realtime_priority > 0) {
-    // This process (its threads, created below, inherit it: the stand-in controller; the fake
-    // device's threads go back to normal) and the driver started below (all its threads: no
-    // priority inversion inside it).
-    sched_param sp{};
-    sp.sched_priority = realtime_priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-      std::fprintf(stderr, "bench: SCHED_FIFO %d not permitted\n", realtime_priority);
-      stopChild(master);
-      return 1;
-    }
-  }
+  return true;
+}
+
+pid_t startDriver(const std::string& port, const std::string& tmp) {
   const std::string driver_exe = siblingExecutable("walker_driver_node");
-  const pid_t driver =
-      spawn({driver_exe, "__name:=walker_driver", "_port:=" + bench.pty.slavePath(),
-             "_auto_enable:=true", "_max_torque_rate:=1000000.0",
-             "_command_source:=walker_driver_latency_bench"},  // this node stands in for it
-            tmp + "/driver.log");
+  return spawn({driver_exe, "__name:=walker_driver", "_port:=" + port, "_auto_enable:=true",
+                "_max_torque_rate:=1000000.0",
+                "_command_source:=walker_driver_latency_bench"},  // this node stands in for it
+               tmp + "/driver.log");
+}
 
-  ros::init(argc, argv, "walker_driver_latency_bench", ros::init_options::NoSigintHandler);
+bool masterAndDriverStarted(pid_t driver, const std::string& tmp) {
   const double master_deadline = now() + 15.0;
   while (!ros::master::check() && now() < master_deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));  // polling the master's start
@@ -341,21 +338,19 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
   if (!ros::master::check() || waitpid(driver, &status, WNOHANG) == driver) {
     std::fprintf(stderr, "bench: the master or the driver did not start (logs in %s)\n",
                  tmp.c_str());
-    stopChild(driver);
-    stopChild(master);
-    return 1;
+    return false;
   }
-  ros::NodeHandle nh;
-  ros::Publisher pub = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 100);
-  const protocol::DeviceUnits units;
+  return true;
+}
+
+// The stand-in controller: answers every /joint_states with a walker/hip_torque whose current
+// names the State frame, and records the state latencies while measuring.
+ros::Subscriber answerJointStates(ros::NodeHandle& state_nh, ros::Publisher& pub,
+                                  const protocol::DeviceUnits& units, Bench& bench) {
   const double rad_per_count = units.hipRad(1);
-  // The state callback runs inline on roscpp's poll thread, as walker_control's does.
-  walker_ros_utils::InlineCallbackQueue inline_queue;
-  ros::NodeHandle state_nh;
-  state_nh.setCallbackQueue(&inline_queue);
-  ros::Subscriber sub = state_nh.subscribe<sensor_msgs::JointState>(
+  return state_nh.subscribe<sensor_msgs::JointState>(
       "joint_states", 100,
-      [&](const sensor_msgs::JointState::ConstPtr& js) {
+      [&pub, &units, &bench, rad_per_count](const sensor_msgs::JointState::ConstPtr& js) {
         const double t = now();
         const double t_wall = wallNow();
         const std::uint64_t k =
@@ -378,22 +373,19 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
         pub.publish(cmd);
       },
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
+}
 
-  bench.t0 = now();
-  // The fake device stands in for the robot's microcontroller, not for a process of the host:
-  // its threads run at normal priority in every run (a SCHED_FIFO writer would hold the CPU the
-  // pty's kernel worker and the driver's wake-up need).
-  auto as_device = [](void (Bench::*part)(), Bench* b) {
-    sched_param normal{};
-    pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
-    (b->*part)();
-  };
-  std::thread writer(as_device, &Bench::writer, &bench);
-  std::thread reader(as_device, &Bench::reader, &bench);
+// The fake device stands in for the robot's microcontroller, not for a process of the host:
+// its threads run at normal priority in every run (a SCHED_FIFO writer would hold the CPU the
+// pty's kernel worker and the driver's wake-up need).
+void runAsDevice(void (Bench::*part)(), Bench* b) {
+  sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+  (b->*part)();
+}
 
-  // Warm-up: until the driver is enabled and commands arrive, then `warmup` more seconds.
+// Until the driver is enabled and commands arrive (20 s at most).
+bool waitUntilForwarding(Bench& bench) {
   const double ready_deadline = now() + 20.0;
   bool ready = false;
   while (now() < ready_deadline) {
@@ -405,83 +397,153 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
     if (ready) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  return ready;
+}
+
+// The measurement window: the counters at its start, its length and the driver's CPU times.
+struct Window {
+  std::uint64_t states0 = 0, js0 = 0, cmd0 = 0;
+  double u0 = 0, s0 = 0, u1 = 0, s1 = 0;
+  double wall = 0;
+};
+
+Window measureWindow(Bench& bench, pid_t driver, double duration) {
+  Window w;
+  {
+    std::lock_guard<std::mutex> lock(bench.m);
+    bench.state_latency.clear();
+    bench.command_latency.clear();
+    bench.to_driver.clear();
+    bench.from_driver.clear();
+    bench.unmatched = 0;
+    w.states0 = bench.states_written;
+    w.js0 = bench.joint_states;
+    w.cmd0 = bench.commands_matched;
+    bench.measuring = true;
+  }
+  cpuSeconds(driver, &w.u0, &w.s0);
+  const double w0 = now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(duration));  // the measurement
+  cpuSeconds(driver, &w.u1, &w.s1);
+  w.wall = now() - w0;
+  bench.measuring = false;
+  return w;
+}
+
+// The latencies' lines; whether the goal (p99 < 1 ms each) is met. Call with bench.m held.
+bool printLatencies(const Bench& bench, const Window& w, int realtime_priority) {
+  const LatencyWindow::Summary st = bench.state_latency.summary();
+  const LatencyWindow::Summary cm = bench.command_latency.summary();
+  const std::uint64_t states = bench.states_written - w.states0;
+  const std::uint64_t js = bench.joint_states - w.js0;
+  const std::uint64_t cmds = bench.commands_matched - w.cmd0;
+  double load[3] = {0, 0, 0};
+  getloadavg(load, 3);
+  std::printf(
+      "walker_driver_latency_bench: 1 kHz State frames over a pseudo-terminal for %.1f s, "
+      "%s (load average %.2f on %ld cores)\n",
+      w.wall,
+      realtime_priority > 0 ? ("SCHED_FIFO " + std::to_string(realtime_priority) +
+                               " (the driver process and the stand-in controller)")
+                                  .c_str()
+                            : "normal scheduling",
+      load[0], sysconf(_SC_NPROCESSORS_ONLN));
+  std::printf(
+      "  device -> /joint_states   p50 %.3f ms  p99 %.3f ms  max %.3f ms  mean %.3f ms  "
+      "(%zu samples; %llu frames written, %llu joint states)\n",
+      st.p50 * 1e3, st.p99 * 1e3, st.max * 1e3, st.mean * 1e3, st.count,
+      static_cast<unsigned long long>(states), static_cast<unsigned long long>(js));
+  const LatencyWindow::Summary a = bench.to_driver.summary();
+  const LatencyWindow::Summary b = bench.from_driver.summary();
+  std::printf(
+      "    of which: pty + the driver's wake-up, to its read p50 %.3f ms p99 %.3f ms; "
+      "decode + publish + TCPROS p50 %.3f ms p99 %.3f ms\n",
+      a.p50 * 1e3, a.p99 * 1e3, b.p50 * 1e3, b.p99 * 1e3);
+  std::printf(
+      "  command -> device         p50 %.3f ms  p99 %.3f ms  max %.3f ms  mean %.3f ms  "
+      "(%zu samples; %llu commands matched, %llu unmatched)\n",
+      cm.p50 * 1e3, cm.p99 * 1e3, cm.max * 1e3, cm.mean * 1e3, cm.count,
+      static_cast<unsigned long long>(cmds), static_cast<unsigned long long>(bench.unmatched));
+  return st.p99 < 1e-3 && cm.p99 < 1e-3;
+}
+
+// The driver's CPU, the device's counters and the goal's line. Call with bench.m held.
+void printCpuDeviceAndGoal(Bench& bench, const Window& w, bool met) {
+  const double cpu = 100.0 * ((w.u1 - w.u0) + (w.s1 - w.s0)) / w.wall;
+  std::printf("  driver CPU                %.1f %% of one core (user %.1f %%, system %.1f %%)\n",
+              cpu, 100.0 * (w.u1 - w.u0) / w.wall, 100.0 * (w.s1 - w.s0) / w.wall);
+  {
+    std::lock_guard<std::mutex> dlock(bench.device_mutex);
+    const walker_driver::DeviceCounters& dc = bench.device.counters();
+    std::printf(
+        "  device                    %s at the end; %llu TorqueCommands, %llu Heartbeats, "
+        "%llu Enables received, %llu watchdog trips\n",
+        bench.device.enabled() ? "enabled" : "NOT enabled",
+        static_cast<unsigned long long>(dc.torque_commands),
+        static_cast<unsigned long long>(dc.heartbeats), static_cast<unsigned long long>(dc.enables),
+        static_cast<unsigned long long>(dc.watchdog_trips));
+  }
+  std::printf("  goal p99 < 1 ms each: %s\n", met ? "met" : "NOT met");
+}
+
+// The temporary directory goes, unless the run failed or --keep-logs asks to keep it.
+void removeOrShowLogs(const std::string& tmp, bool failed) {
+  if (!failed && !keep_logs) {
+    std::system(("rm -rf '" + tmp + "'").c_str());
+  } else {
+    std::printf("  logs: %s\n", tmp.c_str());
+  }
+}
+
+}  // namespace
+
+int measure(int argc, char** argv, double duration, double warmup, int realtime_priority) {
+  char tmpl[] = "/tmp/walker_driver_bench_XXXXXX";
+  const std::string tmp = mkdtemp(tmpl);
+  const pid_t master = startMaster(tmp);
+  Bench bench;
+  std::string error;
+  if (!bench.pty.open(&error)) {
+    std::fprintf(stderr, "bench: %s\n", error.c_str());
+    stopChild(master);
+    return 1;
+  }
+  if (realtime_priority > 0 && !scheduleRealtime(realtime_priority)) {
+    stopChild(master);
+    return 1;
+  }
+  const pid_t driver = startDriver(bench.pty.slavePath(), tmp);
+  ros::init(argc, argv, "walker_driver_latency_bench", ros::init_options::NoSigintHandler);
+  if (!masterAndDriverStarted(driver, tmp)) {
+    stopChild(driver);
+    stopChild(master);
+    return 1;
+  }
+  ros::NodeHandle nh;
+  ros::Publisher pub = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 100);
+  const protocol::DeviceUnits units;
+  // The state callback runs inline on roscpp's poll thread, as walker_control's does.
+  walker_ros_utils::InlineCallbackQueue inline_queue;
+  ros::NodeHandle state_nh;
+  state_nh.setCallbackQueue(&inline_queue);
+  ros::Subscriber sub = answerJointStates(state_nh, pub, units, bench);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+
+  bench.t0 = now();
+  std::thread writer(runAsDevice, &Bench::writer, &bench);
+  std::thread reader(runAsDevice, &Bench::reader, &bench);
   int rc = 0;
-  if (!ready) {
+  if (!waitUntilForwarding(bench)) {
     std::fprintf(stderr, "bench: the driver never enabled or forwarded commands (logs in %s)\n",
                  tmp.c_str());
     rc = 1;
   } else {
-    std::this_thread::sleep_for(std::chrono::duration<double>(warmup));
-    double u0 = 0, s0 = 0, u1 = 0, s1 = 0;
-    std::uint64_t states0, js0, cmd0;
-    {
-      std::lock_guard<std::mutex> lock(bench.m);
-      bench.state_latency.clear();
-      bench.command_latency.clear();
-      bench.to_driver.clear();
-      bench.from_driver.clear();
-      bench.unmatched = 0;
-      states0 = bench.states_written;
-      js0 = bench.joint_states;
-      cmd0 = bench.commands_matched;
-      bench.measuring = true;
-    }
-    cpuSeconds(driver, &u0, &s0);
-    const double w0 = now();
-    std::this_thread::sleep_for(std::chrono::duration<double>(duration));  // the measurement
-    cpuSeconds(driver, &u1, &s1);
-    const double wall = now() - w0;
-    bench.measuring = false;
+    std::this_thread::sleep_for(std::chrono::duration<double>(warmup));  // `warmup` more seconds
+    const Window w = measureWindow(bench, driver, duration);
     std::lock_guard<std::mutex> lock(bench.m);
-    const LatencyWindow::Summary st = bench.state_latency.summary();
-    const LatencyWindow::Summary cm = bench.command_latency.summary();
-    const std::uint64_t states = bench.states_written - states0;
-    const std::uint64_t js = bench.joint_states - js0;
-    const std::uint64_t cmds = bench.commands_matched - cmd0;
-    const double cpu = 100.0 * ((u1 - u0) + (s1 - s0)) / wall;
-    double load[3] = {0, 0, 0};
-    getloadavg(load, 3);
-    std::printf(
-        "walker_driver_latency_bench: 1 kHz State frames over a pseudo-terminal for %.1f s, "
-        "%s (load average %.2f on %ld cores)\n",
-        wall,
-        realtime_priority > 0 ? ("SCHED_FIFO " + std::to_string(realtime_priority) +
-                                 " (the driver process and the stand-in controller)")
-                                    .c_str()
-                              : "normal scheduling",
-        load[0], sysconf(_SC_NPROCESSORS_ONLN));
-    std::printf(
-        "  device -> /joint_states   p50 %.3f ms  p99 %.3f ms  max %.3f ms  mean %.3f ms  "
-        "(%zu samples; %llu frames written, %llu joint states)\n",
-        st.p50 * 1e3, st.p99 * 1e3, st.max * 1e3, st.mean * 1e3, st.count,
-        static_cast<unsigned long long>(states), static_cast<unsigned long long>(js));
-    const LatencyWindow::Summary a = bench.to_driver.summary();
-    const LatencyWindow::Summary b = bench.from_driver.summary();
-    std::printf(
-        "    of which: pty + the driver's wake-up, to its read p50 %.3f ms p99 %.3f ms; "
-        "decode + publish + TCPROS p50 %.3f ms p99 %.3f ms\n",
-        a.p50 * 1e3, a.p99 * 1e3, b.p50 * 1e3, b.p99 * 1e3);
-    std::printf(
-        "  command -> device         p50 %.3f ms  p99 %.3f ms  max %.3f ms  mean %.3f ms  "
-        "(%zu samples; %llu commands matched, %llu unmatched)\n",
-        cm.p50 * 1e3, cm.p99 * 1e3, cm.max * 1e3, cm.mean * 1e3, cm.count,
-        static_cast<unsigned long long>(cmds), static_cast<unsigned long long>(bench.unmatched));
-    std::printf("  driver CPU                %.1f %% of one core (user %.1f %%, system %.1f %%)\n",
-                cpu, 100.0 * (u1 - u0) / wall, 100.0 * (s1 - s0) / wall);
-    {
-      std::lock_guard<std::mutex> dlock(bench.device_mutex);
-      const walker_driver::DeviceCounters& dc = bench.device.counters();
-      std::printf(
-          "  device                    %s at the end; %llu TorqueCommands, %llu Heartbeats, "
-          "%llu Enables received, %llu watchdog trips\n",
-          bench.device.enabled() ? "enabled" : "NOT enabled",
-          static_cast<unsigned long long>(dc.torque_commands),
-          static_cast<unsigned long long>(dc.heartbeats),
-          static_cast<unsigned long long>(dc.enables),
-          static_cast<unsigned long long>(dc.watchdog_trips));
-    }
-    const bool met = st.p99 < 1e-3 && cm.p99 < 1e-3;
-    std::printf("  goal p99 < 1 ms each: %s\n", met ? "met" : "NOT met");
+    const bool met = printLatencies(bench, w, realtime_priority);
+    printCpuDeviceAndGoal(bench, w, met);
   }
   bench.running = false;
   writer.join();
@@ -492,10 +554,6 @@ int measure(int argc, char** argv, double duration, double warmup, int realtime_
   stopChild(driver);
   ros::shutdown();
   stopChild(master);
-  if (rc == 0 && !keep_logs) {
-    std::system(("rm -rf '" + tmp + "'").c_str());
-  } else {
-    std::printf("  logs: %s\n", tmp.c_str());
-  }
+  removeOrShowLogs(tmp, rc != 0);
   return rc;
 }

@@ -41,107 +41,167 @@ struct ChainResult {
   std::uint64_t command_timeouts = 0;
 };
 
-ChainResult runChain(const ChainOptions& o) {
+walker_sim::WalkerParameters chainWalker(const ChainOptions& o) {
   walker_sim::WalkerParameters p =
       walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/" + o.urdf);
   p.slope_rad = o.slope_deg * 3.14159265358979 / 180.0;
   p.heel_strike_velocity_factor = o.heel_strike_factor;
+  return p;
+}
+
+EmulatedRobotOptions chainRobotOptions(const ChainOptions& o) {
   EmulatedRobotOptions ro;
   ro.initial_step_length_m = o.initial_step_length_m;
   ro.initial_omega_ratio = o.initial_omega_ratio;
   ro.initial_stance = o.initial_stance;
-  EmulatedRobot robot(p, ro);
-  DeviceLogic device;
+  return ro;
+}
+
+DriverConfig chainDriverConfig(const walker_sim::WalkerParameters& p) {
   DriverConfig dc;
   dc.auto_enable = true;
   dc.calibration.pose_rad = {{0.0, -p.leg(walker_sim::Leg::kInner).knee_offset_rad,
                               -p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
-  DriverCore driver(dc);
+  return dc;
+}
+
+walker_control::SelfExcitationConfig chainLawConfig(const ChainOptions& o) {
   walker_control::SelfExcitationConfig lc;
   lc.gain_nm_per_rad = o.k;
   lc.theta3_source = walker_control::Theta3Source::kEstimate;
-  walker_control::SelfExcitationLaw law(lc);
+  return lc;
+}
+
+walker_control::PhaseEstimatorConfig chainPhaseConfig(const DriverConfig& dc) {
   walker_control::PhaseEstimatorConfig pc;
   pc.inner_stopper_rad = dc.calibration.pose_rad[kInnerKnee];
   pc.outer_stopper_rad = dc.calibration.pose_rad[kOuterKnee];
-  walker_control::GaitPhaseEstimator phase(pc);
+  return pc;
+}
 
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  auto corrupt = [&](std::uint8_t* d, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (u(rng) < o.corrupt_byte_rate) d[i] ^= static_cast<std::uint8_t>(1 + rng() % 255);
-    }
-  };
-  ChainResult r;
-  robot.simulator().onEvent([&r](const walker_sim::GaitEventRecord& e) {
-    if (e.type == walker_sim::EventType::kHeelStrike) ++r.heel_strikes;
-  });
-  driver.onPortOpened(0.0);
-  double last_command_s = -1.0;
-  double last_torque = 0.0;
-  bool controller_dead = false;
-  std::uint8_t buf[4 * protocol::kMaxWireFrameSize];
-  auto hostToDevice = [&](double t) {
-    const std::size_t n = driver.poll(t, buf, sizeof(buf));
-    corrupt(buf, n);
-    device.onBytes(buf, n, static_cast<std::uint32_t>(t * 1e6));
-    std::uint8_t acks[DeviceLogic::kAckQueue * protocol::kMaxWireFrameSize + 1];
-    const std::size_t k = device.takeAcks(acks, sizeof(acks));
-    corrupt(acks, k);
-    driver.onBytes(acks, k, t, [](const JointSample&) {});
-  };
-  const double tick = 0.001;
-  for (int i = 1; i * tick <= o.duration_s; ++i) {
-    const double t = i * tick;
-    robot.advanceTo(t, device.appliedCurrentMa());
-    device.tick(static_cast<std::uint32_t>(t * 1e6));
-    if (controller_dead && r.zero_after_stop_s < 0.0 && device.appliedCurrentMa() == 0) {
-      r.zero_after_stop_s = t - last_command_s;
-    }
-    const std::uint32_t us = static_cast<std::uint32_t>(t * 1e6);
-    const std::size_t n =
-        device.makeState(us, robot.sample(device.appliedCurrentMa()), buf, sizeof(buf));
-    corrupt(buf, n);
-    bool got = false;
-    JointSample js;
-    driver.onBytes(buf, n, t, [&](const JointSample& s) {
-      got = true;
-      js = s;
+// The chain, stepped on a 1 ms tick: the robot and the device, the State frame to the driver, the
+// controller's answer (0.3 ms later) and the driver's timer wake-ups every 0.25 ms.
+class Chain {
+ public:
+  explicit Chain(const ChainOptions& o)
+      : o_(o),
+        p_(chainWalker(o)),
+        robot_(p_, chainRobotOptions(o)),
+        dc_(chainDriverConfig(p_)),
+        driver_(dc_),
+        law_(chainLawConfig(o)),
+        phase_(chainPhaseConfig(dc_)) {}
+
+  ChainResult run() {
+    robot_.simulator().onEvent([this](const walker_sim::GaitEventRecord& e) {
+      if (e.type == walker_sim::EventType::kHeelStrike) ++r_.heel_strikes;
     });
-    // The controller dies right after a non-zero command (a kill mid-swing).
-    if (o.controller_stops_at_s >= 0.0 && t >= o.controller_stops_at_s && last_torque != 0.0) {
-      controller_dead = true;
+    driver_.onPortOpened(0.0);
+    const double tick = 0.001;
+    for (int i = 1; i * tick <= o_.duration_s; ++i) {
+      if (!step(i * tick)) break;
     }
-    const bool controller_alive = !controller_dead;
+    r_.host_rejected = driver_.linkStats().rejected();
+    r_.device_rejected = device_.rxStats().rejected();
+    r_.final_state = driver_.state();
+    r_.command_timeouts = driver_.counters().command_timeouts;
+    return r_;
+  }
+
+ private:
+  // One tick at time t; false once the robot has fallen.
+  bool step(double t) {
+    robot_.advanceTo(t, device_.appliedCurrentMa());
+    device_.tick(static_cast<std::uint32_t>(t * 1e6));
+    if (controller_dead_ && r_.zero_after_stop_s < 0.0 && device_.appliedCurrentMa() == 0) {
+      r_.zero_after_stop_s = t - last_command_s_;
+    }
+    JointSample js;
+    const bool got = deviceToHost(t, &js);
+    // The controller dies right after a non-zero command (a kill mid-swing).
+    if (o_.controller_stops_at_s >= 0.0 && t >= o_.controller_stops_at_s && last_torque_ != 0.0) {
+      controller_dead_ = true;
+    }
+    const bool controller_alive = !controller_dead_;
     if (got && controller_alive) {
-      walker_control::JointAngles q;
-      q.hip_rad = js.position_rad[kHip];
-      q.inner_knee_rad = js.position_rad[kInnerKnee];
-      q.outer_knee_rad = js.position_rad[kOuterKnee];
-      phase.update(q);
-      const double torque = law.hipMotorTorque(q, phase.swingLeg(), phase.swingKneeFree(), 0.0);
-      driver.onCommand(torque, t + 0.0003);  // the controller answers 0.3 ms later
-      last_command_s = t + 0.0003;
-      last_torque = torque;
-      hostToDevice(t + 0.0003);
+      answer(js, t + 0.0003);  // the controller answers 0.3 ms later
     } else {
       hostToDevice(t);
     }
     for (int sub = 1; sub < 4; ++sub) hostToDevice(t + sub * 0.00025);  // timer wake-ups
-    if (robot.fallen()) {
-      r.fell = true;
-      std::printf("fell at %.3f s after %d heel strikes: %s\n", t, r.heel_strikes,
-                  walker_sim::eventName(robot.simulator().stopReason()));
-      break;
+    if (robot_.fallen()) {
+      r_.fell = true;
+      std::printf("fell at %.3f s after %d heel strikes: %s\n", t, r_.heel_strikes,
+                  walker_sim::eventName(robot_.simulator().stopReason()));
+      return false;
+    }
+    return true;
+  }
+
+  // The device's State frame of time t through the (corrupting) link into the driver; whether
+  // it gave a joint sample (*js).
+  bool deviceToHost(double t, JointSample* js) {
+    const std::uint32_t us = static_cast<std::uint32_t>(t * 1e6);
+    const std::size_t n =
+        device_.makeState(us, robot_.sample(device_.appliedCurrentMa()), buf_, sizeof(buf_));
+    corrupt(buf_, n);
+    bool got = false;
+    driver_.onBytes(buf_, n, t, [&](const JointSample& s) {
+      got = true;
+      *js = s;
+    });
+    return got;
+  }
+
+  // The controller's law on the sample; its command reaches the driver at time t.
+  void answer(const JointSample& js, double t) {
+    walker_control::JointAngles q;
+    q.hip_rad = js.position_rad[kHip];
+    q.inner_knee_rad = js.position_rad[kInnerKnee];
+    q.outer_knee_rad = js.position_rad[kOuterKnee];
+    phase_.update(q);
+    const double torque = law_.hipMotorTorque(q, phase_.swingLeg(), phase_.swingKneeFree(), 0.0);
+    driver_.onCommand(torque, t);
+    last_command_s_ = t;
+    last_torque_ = torque;
+    hostToDevice(t);
+  }
+
+  // The driver's output at time t to the device, the device's acks back.
+  void hostToDevice(double t) {
+    const std::size_t n = driver_.poll(t, buf_, sizeof(buf_));
+    corrupt(buf_, n);
+    device_.onBytes(buf_, n, static_cast<std::uint32_t>(t * 1e6));
+    std::uint8_t acks[DeviceLogic::kAckQueue * protocol::kMaxWireFrameSize + 1];
+    const std::size_t k = device_.takeAcks(acks, sizeof(acks));
+    corrupt(acks, k);
+    driver_.onBytes(acks, k, t, [](const JointSample&) {});
+  }
+
+  void corrupt(std::uint8_t* d, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (u_(rng_) < o_.corrupt_byte_rate) d[i] ^= static_cast<std::uint8_t>(1 + rng_() % 255);
     }
   }
-  r.host_rejected = driver.linkStats().rejected();
-  r.device_rejected = device.rxStats().rejected();
-  r.final_state = driver.state();
-  r.command_timeouts = driver.counters().command_timeouts;
-  return r;
-}
+
+  const ChainOptions& o_;
+  walker_sim::WalkerParameters p_;
+  EmulatedRobot robot_;
+  DeviceLogic device_;
+  DriverConfig dc_;
+  DriverCore driver_;
+  walker_control::SelfExcitationLaw law_;
+  walker_control::GaitPhaseEstimator phase_;
+  std::mt19937 rng_{3};
+  std::uniform_real_distribution<double> u_{0.0, 1.0};
+  ChainResult r_;
+  double last_command_s_ = -1.0;
+  double last_torque_ = 0.0;
+  bool controller_dead_ = false;
+  std::uint8_t buf_[4 * protocol::kMaxWireFrameSize];
+};
+
+ChainResult runChain(const ChainOptions& o) { return Chain(o).run(); }
 
 TEST(EmulationChain, TheDriverReadsTheEmulatedJointsToACount) {
   const walker_sim::WalkerParameters p =

@@ -570,6 +570,100 @@ TEST_F(Hil, HostileStamp) {
   EXPECT_GT(obs_.joint_states, joint_states0 + 1000);
 }
 
+// A second publisher of walker/hip_torque beside the controller: `torque_nm` at 1 kHz from a
+// thread of its own between start() and stop().
+class ForeignPublisher {
+ public:
+  explicit ForeignPublisher(double torque_nm)
+      : torque_nm_(torque_nm),
+        pub_(nh_.advertise<walker_msgs::HipTorque>("walker/hip_torque", 100)) {}
+  ~ForeignPublisher() { stop(); }
+  ForeignPublisher(const ForeignPublisher&) = delete;
+  ForeignPublisher& operator=(const ForeignPublisher&) = delete;
+
+  std::uint32_t subscribers() const { return pub_.getNumSubscribers(); }
+  double torqueNm() const { return torque_nm_; }
+  bool running() const { return running_; }
+  std::uint64_t published() const { return published_; }
+
+  void start() {
+    running_ = true;
+    thread_ = std::thread([this] {
+      walker_msgs::HipTorque m;
+      m.torque_nm = torque_nm_;
+      auto next = std::chrono::steady_clock::now();
+      while (running_ && ros::ok()) {
+        m.header.stamp = ros::Time::now();  // in the window: only the source gate rejects it
+        pub_.publish(m);
+        ++published_;
+        next += std::chrono::milliseconds(1);  // 1 kHz pacing, not a synchronisation
+        std::this_thread::sleep_until(next);
+      }
+    });
+  }
+  void stop() {
+    running_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  const double torque_nm_;
+  ros::NodeHandle nh_;
+  ros::Publisher pub_;
+  std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> published_{0};
+  std::thread thread_;
+};
+
+// The largest torques beside a ForeignPublisher, guarded by the observer's mutex: of the
+// controller's commands, and of the device (the ground truth) while the foreign publisher runs.
+struct TorqueMaxima {
+  double controller_nm = 0.0;
+  double applied_nm = 0.0;
+  std::uint64_t truths = 0;  // ground-truth samples while the foreign publisher runs
+};
+
+// From now on, the observer's command and ground-truth callbacks update `maxima`.
+void watchTorques(Observer& obs, const ForeignPublisher& foreign, TorqueMaxima* maxima) {
+  std::lock_guard<std::mutex> lock(obs.m);
+  obs.on_command = [&foreign, maxima](const walker_msgs::HipTorque& c, double) {
+    if (c.torque_nm != foreign.torqueNm())
+      maxima->controller_nm = std::max(maxima->controller_nm, std::fabs(c.torque_nm));
+  };
+  obs.on_truth = [&foreign, maxima](const walker_msgs::WalkerState& t) {
+    if (!foreign.running()) return;
+    maxima->applied_nm = std::max(maxima->applied_nm, std::fabs(t.hip_torque_nm));
+    ++maxima->truths;
+  };
+}
+
+void unwatchTorques(Observer& obs) {
+  std::lock_guard<std::mutex> lock(obs.m);
+  obs.on_command = nullptr;
+  obs.on_truth = nullptr;
+}
+
+std::uint64_t commandsSoFar(Observer& obs) {
+  std::lock_guard<std::mutex> lock(obs.m);
+  return obs.commands;
+}
+
+// The figures of TEST_F(Hil, SecondPublisher): the log and the test's result XML. Call with obs.m
+// held.
+void reportSecondPublisher(Observer& obs, const ForeignPublisher& foreign,
+                           const TorqueMaxima& maxima) {
+  ROS_INFO(
+      "hil: second publisher: %llu commands of %.0f N m; the device's torque at most %.3f N m, "
+      "the controller's commands at most %.3f N m (%llu ground-truth samples); driver: %s",
+      static_cast<unsigned long long>(foreign.published()), foreign.torqueNm(), maxima.applied_nm,
+      maxima.controller_nm, static_cast<unsigned long long>(maxima.truths),
+      obs.describe(kDriver, "safety").c_str());
+  testing::Test::RecordProperty("max_applied_torque_mnm",
+                                static_cast<int>(std::lround(maxima.applied_nm * 1e3)));
+  testing::Test::RecordProperty("max_controller_torque_mnm",
+                                static_cast<int>(std::lround(maxima.controller_nm * 1e3)));
+}
+
 // A second publisher of walker/hip_torque at 1 kHz with 40 N m beside the controller: the driver
 // obeys only the controller (command_source), so the device's current never reflects it; the
 // rejected commands are counted and the diagnostics report the second publisher.
@@ -578,79 +672,31 @@ TEST_F(Hil, SecondPublisher) {
   walk(2, 30.0);
   constexpr double kForeignNm = 40.0;
   const std::string self = ros::this_node::getName();
-  ros::NodeHandle nh;
-  ros::Publisher pub = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 100);
+  ForeignPublisher foreign(kForeignNm);
   // Subscribed by the driver and by this node's own observer.
-  ASSERT_TRUE(obs_.waitFor(10.0, [&] { return pub.getNumSubscribers() >= 2; }))
+  ASSERT_TRUE(obs_.waitFor(10.0, [&] { return foreign.subscribers() >= 2; }))
       << "the driver does not subscribe to this node's commands";
-  double max_controller_nm = 0.0;  // from now on, the controller's commands
-  double max_applied_nm = 0.0;     // while the second publisher runs, the device's torque
-  std::uint64_t truths = 0;
-  std::atomic<bool> foreign_on{false};
-  std::atomic<std::uint64_t> published{0};
-  std::thread second;
-  const ScopeExit cleanup([&] {
-    foreign_on = false;
-    if (second.joinable()) second.join();
-    std::lock_guard<std::mutex> lock(obs_.m);
-    obs_.on_command = nullptr;
-    obs_.on_truth = nullptr;
-  });
-  {
-    std::lock_guard<std::mutex> lock(obs_.m);
-    obs_.on_command = [&](const walker_msgs::HipTorque& c, double) {
-      if (c.torque_nm != kForeignNm)
-        max_controller_nm = std::max(max_controller_nm, std::fabs(c.torque_nm));
-    };
-    obs_.on_truth = [&](const walker_msgs::WalkerState& t) {
-      if (!foreign_on) return;
-      max_applied_nm = std::max(max_applied_nm, std::fabs(t.hip_torque_nm));
-      ++truths;
-    };
-  }
+  TorqueMaxima maxima;  // from now on the controller's commands; the device's beside `foreign`
+  const ScopeExit unwatch([this] { unwatchTorques(obs_); });
+  watchTorques(obs_, foreign, &maxima);
   // The device's torque is compared with the controller's commands from 0.1 s before the second
   // publisher starts (the torque applied at its start answers commands sent just before).
-  std::uint64_t commands0;
-  {
-    std::lock_guard<std::mutex> lock(obs_.m);
-    commands0 = obs_.commands;
-  }
+  const std::uint64_t commands0 = commandsSoFar(obs_);
   ASSERT_TRUE(obs_.waitFor(5.0, [&] { return obs_.commands >= commands0 + 100; }))
       << "the controller does not publish";
-  foreign_on = true;
-  second = std::thread([&] {
-    walker_msgs::HipTorque m;
-    m.torque_nm = kForeignNm;
-    auto next = std::chrono::steady_clock::now();
-    while (foreign_on && ros::ok()) {
-      m.header.stamp = ros::Time::now();  // in the window: only the source gate rejects it
-      pub.publish(m);
-      ++published;
-      next += std::chrono::milliseconds(1);  // 1 kHz pacing, not a synchronisation
-      std::this_thread::sleep_until(next);
-    }
-  });
+  foreign.start();
   walk(3, 30.0);  // the walk goes on beside it
   const bool reported = obs_.waitFor(5.0, [&] {
     return obs_.number(kDriver, "safety", "commands rejected: foreign source") >= 1000.0 &&
            obs_.messageHas(kDriver, "safety", "publishers on");
   });
-  foreign_on = false;
-  second.join();
+  foreign.stop();
   std::lock_guard<std::mutex> lock(obs_.m);
-  ROS_INFO(
-      "hil: second publisher: %llu commands of %.0f N m; the device's torque at most %.3f N m, "
-      "the controller's commands at most %.3f N m (%llu ground-truth samples); driver: %s",
-      static_cast<unsigned long long>(published.load()), kForeignNm, max_applied_nm,
-      max_controller_nm, static_cast<unsigned long long>(truths),
-      obs_.describe(kDriver, "safety").c_str());
-  RecordProperty("max_applied_torque_mnm", static_cast<int>(std::lround(max_applied_nm * 1e3)));
-  RecordProperty("max_controller_torque_mnm",
-                 static_cast<int>(std::lround(max_controller_nm * 1e3)));
+  reportSecondPublisher(obs_, foreign, maxima);
   EXPECT_TRUE(reported) << obs_.describe(kDriver, "safety");
-  ASSERT_GT(truths, 200u);
-  ASSERT_LT(max_controller_nm, 8.0);  // below the driver's 9 N m clamp: the test can tell
-  EXPECT_LE(max_applied_nm, max_controller_nm + 0.01)
+  ASSERT_GT(maxima.truths, 200u);
+  ASSERT_LT(maxima.controller_nm, 8.0);  // below the driver's 9 N m clamp: the test can tell
+  EXPECT_LE(maxima.applied_nm, maxima.controller_nm + 0.01)
       << "the device applied the second publisher's torque";
   EXPECT_GE(obs_.number(kDriver, "safety", "command publishers"), 2.0);
   EXPECT_EQ(obs_.value(kDriver, "safety", "last foreign source"), self);

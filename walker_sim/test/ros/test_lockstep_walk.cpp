@@ -78,39 +78,104 @@ class WalkRecorder {
   int fall_type_ = -1;
   int fall_step_ = -1;
 };
+
+struct LockstepOptions {
+  int steps;
+  int skip;
+  double tolerance;
+  double k;
+  std::string source;
+  std::string expect;
+  double timeout;
+};
+
+LockstepOptions readOptions(const ros::NodeHandle& pnh) {
+  LockstepOptions o;
+  o.steps = pnh.param("steps", 40);
+  o.skip = pnh.param("skip_steps", 20);
+  o.tolerance = pnh.param("tolerance", 0.005);
+  o.k = pnh.param("k", 6.0);
+  o.source = pnh.param<std::string>("theta3_source", "ground_truth");
+  o.expect = pnh.param<std::string>("expect", "walk");
+  o.timeout = pnh.param("timeout", 100.0);
+  return o;
+}
+
+// Until `steps` heel strikes, a fall or `timeout` wall seconds.
+void waitForWalk(WalkRecorder& recorder, int steps, double timeout) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+  std::string why;
+  while (ros::ok() && ros::WallTime::now() < deadline &&
+         static_cast<int>(recorder.steps().size()) < steps && !recorder.fell(&why))
+    ros::WallDuration(0.05).sleep();  // polling our own recorder, not waiting for a peer
+}
+
+// expect scuff: the gait, printed and in the test's result XML.
+void reportScuff(const std::string& source, const std::vector<Step>& walked, bool fell,
+                 const std::string& why) {
+  std::printf("[ REPORT   ] theta3_source %s: %zu heel strikes, %s\n", source.c_str(),
+              walked.size(), fell ? ("then a fall: " + why).c_str() : "no fall");
+  for (std::size_t i = 0; i < walked.size(); ++i)
+    std::printf("[ REPORT   ]   step %2zu: %.5f m in %.5f s (%s stance)\n", i, walked[i].length_m,
+                walked[i].duration_s, walked[i].stance == 0 ? "inner" : "outer");
+  testing::Test::RecordProperty("steps", static_cast<int>(walked.size()));
+  testing::Test::RecordProperty("fall", fell ? why : std::string("none"));
+}
+
+// The core's limit cycle of the robot `urdf` under the law with gain k and theta3 from `source`.
+walker_sim::analysis::LimitCycle coreLimitCycle(const std::string& urdf, double k,
+                                                const std::string& source) {
+  walker_control::SelfExcitationConfig law;
+  law.gain_nm_per_rad = k;
+  law.theta3_source = source == "estimate" ? walker_control::Theta3Source::kEstimate
+                                           : walker_control::Theta3Source::kGroundTruth;
+  walker_sim::analysis::GaitSystem system(walker_sim::loadWalkerFromUrdfString(urdf), law);
+  return walker_sim::analysis::findLimitCycle(system, walker_sim::analysis::LimitCycleOptions());
+}
+
+// Whole periods (step pairs) of the walk after its first `skip` steps.
+std::vector<Step> steadySteps(const std::vector<Step>& walked, int skip) {
+  std::vector<Step> steady(walked.begin() + skip, walked.end());
+  if (steady.size() % 2) steady.pop_back();
+  return steady;
+}
+
+// The measured mean gait against the reference: printed and in the test's result XML.
+void reportMeasured(const std::vector<Step>& steady, std::size_t walked, double period,
+                    double step_length, const walker_sim::analysis::LimitCycle& reference) {
+  std::printf(
+      "[ MEASURED ] lockstep (%zu steady steps of %zu): period %.6f s, step length %.6f m; core "
+      "limit "
+      "cycle: period %.6f s, step length %.6f m (relative errors %.3g, %.3g)\n",
+      steady.size(), walked, period, step_length, reference.period_s, reference.step_length_m,
+      period / reference.period_s - 1.0, step_length / reference.step_length_m - 1.0);
+  testing::Test::RecordProperty("period_s", std::to_string(period));
+  testing::Test::RecordProperty("reference_period_s", std::to_string(reference.period_s));
+  testing::Test::RecordProperty("step_length_m", std::to_string(step_length));
+  testing::Test::RecordProperty("reference_step_length_m", std::to_string(reference.step_length_m));
+}
 }  // namespace
 
 TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
   ros::NodeHandle nh, pnh("~");
-  const int steps = pnh.param("steps", 40);
-  const int skip = pnh.param("skip_steps", 20);
-  const double tolerance = pnh.param("tolerance", 0.005);
-  const double k = pnh.param("k", 6.0);
-  const std::string source = pnh.param<std::string>("theta3_source", "ground_truth");
-  const std::string expect = pnh.param<std::string>("expect", "walk");
-  const double timeout = pnh.param("timeout", 100.0);
+  const LockstepOptions o = readOptions(pnh);
+  const int steps = o.steps;
+  const int skip = o.skip;
+  const double tolerance = o.tolerance;
+  const double timeout = o.timeout;
 
   WalkRecorder recorder;
   ros::Subscriber sub = nh.subscribe("walker/gait_event", 1000, &WalkRecorder::onEvent, &recorder);
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+  waitForWalk(recorder, steps, timeout);
   std::string why;
-  while (ros::ok() && ros::WallTime::now() < deadline &&
-         static_cast<int>(recorder.steps().size()) < steps && !recorder.fell(&why))
-    ros::WallDuration(0.05).sleep();  // polling our own recorder, not waiting for a peer
   const std::vector<Step> walked = recorder.steps();
   const bool fell = recorder.fell(&why);
 
-  if (expect == "scuff") {
-    std::printf("[ REPORT   ] theta3_source %s: %zu heel strikes, %s\n", source.c_str(),
-                walked.size(), fell ? ("then a fall: " + why).c_str() : "no fall");
-    for (std::size_t i = 0; i < walked.size(); ++i)
-      std::printf("[ REPORT   ]   step %2zu: %.5f m in %.5f s (%s stance)\n", i, walked[i].length_m,
-                  walked[i].duration_s, walked[i].stance == 0 ? "inner" : "outer");
-    testing::Test::RecordProperty("steps", static_cast<int>(walked.size()));
-    testing::Test::RecordProperty("fall", fell ? why : std::string("none"));
+  if (o.expect == "scuff") {
+    reportScuff(o.source, walked, fell, why);
     const int fall_step = pnh.param("fall_step", 2);
     ASSERT_TRUE(fell) << "no fall within " << walked.size() << " steps";
     EXPECT_EQ(recorder.fallType(), walker_msgs::GaitEvent::SCUFF) << why;
@@ -125,18 +190,10 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
 
   std::string urdf;
   ASSERT_TRUE(nh.getParam("robot_description", urdf));
-  walker_control::SelfExcitationConfig law;
-  law.gain_nm_per_rad = k;
-  law.theta3_source = source == "estimate" ? walker_control::Theta3Source::kEstimate
-                                           : walker_control::Theta3Source::kGroundTruth;
-  walker_sim::analysis::GaitSystem system(walker_sim::loadWalkerFromUrdfString(urdf), law);
-  const walker_sim::analysis::LimitCycle reference =
-      walker_sim::analysis::findLimitCycle(system, walker_sim::analysis::LimitCycleOptions());
+  const walker_sim::analysis::LimitCycle reference = coreLimitCycle(urdf, o.k, o.source);
   ASSERT_TRUE(reference.found) << reference.failure;
 
-  // Whole periods of the steady part.
-  std::vector<Step> steady(walked.begin() + skip, walked.end());
-  if (steady.size() % 2) steady.pop_back();
+  const std::vector<Step> steady = steadySteps(walked, skip);
   ASSERT_GE(steady.size(), 10u);
   double duration = 0.0, length = 0.0;
   for (const Step& s : steady) {
@@ -145,17 +202,7 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
   }
   const double period = 2.0 * duration / steady.size();
   const double step_length = length / steady.size();
-  std::printf(
-      "[ MEASURED ] lockstep (%zu steady steps of %zu): period %.6f s, step length %.6f m; core "
-      "limit "
-      "cycle: period %.6f s, step length %.6f m (relative errors %.3g, %.3g)\n",
-      steady.size(), walked.size(), period, step_length, reference.period_s,
-      reference.step_length_m, period / reference.period_s - 1.0,
-      step_length / reference.step_length_m - 1.0);
-  testing::Test::RecordProperty("period_s", std::to_string(period));
-  testing::Test::RecordProperty("reference_period_s", std::to_string(reference.period_s));
-  testing::Test::RecordProperty("step_length_m", std::to_string(step_length));
-  testing::Test::RecordProperty("reference_step_length_m", std::to_string(reference.step_length_m));
+  reportMeasured(steady, walked.size(), period, step_length, reference);
   EXPECT_NEAR(period / reference.period_s, 1.0, tolerance);
   EXPECT_NEAR(step_length / reference.step_length_m, 1.0, tolerance);
   // And every steady period, not only the mean.
