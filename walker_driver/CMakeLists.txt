@@ -198,7 +198,7 @@ if(CATKIN_ENABLE_TESTING)
   # Hardware in the loop: emulator + driver + the unchanged controller (rostest, one .test per
   # behaviour, each with its time limit).
   find_package(rostest REQUIRED)
-  add_executable(${PROJECT_NAME}_hil_test test/hil/hil_test.cpp)
+  add_executable(${PROJECT_NAME}_hil_test test/hil/hil_test.cpp test/hil/hil_test_commands.cpp)
   target_include_directories(${PROJECT_NAME}_hil_test PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_hil_test ${catkin_LIBRARIES} ${GTEST_LIBRARIES} Threads::Threads)
   add_dependencies(${PROJECT_NAME}_hil_test ${catkin_EXPORTED_TARGETS})

@@ -1,0 +1,250 @@
+// The hardware-in-the-loop tests of what the driver accepts: a second publisher of commands, the
+// Section 5 runs, and the parameters each node refuses (the fixture: hil_fixture.h).
+#include <walker_ros_utils/param_table_checks.h>
+
+#include "../../src/ros/driver_params.h"
+#include "../../src/ros/emulator_params.h"
+#include "hil_fixture.h"
+
+namespace walker_driver_hil {
+// A second publisher of walker/hip_torque beside the controller: `torque_nm` at 1 kHz from a
+// thread of its own between start() and stop().
+class ForeignPublisher {
+ public:
+  explicit ForeignPublisher(double torque_nm)
+      : torque_nm_(torque_nm),
+        pub_(nh_.advertise<walker_msgs::HipTorque>("walker/hip_torque", 100)) {}
+  ~ForeignPublisher() { stop(); }
+  ForeignPublisher(const ForeignPublisher&) = delete;
+  ForeignPublisher& operator=(const ForeignPublisher&) = delete;
+
+  std::uint32_t subscribers() const { return pub_.getNumSubscribers(); }
+  double torqueNm() const { return torque_nm_; }
+  bool running() const { return running_; }
+  std::uint64_t published() const { return published_; }
+
+  void start() {
+    running_ = true;
+    thread_ = std::thread([this] {
+      walker_msgs::HipTorque m;
+      m.torque_nm = torque_nm_;
+      auto next = std::chrono::steady_clock::now();
+      while (running_ && ros::ok()) {
+        m.header.stamp = ros::Time::now();  // in the window: only the source gate rejects it
+        pub_.publish(m);
+        ++published_;
+        next += std::chrono::milliseconds(1);  // 1 kHz pacing, not a synchronisation
+        std::this_thread::sleep_until(next);
+      }
+    });
+  }
+  void stop() {
+    running_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  const double torque_nm_;
+  ros::NodeHandle nh_;
+  ros::Publisher pub_;
+  std::atomic<bool> running_{false};
+  std::atomic<std::uint64_t> published_{0};
+  std::thread thread_;
+};
+
+// The largest torques beside a ForeignPublisher, guarded by the observer's mutex: of the
+// controller's commands, and of the device (the ground truth) while the foreign publisher runs.
+struct TorqueMaxima {
+  double controller_nm = 0.0;
+  double applied_nm = 0.0;
+  std::uint64_t truths = 0;  // ground-truth samples while the foreign publisher runs
+};
+
+// From now on, the observer's command and ground-truth callbacks update `maxima`.
+void watchTorques(Observer& obs, const ForeignPublisher& foreign, TorqueMaxima* maxima) {
+  std::lock_guard<std::mutex> lock(obs.m);
+  obs.on_command = [&foreign, maxima](const walker_msgs::HipTorque& c, double) {
+    if (c.torque_nm != foreign.torqueNm())
+      maxima->controller_nm = std::max(maxima->controller_nm, std::fabs(c.torque_nm));
+  };
+  obs.on_truth = [&foreign, maxima](const walker_msgs::WalkerState& t) {
+    if (!foreign.running()) return;
+    maxima->applied_nm = std::max(maxima->applied_nm, std::fabs(t.hip_torque_nm));
+    ++maxima->truths;
+  };
+}
+
+void unwatchTorques(Observer& obs) {
+  std::lock_guard<std::mutex> lock(obs.m);
+  obs.on_command = nullptr;
+  obs.on_truth = nullptr;
+}
+
+std::uint64_t commandsSoFar(Observer& obs) {
+  std::lock_guard<std::mutex> lock(obs.m);
+  return obs.commands;
+}
+
+// The figures of TEST_F(Hil, SecondPublisher): the log and the test's result XML. Call with obs.m
+// held.
+void reportSecondPublisher(Observer& obs, const ForeignPublisher& foreign,
+                           const TorqueMaxima& maxima) {
+  ROS_INFO(
+      "hil: second publisher: %llu commands of %.0f N m; the device's torque at most %.3f N m, "
+      "the controller's commands at most %.3f N m (%llu ground-truth samples); driver: %s",
+      static_cast<unsigned long long>(foreign.published()), foreign.torqueNm(), maxima.applied_nm,
+      maxima.controller_nm, static_cast<unsigned long long>(maxima.truths),
+      obs.describe(kDriver, "safety").c_str());
+  testing::Test::RecordProperty("max_applied_torque_mnm",
+                                static_cast<int>(std::lround(maxima.applied_nm * 1e3)));
+  testing::Test::RecordProperty("max_controller_torque_mnm",
+                                static_cast<int>(std::lround(maxima.controller_nm * 1e3)));
+}
+
+// A second publisher of walker/hip_torque at 1 kHz with 40 N m beside the controller: the driver
+// obeys only the controller (command_source), so the device's current never reflects it; the
+// rejected commands are counted and the diagnostics report the second publisher.
+TEST_F(Hil, SecondPublisher) {
+  waitEnabled();
+  walk(2, 30.0);
+  constexpr double kForeignNm = 40.0;
+  const std::string self = ros::this_node::getName();
+  ForeignPublisher foreign(kForeignNm);
+  // Subscribed by the driver and by this node's own observer.
+  ASSERT_TRUE(obs_.waitFor(10.0, [&] { return foreign.subscribers() >= 2; }))
+      << "the driver does not subscribe to this node's commands";
+  TorqueMaxima maxima;  // from now on the controller's commands; the device's beside `foreign`
+  const ScopeExit unwatch([this] { unwatchTorques(obs_); });
+  watchTorques(obs_, foreign, &maxima);
+  // The device's torque is compared with the controller's commands from 0.1 s before the second
+  // publisher starts (the torque applied at its start answers commands sent just before).
+  const std::uint64_t commands0 = commandsSoFar(obs_);
+  ASSERT_TRUE(obs_.waitFor(5.0, [&] { return obs_.commands >= commands0 + 100; }))
+      << "the controller does not publish";
+  foreign.start();
+  walk(3, 30.0);  // the walk goes on beside it
+  const bool reported = obs_.waitFor(5.0, [&] {
+    return obs_.number(kDriver, "safety", "commands rejected: foreign source") >= 1000.0 &&
+           obs_.messageHas(kDriver, "safety", "publishers on");
+  });
+  foreign.stop();
+  std::lock_guard<std::mutex> lock(obs_.m);
+  reportSecondPublisher(obs_, foreign, maxima);
+  EXPECT_TRUE(reported) << obs_.describe(kDriver, "safety");
+  ASSERT_GT(maxima.truths, 200u);
+  ASSERT_LT(maxima.controller_nm, 8.0);  // below the driver's 9 N m clamp: the test can tell
+  EXPECT_LE(maxima.applied_nm, maxima.controller_nm + 0.01)
+      << "the device applied the second publisher's torque";
+  EXPECT_GE(obs_.number(kDriver, "safety", "command publishers"), 2.0);
+  EXPECT_EQ(obs_.value(kDriver, "safety", "last foreign source"), self);
+  EXPECT_EQ(obs_.status(kDriver, "safety")->level, diagnostic_msgs::DiagnosticStatus::WARN);
+  EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
+}
+
+// Section 5 in emulation (docs/reproduction.md): the robot of walker.urdf (knee offsets 2 deg),
+// heel-strike factor 0.94, 0.8 deg slope, the eq.-(10) estimate. At k = 3 (Section 5.2's "near
+// 3.0") it walks; the mean of the last 10 steps (5 of each leg) against the paper's 1.9 s,
+// 0.28 m, 0.29 m/s.
+TEST_F(Hil, Section5Walks) {
+  waitEnabled();
+  walk(30, 100.0);
+  std::lock_guard<std::mutex> lock(obs_.m);
+  double length = 0.0, duration = 0.0;
+  for (std::size_t i = obs_.steps.size() - 10; i < obs_.steps.size(); ++i) {
+    length += obs_.steps[i].step_length_m / 10.0;
+    duration += obs_.steps[i].step_duration_s / 10.0;
+  }
+  const double period = 2.0 * duration;
+  const double speed = length / duration;
+  ROS_INFO(
+      "hil: Section 5 in emulation: %d steps; period %.3f s, step %.3f m, speed %.3f m/s "
+      "(paper: 1.9 s, 0.28 m, 0.29 m/s)",
+      obs_.heel_strikes, period, length, speed);
+  RecordProperty("period_ms", static_cast<int>(std::lround(period * 1e3)));
+  RecordProperty("step_length_mm", static_cast<int>(std::lround(length * 1e3)));
+  RecordProperty("speed_mm_per_s", static_cast<int>(std::lround(speed * 1e3)));
+  // The two gaits seen (docs/reproduction.md): 1.75 s / 0.253 m and 1.72 s / 0.227 m.
+  EXPECT_GT(period, 1.6);
+  EXPECT_LT(period, 1.9);
+  EXPECT_GT(length, 0.20);
+  EXPECT_LT(length, 0.30);
+}
+
+// At Section 5.3's experimental gain k = 7 the emulated robot does not walk: it falls within a
+// few steps (the reproduction's finding, docs/reproduction.md).
+TEST_F(Hil, Section5AtK7Falls) {
+  waitEnabled();
+  ASSERT_TRUE(obs_.waitFor(40.0, [this] { return obs_.failures > 0 || obs_.heel_strikes >= 20; }));
+  std::lock_guard<std::mutex> lock(obs_.m);
+  ROS_INFO("hil: Section 5 at k = 7: %s after %d heel strikes", obs_.failure.c_str(),
+           obs_.heel_strikes);
+  EXPECT_EQ(obs_.failures, 1);
+  EXPECT_LT(obs_.heel_strikes, 20);
+}
+
+// Runs `exe args...` with the test's master; returns the exit status and the output.
+int runNode(const std::string& exe, const std::vector<std::string>& args, std::string* output) {
+  return walker_ros_utils::runCapturing(exe, args, output, 20.0);
+}
+
+using walker_ros_utils::siblingExecutable;
+
+// Fail-fast parameters: every bad parameter is named with its resolved name and allowed range,
+// and the node exits with 1 instead of limping on.
+TEST(HilParameters, BadParametersStopTheNodesWithTheirNames) {
+  std::string out;
+  const int code =
+      runNode(siblingExecutable("walker_driver_node"),
+              {"__name:=bad_driver", "_max_torque:=-1.0", "_baud:=12345", "_heartbeat_period:=0.05",
+               "_command_timeout:=.nan", "_command_source:=5", "_max_command_stamp_age:=0"},
+              &out);
+  EXPECT_EQ(code, 1) << out;
+  for (const char* name : {"/bad_driver/max_torque", "/bad_driver/baud",
+                           "/bad_driver/heartbeat_period", "/bad_driver/command_timeout"}) {
+    EXPECT_NE(out.find(name), std::string::npos) << name << " not named in:\n" << out;
+  }
+  EXPECT_NE(out.find("/bad_driver/command_source must be a node name"), std::string::npos) << out;
+  EXPECT_NE(out.find("/bad_driver/max_command_stamp_age = 0 is out of range"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("allowed (0, 0.01] s"), std::string::npos) << out;
+  EXPECT_NE(out.find("921600"), std::string::npos) << out;  // the supported rates are listed
+
+  out.clear();
+  const int emulator_code = runNode(siblingExecutable("walker_emulator"),
+                                    {"__name:=bad_emulator", "_corrupt_byte_rate:=0.9",
+                                     "_state_rate:=50", "_initial_stance:=left"},
+                                    &out);
+  EXPECT_EQ(emulator_code, 1) << out;
+  for (const char* name : {"/bad_emulator/corrupt_byte_rate", "/bad_emulator/state_rate",
+                           "/bad_emulator/initial_stance"}) {
+    EXPECT_NE(out.find(name), std::string::npos) << name << " not named in:\n" << out;
+  }
+}
+
+// Every entry of the two nodes' parameter tables is read through the checker with the table's
+// range: a bad value for each at once, and the node names each one, with its full name and range.
+void expectEveryBadValueRefused(const std::string& exe, const std::string& node,
+                                const walker_ros_utils::ParamTable& table,
+                                const std::set<std::string>& skip) {
+  const std::vector<walker_ros_utils::BadValue> bad =
+      walker_ros_utils::badValues(table, node, skip);
+  std::vector<std::string> args{"__name:=" + node.substr(1)};
+  for (const auto& b : bad) args.push_back(b.arg);
+  std::string out;
+  EXPECT_EQ(runNode(siblingExecutable(exe), args, &out), 1) << out;
+  for (const auto& b : bad) {
+    EXPECT_NE(out.find(b.expected), std::string::npos)
+        << b.arg << ": '" << b.expected << "' not in:\n"
+        << out;
+  }
+}
+
+TEST(HilParameters, EveryTableEntryIsRefusedOutOfItsRange) {
+  // command_source (a name or a list) has its own reading and message (the test above).
+  expectEveryBadValueRefused("walker_driver_node", "/table_driver", walker_driver::driverParams(),
+                             {"command_source"});
+  expectEveryBadValueRefused("walker_emulator", "/table_emulator", walker_driver::emulatorParams(),
+                             {});
+}
+
+}  // namespace walker_driver_hil
