@@ -26,6 +26,8 @@
   <depend>roslaunch</depend>
   <!-- walker_analysis: reading JSON back (report.cpp); header-only -->
   <build_depend>nlohmann-json-dev</build_depend>
+  <!-- walker_analysis fit: the least-squares stage -->
+  <depend>libceres-dev</depend>
   <!-- walker_sim.launch: walker_control's common.launch (robot_description from walker_description)
        and rviz; walker_demo: walker_ros_utils' walker_bound and walker_roslaunch; the URDFs are read
        by the node, walker_analysis, walker_plots and walker_bag_report (matplotlib, numpy) -->

@@ -4,6 +4,8 @@
 find_package(Threads REQUIRED)
 # Debian 12: nlohmann-json3-dev (/usr/share/cmake/nlohmann_json), libcli11-dev (/usr/share/cmake/CLI11).
 find_package(nlohmann_json 3 REQUIRED)
+# libceres-dev (/usr/lib/cmake/Ceres): the least-squares stage of `fit`.
+find_package(Ceres REQUIRED)
 
 add_library(walker_sim_analysis
   src/analysis/report.cpp
@@ -30,11 +32,14 @@ add_library(walker_sim_analysis
   src/analysis/commands/basin.cpp
   src/analysis/commands/timestep.cpp
   src/analysis/commands/simulate.cpp
+  src/analysis/fit_parameters.cpp
+  src/analysis/fit.cpp
+  src/analysis/commands/fit.cpp
 )
 target_include_directories(walker_sim_analysis PUBLIC include)
 target_include_directories(walker_sim_analysis PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_sim_analysis walker_sim_closed_loop walker_sim_urdf walker_sim_core
-  Threads::Threads nlohmann_json::nlohmann_json)
+  Threads::Threads nlohmann_json::nlohmann_json Ceres::ceres)
 target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
 
 add_executable(walker_analysis src/analysis/walker_analysis_main.cpp)
@@ -49,6 +54,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_gait.cpp
     test/analysis/test_commands.cpp
     test/analysis/test_gait_statistics.cpp
+    test/analysis/test_fit.cpp
   )
   if(TARGET test_walker_analysis)
     target_include_directories(test_walker_analysis PRIVATE ${catkin_INCLUDE_DIRS})

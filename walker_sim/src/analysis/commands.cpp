@@ -62,6 +62,10 @@ const std::vector<Command>& table() {
         "time history of any run as CSV (stick figures, phase planes, comparison with bags)"},
        simulateOptions,
        simulate},
+      {{"fit",
+        "free model parameters within bounds fitted to gait figures (global sample, then Ceres)"},
+       fitOptions,
+       fit},
   };
   return t;
 }

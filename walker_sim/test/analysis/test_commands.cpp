@@ -418,4 +418,32 @@ TEST(Executable, JsonErrorObjectOnFailure) {
   // Without --json, stdout stays empty.
   EXPECT_EQ(runTool("limit-cycle --k nine").out, "");
 }
+
+// fit's bad input: each refused before anything is computed, exit 2, one line naming the option
+// and the bad part, nothing on stdout.
+TEST(Executable, FitRefusesBadParametersAndTargets) {
+  const std::string ok_free = " --free hip-damping=0:0.2";
+  const std::string ok_target = " --target period=1.3";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"fit --free no-such=0:1" + ok_target, {"--free", "unknown parameter 'no-such'"}},
+      {"fit --free hip-damping=0.5:0.1" + ok_target, {"--free", "hip-damping", "min 0.5"}},
+      {"fit --free hip-damping=0:x" + ok_target, {"--free hip-damping", "'x' is not a number"}},
+      {"fit" + ok_free + " --target period=fast", {"--target period", "'fast' is not a number"}},
+      {"fit" + ok_free + " --target speed=1", {"--target", "unknown figure 'speed'"}},
+      {"fit" + ok_free + " --target period=-1", {"--target", "period must be > 0"}},
+      {"fit" + ok_target, {"--free is required"}},
+      {"fit --free rotor-inertia=-1:0.01" + ok_target, {"--free", "rotor-inertia"}},
+  };
+  for (const auto& [args, words] : cases) {
+    const ToolRun r = runTool(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("walker_analysis fit: --", 0), 0u) << args << ": " << r.err;
+    for (const std::string& w : words) EXPECT_NE(r.err.find(w), std::string::npos) << r.err;
+  }
+  const ToolRun r = runTool("fit --free no-such=0:1" + ok_target + " --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(parseJson(r.out)["command"].asString(), "fit");
+}
 #endif

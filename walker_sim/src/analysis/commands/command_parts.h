@@ -49,6 +49,9 @@ GainRangeOptions rangeOptions(const OptionParser& p);
 void addRangeOptions(OptionParser& p);
 SimulatorOptions integratorOptions(const OptionParser& p, double default_tolerance);
 void addIntegratorOptions(OptionParser& p, const std::string& tolerance);
+// --continue-from and --continuation-steps (limit_cycle.cpp): the model a gait is continued from.
+void addContinuationOptions(OptionParser& p);
+ModelSpec continuationStart(const OptionParser& p);
 
 // Shared report values (report_values.cpp).
 Value modelSummary(const GaitModel& m);
@@ -86,6 +89,8 @@ void timestepOptions(OptionParser& p);
 Report timestep(const OptionParser& p);
 void simulateOptions(OptionParser& p);
 Report simulate(const OptionParser& p);
+void fitOptions(OptionParser& p);
+Report fit(const OptionParser& p);
 
 }  // namespace command
 }  // namespace analysis

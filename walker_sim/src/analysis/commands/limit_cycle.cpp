@@ -10,7 +10,6 @@
 namespace walker_sim {
 namespace analysis {
 namespace command {
-namespace {
 // --continue-from NAME=VALUE[,..]: the model the continuation starts from.
 ModelSpec continuationStart(const OptionParser& p) {
   ModelSpec from = modelSpec(p);
@@ -41,6 +40,15 @@ ModelSpec continuationStart(const OptionParser& p) {
   return from;
 }
 
+void addContinuationOptions(OptionParser& p) {
+  p.add("continue-from", "NAME=V[,..]",
+        "continue the gait from these values of k, knee-offset-deg, slope-deg, restitution, "
+        "gamma to the "
+        "requested model");
+  p.add("continuation-steps", "N", "steps of that continuation (halved on failure)", "20");
+}
+
+namespace {
 Value continuationPath(const std::vector<ContinuationPoint>& path) {
   Value homotopy = Value::array();
   for (const ContinuationPoint& point : path) {
@@ -89,11 +97,7 @@ void limitCycleOptions(OptionParser& p) {
   addModelOptions(p);
   addCycleOptions(p);
   p.add("method", "fd|variational|both", "Jacobian for the multipliers", "fd");
-  p.add("continue-from", "NAME=V[,..]",
-        "continue the gait from these values of k, knee-offset-deg, slope-deg, restitution, "
-        "gamma to the "
-        "requested model");
-  p.add("continuation-steps", "N", "steps of that continuation (halved on failure)", "20");
+  addContinuationOptions(p);
   addIntegratorTolerance(p, "1e-10");
   addOutputOptions(p);
 }
