@@ -9,29 +9,29 @@
 #include "walker_control/ros/controller_params.h"
 
 namespace {
+using walker_control::controllerParams;
 const std::string kPackage = WALKER_CONTROL_SOURCE_DIR;
 
 TEST(ControllerParams, EveryEntryHasARangeAndADefaultInsideIt) {
-  EXPECT_EQ(walker_ros_utils::checkParamTable(walker_control::controllerParams()), "");
+  EXPECT_EQ(walker_ros_utils::checkParamTable(controllerParams()), "");
 }
 
 TEST(ControllerParams, TheYamlFileHoldsTheTablesDefaults) {
-  EXPECT_EQ(walker_ros_utils::checkYamlAgainstTable(walker_control::controllerParams(),
-                                                    kPackage + "/config/controller.yaml"),
-            "");
+  const std::string yaml = kPackage + "/config/controller.yaml";
+  EXPECT_EQ(walker_ros_utils::checkYamlAgainstTable(controllerParams(), yaml), "");
 }
 
 TEST(ControllerParams, TheReadmeDocumentsEveryParameter) {
   const std::string readme = walker_ros_utils::readText(kPackage + "/README.md");
   ASSERT_FALSE(readme.empty());
-  EXPECT_EQ(walker_ros_utils::checkDocumented(walker_control::controllerParams(), readme,
-                                              "walker_control/README.md"),
-            "");
+  EXPECT_EQ(
+      walker_ros_utils::checkDocumented(controllerParams(), readme, "walker_control/README.md"),
+      "");
 }
 
 TEST(ControllerParams, EveryEntryIsRefusedOutOfItsRange) {
   const std::string node = "/table_controller";
-  const auto bad = walker_ros_utils::badValues(walker_control::controllerParams(), node);
+  const auto bad = walker_ros_utils::badValues(controllerParams(), node);
   std::vector<std::string> args{"__name:=table_controller"};
   bool max_stamp_ahead_tried = false;
   for (const auto& b : bad) {
