@@ -30,25 +30,13 @@ TEST(ControllerParams, TheReadmeDocumentsEveryParameter) {
 }
 
 TEST(ControllerParams, EveryEntryIsRefusedOutOfItsRange) {
-  const std::string node = "/table_controller";
-  const auto bad = walker_ros_utils::badValues(controllerParams(), node);
-  std::vector<std::string> args{"__name:=table_controller"};
   bool max_stamp_ahead_tried = false;
-  for (const auto& b : bad) {
-    args.push_back(b.arg);
+  for (const auto& b : walker_ros_utils::badValues(controllerParams(), "/table_controller"))
     max_stamp_ahead_tried |= b.arg.rfind("_max_stamp_ahead:=", 0) == 0;
-  }
   EXPECT_TRUE(max_stamp_ahead_tried);
-  std::string out;
-  EXPECT_EQ(walker_ros_utils::runCapturing(
-                walker_ros_utils::siblingExecutable("walker_control_node"), args, &out, 30.0),
-            1)
-      << out;
-  for (const auto& b : bad) {
-    EXPECT_NE(out.find(b.expected), std::string::npos)
-        << b.arg << ": '" << b.expected << "' not in:\n"
-        << out;
-  }
+  EXPECT_EQ(walker_ros_utils::whyBadValuesNotRefused("walker_control_node", "/table_controller",
+                                                     controllerParams()),
+            "");
 }
 
 }  // namespace

@@ -226,17 +226,7 @@ TEST(HilParameters, BadParametersStopTheNodesWithTheirNames) {
 void expectEveryBadValueRefused(const std::string& exe, const std::string& node,
                                 const walker_ros_utils::ParamTable& table,
                                 const std::set<std::string>& skip) {
-  const std::vector<walker_ros_utils::BadValue> bad =
-      walker_ros_utils::badValues(table, node, skip);
-  std::vector<std::string> args{"__name:=" + node.substr(1)};
-  for (const auto& b : bad) args.push_back(b.arg);
-  std::string out;
-  EXPECT_EQ(runNode(siblingExecutable(exe), args, &out), 1) << out;
-  for (const auto& b : bad) {
-    EXPECT_NE(out.find(b.expected), std::string::npos)
-        << b.arg << ": '" << b.expected << "' not in:\n"
-        << out;
-  }
+  EXPECT_EQ(walker_ros_utils::whyBadValuesNotRefused(exe, node, table, skip, 20.0), "");
 }
 
 TEST(HilParameters, EveryTableEntryIsRefusedOutOfItsRange) {

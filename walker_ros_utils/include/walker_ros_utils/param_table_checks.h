@@ -296,4 +296,25 @@ inline std::string siblingExecutable(const std::string& name) {
   return dir + "/" + name;
 }
 
+// Starts `exe` (beside this test's executable) as `node` (a full name, "/table_x") with a bad
+// value of every entry of `table` but `skip` at once: "" when it exits with 1 and names each with
+// its full name and range, else what went wrong and the node's output.
+inline std::string whyBadValuesNotRefused(const std::string& exe, const std::string& node,
+                                          const ParamTable& table,
+                                          const std::set<std::string>& skip = {},
+                                          double timeout_s = 30.0) {
+  const std::vector<BadValue> bad = badValues(table, node, skip);
+  std::vector<std::string> args{"__name:=" + node.substr(1)};
+  for (const auto& b : bad) args.push_back(b.arg);
+  std::string out;
+  const int status = runCapturing(siblingExecutable(exe), args, &out, timeout_s);
+  std::string problems;
+  if (status != 1) problems += exe + " exited with " + std::to_string(status) + ", not 1\n";
+  for (const auto& b : bad) {
+    if (out.find(b.expected) == std::string::npos)
+      problems += b.arg + ": '" + b.expected + "' not in the output\n";
+  }
+  return problems.empty() ? "" : problems + "output:\n" + out;
+}
+
 }  // namespace walker_ros_utils

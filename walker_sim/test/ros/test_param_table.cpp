@@ -30,20 +30,9 @@ TEST(SimParams, TheReadmeDocumentsEveryParameter) {
 }
 
 TEST(SimParams, EveryEntryIsRefusedOutOfItsRange) {
-  const std::string node = "/table_sim";
-  const auto bad = walker_ros_utils::badValues(walker_sim::simParams(), node);
-  std::vector<std::string> args{"__name:=table_sim"};
-  for (const auto& b : bad) args.push_back(b.arg);
-  std::string out;
-  EXPECT_EQ(walker_ros_utils::runCapturing(walker_ros_utils::siblingExecutable("walker_sim_node"),
-                                           args, &out, 30.0),
-            1)
-      << out;
-  for (const auto& b : bad) {
-    EXPECT_NE(out.find(b.expected), std::string::npos)
-        << b.arg << ": '" << b.expected << "' not in:\n"
-        << out;
-  }
+  EXPECT_EQ(walker_ros_utils::whyBadValuesNotRefused("walker_sim_node", "/table_sim",
+                                                     walker_sim::simParams()),
+            "");
 }
 
 }  // namespace
