@@ -446,4 +446,34 @@ TEST(Executable, FitRefusesBadParametersAndTargets) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(parseJson(r.out)["command"].asString(), "fit");
 }
+
+// The joint-dissipation and rotor options (issue 11's physics) and hostile values of fit's inputs:
+// NaN, inf, out of range, empty, huge; each exit 2 with one line naming the option, nothing on
+// stdout.
+TEST(Executable, RefusesHostileValuesOfThePhysicsAndFitOptions) {
+  const std::string fit = "fit --free hip-damping=0:0.2 --target period=1.3";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"limit-cycle --rotor-inertia nan", "--rotor-inertia"},
+      {"limit-cycle --gear-ratio inf", "--gear-ratio"},
+      {"limit-cycle --hip-friction -1", "--hip-friction: -1 is out of range"},
+      {"limit-cycle --hip-friction-rate-scale 0", "--hip-friction-rate-scale: 0 is out of range"},
+      {"limit-cycle --hip-damping 1e300", "--hip-damping"},
+      {"limit-cycle --inner-knee-damping nan", "--inner-knee-damping"},
+      {"limit-cycle --outer-knee-offset-deg 1e300", "--outer-knee-offset-deg"},
+      {"fit --free hip-damping=0:0.2 --target period=nan",
+       "--target period: 'nan' is not a number"},
+      {"fit --free hip-damping=0:0.2 --target period=", "--target period: '' is not a number"},
+      {"fit --free hip-damping=0:inf --target period=1.3", "--free hip-damping: 'inf'"},
+      {"fit --free hip-damping=nan:1 --target period=1.3", "--free hip-damping: 'nan'"},
+      {fit + " --target-sigma nan", "--target-sigma"},
+      {fit + " --samples 1000000000000", "--samples: 1000000000000 is out of range"},
+  };
+  for (const auto& [args, words] : cases) {
+    const ToolRun r = runTool(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
+  }
+}
 #endif
