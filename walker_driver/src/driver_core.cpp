@@ -128,8 +128,12 @@ void DriverCore::applyDeviceReport(const StateFrame& s, double now_s) {
     apply(SafetyEvent::kDeviceFault);  // a fault or the e-stop disabled the amplifier: it stays off
   }
   if (device_estop) {
-    // After its release torque comes back only by an explicit enable, never by auto_enable.
+    // After its release torque comes back only by an explicit enable, never by auto_enable, nor
+    // by an Enable sent before it opened (re-sent until its Ack, the device would accept it).
     apply(SafetyEvent::kDeviceEstop);
+    if (request_.active && request_.type == FrameType::kEnable) {
+      finishRequest(false, "the device's e-stop circuit opened: call enable after its release");
+    }
   }
   // The amplifier went off by itself (its watchdog, a fault, a reboot): auto_enable may try
   // again (autoEnableDue() refuses e-stops and faults other than the watchdog's).

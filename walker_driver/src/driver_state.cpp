@@ -80,7 +80,10 @@ SafetyTransition deviceTransition(const SafetyState& s, SafetyEvent event) {
       if (s.link != Link::kAnswering) {
         return ignored(s, "the device does not answer");
       }
-      return to(s.link, enableRequired(s.arming) ? Arming::kOnUntilEnable : Arming::kOn,
+      if (s.arming == Arming::kOffUntilEnable) {
+        return ignored(s, "an Enable sent before the e-stop or ~disable: call enable");
+      }
+      return to(s.link, s.arming == Arming::kOnUntilEnable ? Arming::kOnUntilEnable : Arming::kOn,
                 "the device enabled the amplifier");
     case SafetyEvent::kEnableRefused:
       return to(s.link, withoutTorque(s.arming), "the device refused Enable");

@@ -248,6 +248,47 @@ TEST(DriverCore, AutoEnableNeverReenablesAfterTheDeviceEstopIsReleased) {
   EXPECT_GT(h.lastCurrent(), 0);
 }
 
+// Issue: an Enable the device had not answered when its e-stop circuit opened was re-sent until
+// the release and then accepted: torque came back without a new ~enable. The e-stop ends the
+// request, and an amplifier the device enables anyway is disabled again.
+TEST(DriverCore, AnEnablePendingWhenTheDeviceEstopOpensBringsNoTorqueAfterItsRelease) {
+  Harness h;
+  h.run(0.003);
+  std::string why;
+  const std::uint32_t id = h.core.requestEnable(h.t, &why);
+  ASSERT_NE(id, 0u) << why;
+  h.pump();
+  ASSERT_NE(h.lastSent(FrameType::kEnable), nullptr);
+  // No Ack (lost): the e-stop circuit opens.
+  h.device_status |= status::kEstop;
+  h.run(0.01);
+  EXPECT_EQ(h.core.state(), DriverState::kEstop);
+  EXPECT_EQ(h.core.requestStatus(id).outcome, RequestOutcome::kFailed);
+  EXPECT_NE(h.core.requestStatus(id).message.find("e-stop"), std::string::npos)
+      << h.core.requestStatus(id).message;
+  const int enables = h.countSent(FrameType::kEnable);
+  // Released: nothing re-sends the Enable.
+  h.device_status &= static_cast<std::uint16_t>(~status::kEstop);
+  const double released = h.t;
+  h.command(2.0, 500);
+  EXPECT_EQ(h.countSent(FrameType::kEnable), enables);
+  EXPECT_EQ(h.core.state(), DriverState::kConnectedDisabled);
+  EXPECT_TRUE(h.core.snapshot(h.t).enable_required);
+  // A device that enables on an Enable it had queued: the driver disables it, no torque.
+  h.device_status |= status::kEnabled;
+  h.ack(h.lastSent(FrameType::kEnable)->seq, FrameType::kEnable);
+  h.command(2.0, 100);
+  EXPECT_GT(h.countSent(FrameType::kDisable, released), 0);
+  EXPECT_NE(h.core.state(), DriverState::kEnabled);
+  for (const auto& f : h.sent) {  // an amplifier that is on gets zero current, never the command
+    if (f.first > released && f.second.type() == FrameType::kTorqueCommand &&
+        std::get<protocol::TorqueCommand>(f.second.payload).current_ma != 0) {
+      ADD_FAILURE() << "a TorqueCommand of current at t = " << f.first;
+      break;
+    }
+  }
+}
+
 TEST(DriverCore, AutoEnableWhenAControllerIsThereButNeverAgainstTheOperator) {
   DriverConfig c;
   c.auto_enable = true;

@@ -196,8 +196,11 @@ TEST(SafetyStateMachine, EstopResetWithoutALatchIsIgnored) {
 TEST(SafetyStateMachine, TheDevicesAcceptedEnableTurnsTheTorqueOn) {
   EXPECT_EQ(after(at(Link::kAnswering, Arming::kOff), SafetyEvent::kEnableAccepted),
             at(Link::kAnswering, Arming::kOn));
-  EXPECT_EQ(after(at(Link::kAnswering, Arming::kOffUntilEnable), SafetyEvent::kEnableAccepted),
+  EXPECT_EQ(after(at(Link::kAnswering, Arming::kOnUntilEnable), SafetyEvent::kEnableAccepted),
             at(Link::kAnswering, Arming::kOnUntilEnable));
+  // An Enable sent before an e-stop or ~disable: torque needs a new ~enable.
+  EXPECT_TRUE(refused(at(Link::kAnswering, Arming::kOffUntilEnable), SafetyEvent::kEnableAccepted,
+                      "call enable"));
   EXPECT_TRUE(
       refused(at(Link::kAnswering, Arming::kEstopLatched), SafetyEvent::kEnableAccepted, "e-stop"));
   EXPECT_TRUE(

@@ -26,14 +26,15 @@
 //   e-stop latched   --EstopReset-->     off until enable (~reset_estop: torque needs ~enable)
 //   off/on until enable --EnableRequested--> off / on    (the operator's ~enable; refused while
 //                                         the e-stop is latched or the device does not answer)
-//   off until enable --EnableAccepted--> on until enable  (kept as the code had it: an Enable
-//                                         pending when the device's e-stop opened, accepted
-//                                         after its release; enable_required stays shown)
+//   off until enable --EnableAccepted--> ignored (an Enable sent before the e-stop or ~disable:
+//                                         torque needs a new ~enable; DriverCore also ends a
+//                                         pending Enable when the device's e-stop opens, and
+//                                         disables an amplifier it does not want enabled)
 //   Every other (event, state) pair leaves the state as it is. transition() says why, with
 //   accepted = false for the refused and the ignored ones (an enable while the e-stop is
 //   latched or without a device, a reset without an e-stop, an EnableAccepted while the e-stop
-//   is latched, AmplifierOff while an enable is required, a device timeout or a State frame
-//   the link does not expect).
+//   is latched or while off until enable, AmplifierOff while an enable is required, a device
+//   timeout or a State frame the link does not expect).
 #pragma once
 
 #include <cstdint>
