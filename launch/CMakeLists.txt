@@ -25,4 +25,9 @@ if(CATKIN_ENABLE_TESTING)
     catkin_run_tests_target(rosunit ${_name} rosunit-${_name}.xml
       COMMAND "timeout --signal=TERM --kill-after=30 ${_limit} ${CMAKE_CURRENT_SOURCE_DIR}/test/test_${_name}.py --gtest_output=xml:${_xml}")
   endforeach()
+
+  # fit_emulated_bag: the emulator walks hidden parameters (test/data/walker_uniform_hidden.urdf
+  # and a rotor), a bag of the driver's /joint_states, walker_analysis fit recovers them.
+  find_package(rostest REQUIRED)
+  add_rostest(test/fit_emulated_bag.test)
 endif()

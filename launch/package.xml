@@ -12,6 +12,11 @@
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>sensor_msgs</test_depend>
+  <test_depend>walker_msgs</test_depend>
   <!-- test/test_bad_model.py, test/test_master_restart.py: the launch files they start -->
   <test_depend>walker_sim</test_depend>
   <test_depend>walker_control</test_depend>

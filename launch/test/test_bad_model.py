@@ -20,8 +20,9 @@ LAUNCH_FILES = [
     ('walker_description', 'load.launch'),
     ('walker_description', 'display.launch'),
 ]
-EXPECTED = ('model:=nonexistent is not a walker model: use model:=robot (urdf/walker.urdf, Table 2) '
-            'or model:=uniform (urdf/walker_uniform.urdf, Table 1)')
+EXPECTED = ('model:=nonexistent is not a walker model: use model:=robot (urdf/walker.urdf, Table 2), '
+            'model:=uniform (urdf/walker_uniform.urdf, Table 1) or model:=identified '
+            '(urdf/walker_identified.urdf, fitted to Section 5.3)')
 
 
 def free_port():
@@ -59,9 +60,9 @@ class BadModel(unittest.TestCase):
                 self.assertIn(EXPECTED, lines[0])
                 self.assertNotIn('auto-starting new master', out, '%s started a master' % launch_file)
 
-    def test_robot_and_uniform_load(self):
+    def test_every_model_loads(self):
         for pkg, launch_file in LAUNCH_FILES:
-            for model in ('robot', 'uniform'):
+            for model in ('robot', 'uniform', 'identified'):
                 with self.subTest(launch=launch_file, model=model):
                     code, out = self.roslaunch('--nodes', pkg, launch_file, 'model:=' + model)
                     self.assertEqual(code, 0, '%s model:=%s does not load:\n%s' % (launch_file, model, out))

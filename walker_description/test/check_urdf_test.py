@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""check_urdf (liburdfdom-tools) accepts both URDFs and finds the tree of docs/conventions.md."""
+"""check_urdf (liburdfdom-tools) accepts the three URDFs and finds the tree of docs/conventions.md."""
 
 import os
 import subprocess
@@ -32,6 +32,9 @@ class CheckUrdfTest(unittest.TestCase):
 
     def test_walker_uniform_urdf(self):
         self.check('walker_uniform.urdf', 'walker_uniform')
+
+    def test_walker_identified_urdf(self):
+        self.check('walker_identified.urdf', 'walker_identified')
 
 
 if __name__ == '__main__':

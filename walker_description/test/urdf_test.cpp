@@ -1,4 +1,5 @@
-// Checks both URDFs against docs/conventions.md and the paper's Tables 1 and 2.
+// Checks the URDFs against docs/conventions.md and the paper's Tables 1 and 2 (and
+// walker_identified.urdf against the values docs/reproduction.md fitted).
 //
 // Exact checks (tolerance 1e-9) are against the values written in the URDFs, which are the
 // paper's numbers (Table 2) or the uniform-bar formulas (Table 1). Rounded table entries (the
@@ -44,7 +45,11 @@ struct SegmentSpec {
 struct ModelSpec {
   std::string file;
   std::string robot_name;
-  double knee_offset_rad;  // phi_off; knee lower limit = -phi_off
+  double knee_offset_rad;        // phi_off of the inner knee; its lower limit = -phi_off
+  double outer_knee_offset_rad;  // the outer pair's
+  double knee_damping_nms = kKneeDampingNmsPerRad;  // inner_knee and outer_knee
+  double hip_damping_nms = 0.0;
+  double hip_friction_nm = 0.0;
   std::map<std::string, SegmentSpec> segments;
 };
 
@@ -57,6 +62,7 @@ ModelSpec robotSpec() {
   s.file = "walker.urdf";
   s.robot_name = "walker";
   s.knee_offset_rad = 0.034906585;
+  s.outer_knee_offset_rad = s.knee_offset_rad;
   s.segments = {
       {"inner_thigh", {3.88, 0.0784, 0.109, 0.04, 0.08}},
       {"inner_shank", {1.20, 0.192, 0.0251, 0.04, 0.08}},
@@ -75,6 +81,7 @@ ModelSpec uniformSpec() {
   s.file = "walker_uniform.urdf";
   s.robot_name = "walker_uniform";
   s.knee_offset_rad = 0.0;
+  s.outer_knee_offset_rad = 0.0;
   s.segments = {
       {"inner_thigh", {2.0, l / 2, 2.0 * l * l / 12, 0.04, 0.08}},
       {"inner_shank", {2.0, l / 2, 2.0 * l * l / 12, 0.04, 0.08}},
@@ -83,6 +90,22 @@ ModelSpec uniformSpec() {
       {"outer_left_shank", {1.0, l / 2, 1.0 * l * l / 12, 0.03, 0.08}},
       {"outer_right_shank", {1.0, l / 2, 1.0 * l * l / 12, 0.03, 0.08}},
   };
+  return s;
+}
+
+// walker.urdf with the values fitted to Section 5.3's experiment (docs/reproduction.md).
+ModelSpec identifiedSpec() {
+  ModelSpec s = robotSpec();
+  s.file = "walker_identified.urdf";
+  s.robot_name = "walker_identified";
+  s.knee_offset_rad = 0.020559947;        // 1.178 deg
+  s.outer_knee_offset_rad = 0.052359878;  // 3 deg
+  s.knee_damping_nms = 0.114256;
+  s.hip_damping_nms = 0.1;
+  s.hip_friction_nm = 0.6;
+  s.segments.at("inner_shank").mass_kg = 1.23937;
+  s.segments.at("outer_left_shank").mass_kg = 1.161 / 2;
+  s.segments.at("outer_right_shank").mass_kg = 1.161 / 2;
   return s;
 }
 
@@ -312,8 +335,9 @@ TEST_P(WalkerUrdfTest, OuterLegsAreMirrorHalves) {
 }
 
 TEST_P(WalkerUrdfTest, JointLimitsDampingAndMimic) {
-  const double off = GetParam().knee_offset_rad;
   for (const char* knee : {"inner_knee", "outer_knee", "outer_knee_right"}) {
+    const double off = std::string(knee) == "inner_knee" ? GetParam().knee_offset_rad
+                                                         : GetParam().outer_knee_offset_rad;
     auto j = joint(knee);
     ASSERT_TRUE(j && j->limits) << knee;
     EXPECT_NEAR(j->limits->lower, -off, kExact) << knee << ": the stopper is the lower limit";
@@ -325,15 +349,17 @@ TEST_P(WalkerUrdfTest, JointLimitsDampingAndMimic) {
   EXPECT_NEAR(hip->limits->upper, kHipLimitRad, kExact);
   EXPECT_GT(hip->limits->effort, 0.0) << "the hip is driven by the motor";
 
-  // Damping: 0.15 N m s/rad per knee DOF; the outer pair's one DOF carries it on outer_knee.
+  // Damping: per knee DOF (walker.urdf: 0.15 N m s/rad); the outer pair's one DOF carries it on
+  // outer_knee. The hip's damping and friction are its gear train's.
   auto damping = [this](const char* name) {
     auto j = joint(name);
     return (j && j->dynamics) ? j->dynamics->damping : 0.0;
   };
-  EXPECT_NEAR(damping("inner_knee"), kKneeDampingNmsPerRad, kExact);
-  EXPECT_NEAR(damping("outer_knee"), kKneeDampingNmsPerRad, kExact);
+  EXPECT_NEAR(damping("inner_knee"), GetParam().knee_damping_nms, kExact);
+  EXPECT_NEAR(damping("outer_knee"), GetParam().knee_damping_nms, kExact);
   EXPECT_NEAR(damping("outer_knee_right"), 0.0, kExact);
-  EXPECT_NEAR(damping("hip"), 0.0, kExact);
+  EXPECT_NEAR(damping("hip"), GetParam().hip_damping_nms, kExact);
+  EXPECT_NEAR(hip->dynamics ? hip->dynamics->friction : 0.0, GetParam().hip_friction_nm, kExact);
 
   auto mimic = joint("outer_knee_right");
   ASSERT_TRUE(mimic);
@@ -379,7 +405,8 @@ TEST_P(WalkerUrdfTest, VisualsHaveDistinctLegColours) {
   EXPECT_EQ(base->visual->geometry->type, urdf::Geometry::CYLINDER) << "the hip shaft";
 }
 
-INSTANTIATE_TEST_SUITE_P(BothModels, WalkerUrdfTest, ::testing::Values(robotSpec(), uniformSpec()),
+INSTANTIATE_TEST_SUITE_P(EveryModel, WalkerUrdfTest,
+                         ::testing::Values(robotSpec(), uniformSpec(), identifiedSpec()),
                          [](const ::testing::TestParamInfo<ModelSpec>& info) {
                            return info.param.robot_name;
                          });

@@ -20,7 +20,9 @@ current_limit: 3000         # mA: the amplifier's peak current (the device clamp
 watchdog_timeout: 0.020     # s: no host frame while enabled -> zero current, command_timeout fault
 torque_constant: 0.30       # N m/A at the motor
 motor_peak_torque: 0.95     # N m at the motor (a 100 W AC servo)
-gear_ratio: 10.0
+gear_ratio: 10.0            # motor turns per hip turn: the encoders', the torque's and the model's
+rotor_inertia: 0.0          # kg m^2 at the motor, [0, 0.01]: the model's hip sees gear_ratio^2 times it
+hip_friction_rate_scale: 0.01  # rad/s, (0, 10]: the tanh scale of the URDF's hip friction
 motor_counts_per_rev: 10000
 knee_counts_per_rev: 4000
 # The counts the encoders read in the calibration pose (hip 0, knees on their stoppers): 0 = the

@@ -21,10 +21,20 @@ walker_sim::SimulatorOptions simulatorOptions(double step_s) {
 
 }  // namespace
 
+walker_sim::WalkerParameters emulatedWalker(const walker_sim::WalkerParameters& parameters,
+                                            const EmulatedRobotOptions& options) {
+  walker_sim::WalkerParameters p = parameters;
+  p.rotor_inertia_kgm2 = options.rotor_inertia_kgm2;
+  p.hip_gear_ratio = options.gear_ratio;
+  p.hip_friction_rate_scale_radps = options.hip_friction_rate_scale_radps;
+  return p;
+}
+
 EmulatedRobot::EmulatedRobot(const walker_sim::WalkerParameters& parameters,
                              const EmulatedRobotOptions& options)
     : options_(options), rng_(options.seed) {
-  const std::string error = walker_sim::validate(parameters);
+  const walker_sim::WalkerParameters walker = emulatedWalker(parameters, options);
+  const std::string error = walker_sim::validate(walker);
   if (!error.empty()) {
     throw std::invalid_argument(error);
   }
@@ -33,7 +43,7 @@ EmulatedRobot::EmulatedRobot(const walker_sim::WalkerParameters& parameters,
       !(options.torque_constant_nm_per_a > 0.0) || !(options.motor_peak_torque_nm > 0.0)) {
     throw std::invalid_argument("EmulatedRobotOptions: steps, counts, gear and motor must be > 0");
   }
-  model_ = std::make_unique<walker_sim::WalkerModel>(parameters);
+  model_ = std::make_unique<walker_sim::WalkerModel>(walker);
   sim_ = std::make_unique<walker_sim::Simulator>(*model_,
                                                  simulatorOptions(options.integration_step_s));
   sim_->setTorqueSource(&held_);

@@ -203,6 +203,28 @@ class Chain {
 
 ChainResult runChain(const ChainOptions& o) { return Chain(o).run(); }
 
+// The emulated model's drive train is the options': the rotor (at the motor) reflected through
+// gear_ratio (n^2 J_r at the hip), the gear, the friction's rate scale; the defaults add nothing.
+TEST(EmulatedRobot, TheModelGetsTheRotorThroughTheGear) {
+  const walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker.urdf");
+  const EmulatedRobot plain(p, EmulatedRobotOptions());
+  EXPECT_EQ(plain.model().parameters().reflectedRotorInertia(), 0.0);
+  EXPECT_EQ(plain.model().parameters().hip_friction_rate_scale_radps, 0.01);
+  EmulatedRobotOptions o;
+  o.rotor_inertia_kgm2 = 2e-5;
+  o.gear_ratio = 12.0;
+  o.hip_friction_rate_scale_radps = 0.05;
+  const EmulatedRobot robot(p, o);
+  const walker_sim::WalkerParameters& m = robot.model().parameters();
+  EXPECT_DOUBLE_EQ(m.hip_gear_ratio, 12.0);
+  EXPECT_DOUBLE_EQ(m.reflectedRotorInertia(), 12.0 * 12.0 * 2e-5);
+  EXPECT_DOUBLE_EQ(m.hip_friction_rate_scale_radps, 0.05);
+  // A relative hip rate of 1 rad/s (theta2' - theta1') stores 1/2 n^2 J_r in the rotor.
+  EXPECT_DOUBLE_EQ(robot.model().rotorKineticEnergy(walker_sim::Vector3(0.0, 1.0, 0.0)),
+                   0.5 * 144.0 * 2e-5);
+}
+
 TEST(EmulationChain, TheDriverReadsTheEmulatedJointsToACount) {
   const walker_sim::WalkerParameters p =
       walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker.urdf");

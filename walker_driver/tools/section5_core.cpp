@@ -13,12 +13,21 @@
 // --urdf defaults to walker_description's urdf/walker.urdf, found in the source, devel or install
 // space (walker_sim/package_files.h).
 //
+// --rotor-inertia is the hip motor rotor's at the motor (the hip sees --gear-ratio^2 times it)
+// and --hip-friction-rate-scale the tanh scale of the URDF's hip friction: the emulator's
+// rotor_inertia, gear_ratio and hip_friction_rate_scale (the URDF has no place for them);
+// --knee-free-above and --knee-locked-below are walker_control's knee_free_above and
+// knee_locked_below (the hardware controller's phase detection).
+//
 //   walker_section5_core [--urdf FILE] [--k 7] [--slope-deg 0.8] [--heel-factor 0.94]
+//                        [--rotor-inertia 0] [--gear-ratio 10] [--hip-friction-rate-scale 0.01]
+//                        [--knee-free-above 0.02] [--knee-locked-below 0.005]
 //                        [--controller hardware|ideal] [--steps 60] [--verbose]
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -44,8 +53,10 @@ struct Outcome {
   double speed_mps = 0.0;
 };
 
-Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware, double step0,
-            double omega_ratio, Leg stance, int max_steps) {
+// knee: the hardware controller's knee thresholds (its stoppers are set from the model here).
+Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware,
+            const walker_control::PhaseEstimatorConfig& knee, double step0, double omega_ratio,
+            Leg stance, int max_steps) {
   walker_sim::SimulatorOptions so;
   so.integrator.kind = walker_sim::IntegratorKind::kFixedStep;
   so.integrator.fixed_step_s = 0.00025;
@@ -63,7 +74,7 @@ Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware, doubl
   const double max_time = 3.0 * max_steps;
   if (hardware) {
     walker_control::SelfExcitationLaw law(lc);
-    walker_control::PhaseEstimatorConfig pc;
+    walker_control::PhaseEstimatorConfig pc = knee;
     pc.inner_stopper_rad = -model.parameters().leg(Leg::kInner).knee_offset_rad;
     pc.outer_stopper_rad = -model.parameters().leg(Leg::kOuter).knee_offset_rad;
     walker_control::GaitPhaseEstimator phase(pc);
@@ -120,23 +131,32 @@ bool findRobotUrdf(std::string* urdf) {
 struct Options {
   std::string urdf;  // empty: walker_description's walker.urdf
   double k = 7.0, slope_deg = 0.8, heel = 0.94;
+  double rotor_inertia = 0.0, gear_ratio = 10.0, friction_rate_scale = 0.01;
+  walker_control::PhaseEstimatorConfig phase;  // the knee thresholds (walker_control's defaults)
   bool hardware = true, verbose = false;
   int max_steps = 60;
 };
 
 // False (after the usage line) on an unknown argument.
 bool parseOptions(int argc, char** argv, Options* o) {
+  const std::map<std::string, double*> numbers = {
+      {"--k", &o->k},
+      {"--slope-deg", &o->slope_deg},
+      {"--heel-factor", &o->heel},
+      {"--rotor-inertia", &o->rotor_inertia},
+      {"--gear-ratio", &o->gear_ratio},
+      {"--hip-friction-rate-scale", &o->friction_rate_scale},
+      {"--knee-free-above", &o->phase.free_above_rad},
+      {"--knee-locked-below", &o->phase.locked_below_rad},
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : ""; };
-    if (a == "--urdf")
+    const auto number = numbers.find(a);
+    if (number != numbers.end())
+      *number->second = std::atof(next());
+    else if (a == "--urdf")
       o->urdf = next();
-    else if (a == "--k")
-      o->k = std::atof(next());
-    else if (a == "--slope-deg")
-      o->slope_deg = std::atof(next());
-    else if (a == "--heel-factor")
-      o->heel = std::atof(next());
     else if (a == "--controller")
       o->hardware = std::strcmp(next(), "ideal") != 0;
     else if (a == "--steps")
@@ -146,12 +166,28 @@ bool parseOptions(int argc, char** argv, Options* o) {
     else {
       std::printf(
           "usage: %s [--urdf FILE] [--k K] [--slope-deg DEG] [--heel-factor F] "
+          "[--rotor-inertia KGM2] [--gear-ratio N] [--hip-friction-rate-scale RADPS] "
+          "[--knee-free-above RAD] [--knee-locked-below RAD] "
           "[--controller hardware|ideal] [--steps N] [--verbose]\n",
           argv[0]);
       return false;
     }
   }
   return true;
+}
+
+// The URDF's walker on the floor asked for, with the hip's rotor, gear and friction rate scale;
+// false (with the core's reason) if the core refuses it.
+bool walkerFor(const Options& o, walker_sim::WalkerParameters* p) {
+  *p = walker_sim::loadWalkerFromUrdfFile(o.urdf);
+  p->slope_rad = o.slope_deg * kPi / 180.0;
+  p->heel_strike_velocity_factor = o.heel;
+  p->rotor_inertia_kgm2 = o.rotor_inertia;
+  p->hip_gear_ratio = o.gear_ratio;
+  p->hip_friction_rate_scale_radps = o.friction_rate_scale;
+  const std::string invalid = walker_sim::validate(*p);
+  if (!invalid.empty()) std::fprintf(stderr, "walker_section5_core: %s\n", invalid.c_str());
+  return invalid.empty();
 }
 
 }  // namespace
@@ -164,9 +200,8 @@ int main(int argc, char** argv) {
   const double k = options.k, slope_deg = options.slope_deg, heel = options.heel;
   const bool hardware = options.hardware, verbose = options.verbose;
   const int max_steps = options.max_steps;
-  walker_sim::WalkerParameters p = walker_sim::loadWalkerFromUrdfFile(urdf);
-  p.slope_rad = slope_deg * kPi / 180.0;
-  p.heel_strike_velocity_factor = heel;
+  walker_sim::WalkerParameters p;
+  if (!walkerFor(options, &p)) return 2;
   const walker_sim::WalkerModel model(p);
   std::printf(
       "%s: k = %.2f N m/rad, slope %.2f deg, heel-strike factor %.2f, knee offsets %.2f / "
@@ -180,7 +215,7 @@ int main(int argc, char** argv) {
   for (Leg stance : {Leg::kInner, Leg::kOuter}) {
     for (double step0 = 0.10; step0 < 0.405; step0 += 0.02) {
       for (double ratio = 2.0; ratio < 12.05; ratio += 0.5) {
-        const Outcome o = run(model, k, hardware, step0, ratio, stance, max_steps);
+        const Outcome o = run(model, k, hardware, options.phase, step0, ratio, stance, max_steps);
         ++tried;
         if (!o.fell) ++walked;
         if (verbose || !o.fell) {

@@ -34,7 +34,10 @@ add_library(walker_sim_analysis
   src/analysis/commands/simulate.cpp
   src/analysis/fit_parameters.cpp
   src/analysis/fit.cpp
+  src/analysis/recorded_walk.cpp
+  src/analysis/recorded_walk_data.cpp
   src/analysis/commands/fit.cpp
+  src/analysis/commands/fit_bag.cpp
 )
 target_include_directories(walker_sim_analysis PUBLIC include)
 target_include_directories(walker_sim_analysis PRIVATE ${catkin_INCLUDE_DIRS})
@@ -42,8 +45,16 @@ target_link_libraries(walker_sim_analysis walker_sim_closed_loop walker_sim_urdf
   Threads::Threads nlohmann_json::nlohmann_json Ceres::ceres)
 target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
 
+# The bag reader of `fit --bag` (rosbag_storage via rosbag, found by nodes.cmake, included
+# before this file; sensor_msgs), for the tool and its tests only: walker_sim_analysis stays
+# ROS-free and gets the reader at run time.
+add_library(walker_sim_bag src/analysis/bag_walk.cpp)
+target_include_directories(walker_sim_bag PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
+target_link_libraries(walker_sim_bag walker_sim_analysis ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
+target_compile_options(walker_sim_bag PRIVATE -Wall -Wextra)
+
 add_executable(walker_analysis src/analysis/walker_analysis_main.cpp)
-target_link_libraries(walker_analysis walker_sim_analysis)
+target_link_libraries(walker_analysis walker_sim_analysis walker_sim_bag)
 set_target_properties(walker_analysis PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -55,10 +66,13 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_commands.cpp
     test/analysis/test_gait_statistics.cpp
     test/analysis/test_fit.cpp
+    test/analysis/test_paper_readings.cpp
+    test/analysis/test_fit_bag.cpp
   )
   if(TARGET test_walker_analysis)
     target_include_directories(test_walker_analysis PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(test_walker_analysis walker_sim_analysis)
+    target_include_directories(test_walker_analysis PRIVATE ${rosbag_INCLUDE_DIRS})
+    target_link_libraries(test_walker_analysis walker_sim_analysis walker_sim_bag)
     add_dependencies(test_walker_analysis walker_analysis)
     target_compile_definitions(test_walker_analysis PRIVATE
       WALKER_ANALYSIS_EXE="$<TARGET_FILE:walker_analysis>")
@@ -79,7 +93,7 @@ endif()
 catkin_install_python(PROGRAMS scripts/walker_plots
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS walker_sim_analysis walker_analysis
+install(TARGETS walker_sim_analysis walker_sim_bag walker_analysis
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -15,6 +15,21 @@ SegmentParameters uniformBar(double mass_kg, double length_m) {
   return bar;
 }
 
+double lockedLegInertiaAboutCentre(const LegParameters& leg) {
+  // From the foot: the shank's centre a u_s, the knee l_s u_s, the thigh's centre l_s u_s + b u_t,
+  // with u_s . u_t = cos(phi_off).
+  const double cos_off = std::cos(leg.knee_offset_rad);
+  const auto norm2 = [cos_off](double x, double y) {
+    return x * x + y * y + 2.0 * x * y * cos_off;
+  };
+  const SegmentParameters &s = leg.shank, &t = leg.thigh;
+  const double a = s.length_m - s.com_m, b = t.length_m - t.com_m;
+  const double about_foot =
+      s.inertia_kgm2 + t.inertia_kgm2 + s.mass_kg * a * a + t.mass_kg * norm2(s.length_m, b);
+  const double first_moment2 = norm2(s.mass_kg * a + t.mass_kg * s.length_m, t.mass_kg * b);
+  return about_foot - first_moment2 / leg.mass_kg();
+}
+
 WalkerParameters WalkerParameters::paperUniform() {
   WalkerParameters p;
   for (auto& leg : p.legs) {
@@ -74,6 +89,10 @@ std::string validate(const WalkerParameters& p) {
     error << "heel_strike_velocity_factor must be in (0, 1], got " << p.heel_strike_velocity_factor;
   else if (!positive(p.gravity_mps2))
     error << "gravity_mps2 must be > 0, got " << p.gravity_mps2;
+  else if (!std::isfinite(p.support_leg_inertia_kgm2) || p.support_leg_inertia_kgm2 < 0.0 ||
+           p.support_leg_inertia_kgm2 > 100.0)
+    error << "support_leg_inertia_kgm2 must be in [0, 100] (0: from the links), got "
+          << p.support_leg_inertia_kgm2;
   return error.str();
 }
 

@@ -58,6 +58,9 @@ WalkerModel::WalkerModel(const WalkerParameters& parameters)
     c.mass << s.shank.mass_kg, s.thigh.mass_kg, w.thigh.mass_kg, w.shank.mass_kg;
     c.inertia << s.shank.inertia_kgm2, s.thigh.inertia_kgm2, w.thigh.inertia_kgm2,
         w.shank.inertia_kgm2;
+    // Table 1's I1 for the stance leg: the difference on its thigh (locked to its shank).
+    if (parameters_.support_leg_inertia_kgm2 > 0.0)
+      c.inertia[1] += parameters_.support_leg_inertia_kgm2 - lockedLegInertiaAboutCentre(s);
     c.inertia_matrix = c.d_com.transpose() * c.mass.asDiagonal() * c.d_com;
     c.gravity_moment = c.d_com.transpose() * c.mass;
     c.stance_offset_rad = s.knee_offset_rad;

@@ -122,5 +122,6 @@ void compareWithKdl(const std::string& urdf_file) {
 
 TEST(KdlDynamics, UniformModelMatches) { compareWithKdl("walker_uniform.urdf"); }
 TEST(KdlDynamics, RobotModelMatches) { compareWithKdl("walker.urdf"); }
+TEST(KdlDynamics, IdentifiedModelMatches) { compareWithKdl("walker_identified.urdf"); }
 
 }  // namespace walker_sim::test

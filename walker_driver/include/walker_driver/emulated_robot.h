@@ -31,15 +31,26 @@ struct EmulatedRobotOptions {
   // Motor and amplifier.
   double torque_constant_nm_per_a = 0.30;  // at the motor shaft
   double motor_peak_torque_nm = 0.95;      // at the motor shaft (a 100 W AC servo)
+  // The rotor's inertia at the motor shaft: the model's hip sees gear_ratio^2 times it (the
+  // model's hip_gear_ratio is gear_ratio). The hip friction's tanh rate scale (its torque: the
+  // URDF's hip friction). Both replace the WalkerParameters' values.
+  double rotor_inertia_kgm2 = 0.0;
+  double hip_friction_rate_scale_radps = 0.01;
   // Noise (standard deviations); 0 = none.
   double encoder_noise_counts = 0.0;
   double current_noise_ma = 0.0;
   unsigned seed = 1;
 };
 
+// `parameters` with the drive train of `options`: rotor_inertia_kgm2, hip_gear_ratio (the
+// encoders' and the torque's gear_ratio) and hip_friction_rate_scale_radps.
+walker_sim::WalkerParameters emulatedWalker(const walker_sim::WalkerParameters& parameters,
+                                            const EmulatedRobotOptions& options);
+
 class EmulatedRobot {
  public:
-  // Throws std::invalid_argument for non-physical parameters.
+  // Throws std::invalid_argument for non-physical parameters. The model is `parameters` with the
+  // drive train of `options` (rotor, gear, the hip friction's rate scale: emulatedWalker).
   EmulatedRobot(const walker_sim::WalkerParameters& parameters,
                 const EmulatedRobotOptions& options);
 

@@ -59,6 +59,8 @@ void readRobot(ParamChecker& p, double state_rate_hz, EmulatedRobotOptions* r) {
   }
   r->torque_constant_nm_per_a = p.number(spec("torque_constant"));
   r->motor_peak_torque_nm = p.number(spec("motor_peak_torque"));
+  r->rotor_inertia_kgm2 = p.number(spec("rotor_inertia"));
+  r->hip_friction_rate_scale_radps = p.number(spec("hip_friction_rate_scale"));
   r->encoder_noise_counts = p.number(spec("encoder_noise"));
   r->current_noise_ma = p.number(spec("current_noise"));
   r->seed = static_cast<unsigned>(p.integer(spec("seed")));

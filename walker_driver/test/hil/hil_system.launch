@@ -15,6 +15,7 @@
   <arg name="step_length" default="0.22"/>
   <arg name="omega_ratio" default="7.53"/>
   <arg name="stance" default="inner"/>
+  <arg name="rotor_inertia" default="0.0"/>
   <arg name="rt" default="$(find walker_driver)/scripts/rt_exec 40" doc="a launch prefix for the emulator, the driver and the controller"/>
 
   <include file="$(find walker_driver)/launch/hardware.launch">
@@ -28,6 +29,7 @@
     <arg name="step_length" value="$(arg step_length)"/>
     <arg name="omega_ratio" value="$(arg omega_ratio)"/>
     <arg name="stance" value="$(arg stance)"/>
+    <arg name="rotor_inertia" value="$(arg rotor_inertia)"/>
     <arg name="launch_prefix" value="$(arg rt)"/>
   </include>
 

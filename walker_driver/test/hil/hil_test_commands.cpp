@@ -141,6 +141,33 @@ TEST_F(Hil, SecondPublisher) {
   EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
 }
 
+// The mean gait of the last `n` steps (n even: as many of each leg), recorded as test properties.
+struct MeanGait {
+  double period_s = 0.0;  // two steps
+  double step_m = 0.0;
+  double speed_mps = 0.0;
+};
+
+MeanGait meanOfLastSteps(const Observer& obs, std::size_t n, const char* what) {
+  MeanGait g;
+  double duration = 0.0;
+  for (std::size_t i = obs.steps.size() - n; i < obs.steps.size(); ++i) {
+    g.step_m += obs.steps[i].step_length_m / static_cast<double>(n);
+    duration += obs.steps[i].step_duration_s / static_cast<double>(n);
+  }
+  g.period_s = 2.0 * duration;
+  g.speed_mps = g.step_m / duration;
+  ROS_INFO(
+      "hil: %s: %d steps; period %.3f s, step %.3f m, speed %.3f m/s (paper: 1.9 s, 0.28 m, "
+      "0.29 m/s)",
+      what, obs.heel_strikes, g.period_s, g.step_m, g.speed_mps);
+  ::testing::Test::RecordProperty("period_ms", static_cast<int>(std::lround(g.period_s * 1e3)));
+  ::testing::Test::RecordProperty("step_length_mm", static_cast<int>(std::lround(g.step_m * 1e3)));
+  ::testing::Test::RecordProperty("speed_mm_per_s",
+                                  static_cast<int>(std::lround(g.speed_mps * 1e3)));
+  return g;
+}
+
 // Section 5 in emulation (docs/reproduction.md): the robot of walker.urdf (knee offsets 2 deg),
 // heel-strike factor 0.94, 0.8 deg slope, the eq.-(10) estimate. At k = 3 (Section 5.2's "near
 // 3.0") it walks; the mean of the last 10 steps (5 of each leg) against the paper's 1.9 s,
@@ -149,25 +176,27 @@ TEST_F(Hil, Section5Walks) {
   waitEnabled();
   walk(30, 100.0);
   std::lock_guard<std::mutex> lock(obs_.m);
-  double length = 0.0, duration = 0.0;
-  for (std::size_t i = obs_.steps.size() - 10; i < obs_.steps.size(); ++i) {
-    length += obs_.steps[i].step_length_m / 10.0;
-    duration += obs_.steps[i].step_duration_s / 10.0;
-  }
-  const double period = 2.0 * duration;
-  const double speed = length / duration;
-  ROS_INFO(
-      "hil: Section 5 in emulation: %d steps; period %.3f s, step %.3f m, speed %.3f m/s "
-      "(paper: 1.9 s, 0.28 m, 0.29 m/s)",
-      obs_.heel_strikes, period, length, speed);
-  RecordProperty("period_ms", static_cast<int>(std::lround(period * 1e3)));
-  RecordProperty("step_length_mm", static_cast<int>(std::lround(length * 1e3)));
-  RecordProperty("speed_mm_per_s", static_cast<int>(std::lround(speed * 1e3)));
+  const MeanGait g = meanOfLastSteps(obs_, 10, "Section 5 in emulation");
   // The two gaits seen (docs/reproduction.md): 1.75 s / 0.253 m and 1.72 s / 0.227 m.
-  EXPECT_GT(period, 1.6);
-  EXPECT_LT(period, 1.9);
-  EXPECT_GT(length, 0.20);
-  EXPECT_LT(length, 0.30);
+  EXPECT_GT(g.period_s, 1.6);
+  EXPECT_LT(g.period_s, 1.9);
+  EXPECT_GT(g.step_m, 0.20);
+  EXPECT_LT(g.step_m, 0.30);
+}
+
+// Section 5.3's experiment with the identified robot (walker_identified.urdf, its rotor 2e-5 kg
+// m^2, the knee thresholds 0.006 / 0.003 rad; docs/reproduction.md, "Section 5.3's experiment,
+// fitted"): at k = 7 on 0.8 deg with 0.94 it walks; the last 10 of 40 steps against the gait of
+// walker_section5_core (period 1.710 s, step 0.253 m, 0.295 m/s) and of the analysis (1.703 s,
+// 0.258 m, 0.303 m/s): within 3 % of the period, 0.015 m of the step and 0.02 m/s.
+TEST_F(Hil, IdentifiedWalksAtK7) {
+  waitEnabled();
+  walk(40, 120.0);
+  std::lock_guard<std::mutex> lock(obs_.m);
+  const MeanGait g = meanOfLastSteps(obs_, 10, "identified robot at k = 7");
+  EXPECT_NEAR(g.period_s, 1.71, 0.05);
+  EXPECT_NEAR(g.step_m, 0.255, 0.015);
+  EXPECT_NEAR(g.speed_mps, 0.30, 0.02);
 }
 
 // At Section 5.3's experimental gain k = 7 the emulated robot does not walk: it falls within a

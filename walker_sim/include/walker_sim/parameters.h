@@ -45,6 +45,10 @@ struct WalkerParameters {
   double slope_rad = 0.0;           // floor inclination; > 0 descends in the walking direction
   double heel_strike_velocity_factor = 1.0;  // Section 5.3's 0.94; 1 = the analytical model
   double gravity_mps2 = 9.81;
+  // The stance leg's pitch inertia about its own centre of mass (Table 1's I1 prints 0.21); 0: from
+  // its thigh and shank (0.2133 for Table 1's bars). Set, it holds only while a leg is the stance
+  // leg: the swing leg keeps its links' inertias (docs/model.md).
+  double support_leg_inertia_kgm2 = 0.0;
 
   double reflectedRotorInertia() const {
     return hip_gear_ratio * hip_gear_ratio * rotor_inertia_kgm2;
@@ -61,5 +65,9 @@ std::string validate(const WalkerParameters& parameters);
 
 // A uniform bar: centre of mass at mid-length, inertia m*l^2/12.
 SegmentParameters uniformBar(double mass_kg, double length_m);
+
+// The leg's pitch inertia about its own centre of mass with its knee locked at the stopper (the
+// stance leg's I1 built from its thigh and shank).
+double lockedLegInertiaAboutCentre(const LegParameters& leg);
 
 }  // namespace walker_sim

@@ -46,10 +46,12 @@ class Evaluator {
   Evaluator(const GaitModel& base, const FitData& data, const FitOptions& options)
       : base_(base), data_(data), o_(options) {}
 
-  // False when the model is invalid or has no limit cycle near `seed`.
+  // False when the model is invalid or has no limit cycle near `seed`. `model` (optional) gets
+  // the model at `values`.
   bool cycle(const std::vector<double>& values, const Section* seed, LimitCycle* c,
-             bool multipliers = false) const {
+             bool multipliers = false, GaitModel* model = nullptr) const {
     const GaitModel m = modelAt(base_, o_.free, values);
+    if (model) *model = m;
     if (!validate(m.parameters).empty()) return false;
     GaitSystem system(m.parameters, m.control, analysisSimulatorOptions(o_.tolerance),
                       o_.map_steps);
@@ -65,7 +67,8 @@ class Evaluator {
 
   bool residuals(const std::vector<double>& values, const Section* seed, double* r,
                  LimitCycle* c) const {
-    return cycle(values, seed, c) && data_.residuals(*c, r);
+    GaitModel m;
+    return cycle(values, seed, c, false, &m) && data_.residuals(m, *c, r);
   }
 
   // Physical values of range-scaled u in [0, 1].
@@ -315,6 +318,8 @@ Identifiability identifiability(const Eigen::MatrixXd& j, const std::vector<doub
   for (Eigen::Index a = 0; a < n; ++a) {
     id.standard_error.push_back(id.determined[a] ? sigma * std::sqrt(pinv(a, a)) * ranges[a]
                                                  : kNaN);
+    id.identified.push_back(id.determined[a] &&
+                            id.standard_error[a] <= kIdentifiedFraction * ranges[a]);
     for (Eigen::Index b = 0; b < n; ++b) {
       const double d = std::sqrt(cov(a, a) * cov(b, b));
       id.correlation(a, b) = d > 0.0 ? cov(a, b) / d : kNaN;
@@ -329,14 +334,15 @@ void describeOptimum(const Evaluator& e, const std::vector<double>& u, const Sec
                      FitResult* r) {
   const FitOptions& o = e.options();
   r->values = e.physical(u.data());
-  r->found = e.cycle(r->values, &seed, &r->cycle, true);
+  GaitModel m;
+  r->found = e.cycle(r->values, &seed, &r->cycle, true, &m);
   if (!r->found) {
     r->failure = "no limit cycle at the best parameters: " + r->cycle.failure;
     return;
   }
   r->residuals.assign(e.data().size(), kNaN);
-  e.data().residuals(r->cycle, r->residuals.data());
-  r->simulated = e.data().simulated(r->cycle);
+  e.data().residuals(m, r->cycle, r->residuals.data());
+  r->simulated = e.data().simulated(m, r->cycle);
   r->cost = 0.0;
   for (double x : r->residuals) r->cost += 0.5 * x * x;
   Eigen::MatrixXd ju;
@@ -348,7 +354,7 @@ void describeOptimum(const Evaluator& e, const std::vector<double>& u, const Sec
   }
   r->jacobian = ju;
   for (size_t j = 0; j < ranges.size(); ++j) r->jacobian.col(j) /= ranges[j];
-  r->identity = identifiability(ju, ranges, o.target_sigma);
+  r->identity = identifiability(ju, ranges, e.data().inSigmaUnits() ? 1.0 : o.target_sigma);
 }
 }  // namespace
 

@@ -134,13 +134,13 @@ std::vector<double> GaitFigureData::targets() const {
   return v;
 }
 
-std::vector<double> GaitFigureData::simulated(const LimitCycle& cycle) const {
+std::vector<double> GaitFigureData::simulated(const GaitModel&, const LimitCycle& cycle) const {
   std::vector<double> v;
   for (const GaitFigureTarget& t : targets_) v.push_back(gaitFigure(cycle, t.name));
   return v;
 }
 
-bool GaitFigureData::residuals(const LimitCycle& cycle, double* out) const {
+bool GaitFigureData::residuals(const GaitModel&, const LimitCycle& cycle, double* out) const {
   for (size_t i = 0; i < targets_.size(); ++i) {
     out[i] = (gaitFigure(cycle, targets_[i].name) - targets_[i].value) / targets_[i].value;
     if (!std::isfinite(out[i])) return false;

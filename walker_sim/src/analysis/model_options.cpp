@@ -129,7 +129,8 @@ void applyOverrides(const ModelSpec& spec, WalkerParameters* model) {
   }
 }
 
-// The per-leg knee options and the hip's; the model's validate() checks the ranges.
+// The per-leg knee options, the hip's and the support leg's inertia; the model's validate()
+// checks the ranges.
 void applyJointOverrides(const ModelSpec& spec, WalkerParameters* p) {
   const auto set = [](double value, double scale, double* field) {
     if (!std::isnan(value)) *field = value * scale;
@@ -143,6 +144,7 @@ void applyJointOverrides(const ModelSpec& spec, WalkerParameters* p) {
   set(spec.hip_friction_rate_scale_radps, 1.0, &p->hip_friction_rate_scale_radps);
   set(spec.rotor_inertia_kgm2, 1.0, &p->rotor_inertia_kgm2);
   set(spec.gear_ratio, 1.0, &p->hip_gear_ratio);
+  set(spec.support_leg_inertia_kgm2, 1.0, &p->support_leg_inertia_kgm2);
 }
 
 void setControl(const ModelSpec& spec, bool robot_like,

@@ -77,8 +77,7 @@ void SimNodelet::buildModel() {
   }
   try {
     WalkerParameters parameters = loadWalkerFromUrdfString(urdf);
-    parameters.slope_rad = options_.slope_deg * kPi / 180.0;
-    parameters.heel_strike_velocity_factor = options_.heel_strike_velocity_factor;
+    applyModelOptions(options_, &parameters);
     model_ = std::make_unique<WalkerModel>(parameters);
     // The initial step must be possible for this robot.
     const double leg = parameters.leg(options_.initial_stance).length_m();

@@ -3,6 +3,8 @@
 #include <ros/console.h>
 #include <walker_ros_utils/param_checks.h>
 
+#include "walker_sim/constants.h"
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -65,6 +67,10 @@ const walker_ros_utils::ParamTable& simParams() {
                   "> 0 descends in the walking direction"),
       numberParam("heel_strike_velocity_factor", d.heel_strike_velocity_factor, 0.0, 1.0, "",
                   "Section 5.3's 0.94 on the robot", kOpen),
+      numberParam("rotor_inertia", d.rotor_inertia_kgm2, 0.0, 0.01, "kg m^2",
+                  "hip motor's rotor at the motor; the hip sees the model's 10^2 times it"),
+      numberParam("hip_friction_rate_scale", d.hip_friction_rate_scale_radps, 0.0, 10.0, "rad/s",
+                  "the hip friction's tanh scale (the URDF's hip friction)", kOpen),
       booleanParam("auto_reset", d.auto_reset,
                    "after a fall, restart from the initial state by itself"),
       numberParam("auto_reset_delay", d.auto_reset_delay_s, 0.0, 60.0, "s",
@@ -144,6 +150,8 @@ void readStartAndEnd(ParamChecker& p, SimNodeOptions* o) {
   o->initial_stance = stance == "outer" ? Leg::kOuter : Leg::kInner;
   o->slope_deg = p.number(spec("slope_deg"));
   o->heel_strike_velocity_factor = p.number(spec("heel_strike_velocity_factor"));
+  o->rotor_inertia_kgm2 = p.number(spec("rotor_inertia"));
+  o->hip_friction_rate_scale_radps = p.number(spec("hip_friction_rate_scale"));
   o->auto_reset = p.boolean(spec("auto_reset"));
   o->auto_reset_delay_s = p.number(spec("auto_reset_delay"));
   o->duration_s = p.number(spec("duration"));
@@ -200,6 +208,13 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
     ROS_WARN("walker_sim: unknown parameter %s (ignored; typo?)", name.c_str());
   *error = p.errorText();
   return p.ok();
+}
+
+void applyModelOptions(const SimNodeOptions& options, WalkerParameters* parameters) {
+  parameters->slope_rad = options.slope_deg * kPi / 180.0;
+  parameters->heel_strike_velocity_factor = options.heel_strike_velocity_factor;
+  parameters->rotor_inertia_kgm2 = options.rotor_inertia_kgm2;
+  parameters->hip_friction_rate_scale_radps = options.hip_friction_rate_scale_radps;
 }
 
 }  // namespace walker_sim

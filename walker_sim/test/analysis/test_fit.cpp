@@ -54,6 +54,7 @@ TEST(Fit, RecoversAKnownHipDampingFromTheGaitFigures) {
   ASSERT_EQ(f.identity.determined.size(), 1u);
   EXPECT_TRUE(f.identity.determined[0]);
   EXPECT_GT(f.identity.standard_error[0], 0.0);
+  EXPECT_TRUE(f.identity.identified[0]);  // 0.008 of a 0.2 box
   EXPECT_TRUE(f.cycle.has_multipliers);
 }
 
@@ -106,6 +107,9 @@ TEST(Fit, MoreParametersThanTargetsLeaveACombinationUndetermined) {
   ASSERT_EQ(v["parameters"].size(), 2u);
   EXPECT_EQ(v["parameters"][0]["name"].asString(), "hip-damping");
   EXPECT_TRUE(v["parameters"][0]["standard_error"].isNull());  // NaN: not determined
+  EXPECT_FALSE(v["parameters"][0]["identified"].asBool());
+  ASSERT_EQ(v["not_identified"].size(), 2u);
+  EXPECT_EQ(v["not_identified"][0].asString(), "hip-damping");
   ASSERT_EQ(v["targets"].size(), 1u);
   EXPECT_EQ(v["targets"][0]["figure"].asString(), "velocity");
   EXPECT_TRUE(v["targets"][0]["d_residual_d_gamma"].isNumber());

@@ -7,8 +7,10 @@
 #include <cmath>
 
 #include "walker_sim/analysis/gait.h"
+#include "walker_sim/constants.h"
 #include "walker_sim/ros/command_checks.h"
 #include "walker_sim/ros/ros_messages.h"
+#include "walker_sim/ros/sim_options.h"
 #include "walker_sim/ros/world_geometry.h"
 #include "walker_sim/state_checks.h"
 #include "walker_sim/urdf_loader.h"
@@ -189,4 +191,25 @@ TEST(StateChecks, AGaitStateIsIntegrableAndAbsurdOnesAreNot) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+// ~rotor_inertia is the rotor's at the motor: the model's hip sees hip_gear_ratio^2 (10^2) times
+// it; ~hip_friction_rate_scale is the friction's tanh scale; the defaults change nothing.
+TEST(SimOptions, TheModelGetsTheRotorAndTheFrictionRateScale) {
+  const WalkerParameters urdf = uniform();
+  WalkerParameters p = urdf;
+  applyModelOptions(SimNodeOptions(), &p);
+  EXPECT_EQ(p.reflectedRotorInertia(), 0.0);
+  EXPECT_EQ(p.hip_friction_rate_scale_radps, urdf.hip_friction_rate_scale_radps);
+  SimNodeOptions o;
+  o.rotor_inertia_kgm2 = 2e-5;
+  o.hip_friction_rate_scale_radps = 0.05;
+  o.slope_deg = 0.8;
+  applyModelOptions(o, &p);
+  const WalkerModel model(p);
+  EXPECT_DOUBLE_EQ(model.parameters().reflectedRotorInertia(), 10.0 * 10.0 * 2e-5);
+  EXPECT_DOUBLE_EQ(model.parameters().hip_friction_rate_scale_radps, 0.05);
+  EXPECT_DOUBLE_EQ(model.parameters().slope_rad, 0.8 * kPi / 180.0);
+  // A relative hip rate of 1 rad/s (theta2' - theta1') stores 1/2 n^2 J_r in the rotor.
+  EXPECT_DOUBLE_EQ(model.rotorKineticEnergy(Vector3(0.0, 1.0, 0.0)), 0.5 * 100.0 * 2e-5);
 }

@@ -43,17 +43,21 @@ struct FreeParameter {
 };
 
 // ------------------------------------------------------------------ the data
-// What the fitted cycle is compared with. residuals() fills size() values for a found cycle and
-// returns false when they cannot be computed.
+// What the fitted cycle is compared with. residuals() fills size() values for a found cycle of
+// the model (at the evaluated parameters, for data that simulate it) and returns false when they
+// cannot be computed.
 class FitData {
  public:
   virtual ~FitData() = default;
   virtual std::vector<std::string> names() const = 0;
   size_t size() const { return names().size(); }
-  virtual bool residuals(const LimitCycle& cycle, double* out) const = 0;
+  virtual bool residuals(const GaitModel& model, const LimitCycle& cycle, double* out) const = 0;
   // The simulated values the residuals compare (for the report), NaN where none.
-  virtual std::vector<double> simulated(const LimitCycle& cycle) const = 0;
+  virtual std::vector<double> simulated(const GaitModel& model, const LimitCycle& cycle) const = 0;
   virtual std::vector<double> targets() const = 0;
+  // True when the residuals are already in units of their uncertainty: the standard errors then
+  // use sigma 1 instead of FitOptions::target_sigma.
+  virtual bool inSigmaUnits() const { return false; }
 };
 
 struct GaitFigureTarget {
@@ -70,8 +74,8 @@ class GaitFigureData : public FitData {
  public:
   explicit GaitFigureData(std::vector<GaitFigureTarget> targets) : targets_(std::move(targets)) {}
   std::vector<std::string> names() const override;
-  bool residuals(const LimitCycle& cycle, double* out) const override;
-  std::vector<double> simulated(const LimitCycle& cycle) const override;
+  bool residuals(const GaitModel& model, const LimitCycle& cycle, double* out) const override;
+  std::vector<double> simulated(const GaitModel& model, const LimitCycle& cycle) const override;
   std::vector<double> targets() const override;
 
  private:
@@ -85,7 +89,7 @@ struct FitOptions {
   size_t refine_starts = 3;    // best points refined by Ceres
   int max_iterations = 25;     // Ceres iterations per start
   double step = 1e-3;          // differences, as a fraction of each parameter's range
-  double target_sigma = 0.01;  // relative uncertainty of each target, for the standard errors
+  double target_sigma = 0.01;  // relative uncertainty of each target (data not in sigma units)
   double tolerance = 1e-10;    // integrator
   LimitCycleOptions cycle;
   int map_steps = 0;         // GaitSystem's: 0 automatic
@@ -117,9 +121,13 @@ struct Identifiability {
   std::vector<std::vector<double>> null_combinations;
   std::vector<bool> determined;        // per parameter: no weight in a null combination
   std::vector<double> standard_error;  // physical units; NaN where not determined
-  Eigen::MatrixXd correlation;         // from the (pseudo-)inverse of J^T J
+  // Determined, and its standard error at most kIdentifiedFraction of its box: the data pin it
+  // down (a determined parameter with a larger error is there in the equations only).
+  std::vector<bool> identified;
+  Eigen::MatrixXd correlation;  // from the (pseudo-)inverse of J^T J
 };
 constexpr double kUnidentifiableRatio = 1e-8;
+constexpr double kIdentifiedFraction = 0.1;
 // From the Jacobian of the residuals in range-scaled units (rows: residuals, columns: parameters).
 Identifiability identifiability(const Eigen::MatrixXd& scaled_jacobian,
                                 const std::vector<double>& ranges, double sigma);

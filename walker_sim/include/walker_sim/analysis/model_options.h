@@ -33,6 +33,8 @@ struct ModelSpec {
   double hip_friction_rate_scale_radps = std::numeric_limits<double>::quiet_NaN();
   double rotor_inertia_kgm2 = std::numeric_limits<double>::quiet_NaN();  // J_r, the rotor's own
   double gear_ratio = std::numeric_limits<double>::quiet_NaN();
+  // Table 1's I1 for the stance leg only (0.21; NaN: from its links, 0.2133 for the bars).
+  double support_leg_inertia_kgm2 = std::numeric_limits<double>::quiet_NaN();
   std::string theta3;  // "", "true" or "estimate"
   double max_torque_nm = 20.0;
   // Section 4.3's link changes (NaN: unchanged); the legs become uniform bars when one is set.

@@ -41,6 +41,10 @@ struct SimNodeOptions {
   Leg initial_stance = Leg::kInner;
   double slope_deg = 0.0;
   double heel_strike_velocity_factor = 1.0;
+  // The hip motor's rotor at the motor (the hip sees the model's hip_gear_ratio^2 times it) and
+  // the hip friction's tanh rate scale: WalkerParameters' own defaults (no rotor, 0.01 rad/s).
+  double rotor_inertia_kgm2 = 0.0;
+  double hip_friction_rate_scale_radps = 0.01;
   bool auto_reset = false;
   double auto_reset_delay_s = 1.0;  // sim time after a fall
   double duration_s = 0.0;          // sim time; 0 = run until shut down
@@ -68,8 +72,12 @@ struct SimNodeOptions {
 const walker_ros_utils::ParamTable& simParams();
 
 // Reads and checks the private parameters of nh; false and one line per bad parameter in
-// *error. slope_deg and heel_strike_velocity_factor go into *parameters.
+// *error.
 bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* options,
                         std::string* error);
+
+// What the options set in the walker of the URDF: the floor (slope, heel-strike factor), the hip
+// rotor (at the motor, through parameters->hip_gear_ratio) and the hip friction's rate scale.
+void applyModelOptions(const SimNodeOptions& options, WalkerParameters* parameters);
 
 }  // namespace walker_sim

@@ -1,9 +1,11 @@
-// fit: free model parameters within bounds fitted to gait figures (issue 11).
+// fit: free model parameters within bounds fitted to gait figures or a recorded walk (issue 11).
 #include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <memory>
 #include <sstream>
 
-#include "command_parts.h"
+#include "fit_parts.h"
 #include "walker_sim/analysis/continuation.h"
 #include "walker_sim/analysis/fit.h"
 
@@ -29,24 +31,15 @@ std::vector<std::pair<std::string, std::string>> items(const OptionParser& p,
   return out;
 }
 
-double decimal(const std::string& text, const std::string& what) {
-  double v = 0.0;
-  if (parseDecimal(text, &v) != NumberParse::kOk)
-    throw UsageError(what + ": '" + text + "' is not a number");
-  return v;
-}
-
-std::vector<FreeParameter> freeParameters(const OptionParser& p) {
+std::vector<FreeParameter> freeParameters(const OptionParser& p, const GaitModel& model) {
   std::vector<FreeParameter> free;
-  for (const auto& [name, range] : items(p, "free", "NAME=MIN:MAX[,NAME=MIN:MAX..]")) {
-    if (!findModelParameter(name))
+  for (const auto& [name, range] : items(p, "free", "NAME=MIN:MAX|P%|-A%:+B%[,NAME=MIN:MAX..]")) {
+    const ModelParameter* parameter = findModelParameter(name);
+    if (!parameter)
       throw UsageError("--free: unknown parameter '" + name +
                        "' (walker_analysis fit --help lists them)");
-    const size_t colon = range.find(':');
-    if (colon == std::string::npos)
-      throw UsageError("--free: " + name + ": expected MIN:MAX, got '" + range + "'");
-    FreeParameter f{name, decimal(range.substr(0, colon), "--free " + name),
-                    decimal(range.substr(colon + 1), "--free " + name)};
+    FreeParameter f{name};
+    parseBounds(name, range, parameter->get(model), &f.lower, &f.upper);
     if (!(f.lower < f.upper))
       throw UsageError("--free: " + name + ": min " + formatNumber(f.lower) + " must be < max " +
                        formatNumber(f.upper));
@@ -63,7 +56,7 @@ std::vector<GaitFigureTarget> targets(const OptionParser& p) {
       throw UsageError("--target: unknown figure '" + name +
                        "' (period, step-length, step-length-inner, step-length-outer, "
                        "velocity, clearance)");
-    const double v = decimal(text, "--target " + name);
+    const double v = decimalOf(text, "--target " + name);
     if (!(v > 0.0)) throw UsageError("--target: " + name + " must be > 0");
     for (const GaitFigureTarget& other : t)
       if (other.name == name) throw UsageError("--target: " + name + " is given twice");
@@ -72,9 +65,9 @@ std::vector<GaitFigureTarget> targets(const OptionParser& p) {
   return t;
 }
 
-FitOptions fitSettings(const OptionParser& p) {
+FitOptions fitSettings(const OptionParser& p, const GaitModel& model) {
   FitOptions o;
-  o.free = freeParameters(p);
+  o.free = freeParameters(p, model);
   o.samples = static_cast<size_t>(p.integer("samples", static_cast<long>(o.samples), 1, 100000));
   o.refine_starts =
       static_cast<size_t>(p.integer("refine", static_cast<long>(o.refine_starts), 1, 100));
@@ -92,14 +85,15 @@ FitOptions fitSettings(const OptionParser& p) {
 }
 
 Table parameterTable(const FitOptions& o, const FitResult& f) {
-  Table t("parameters",
-          {"name", "unit", "lower", "upper", "start", "value", "standard_error", "determined"});
+  Table t("parameters", {"name", "unit", "lower", "upper", "start", "value", "standard_error",
+                         "determined", "identified"});
   for (size_t j = 0; j < o.free.size(); ++j) {
     const bool have = j < f.identity.standard_error.size();
     t.add({o.free[j].name, findModelParameter(o.free[j].name)->unit, o.free[j].lower,
            o.free[j].upper, f.start[j], j < f.values.size() ? f.values[j] : kNotANumber,
            have ? f.identity.standard_error[j] : kNotANumber,
-           have ? Value(static_cast<bool>(f.identity.determined[j])) : Value()});
+           have ? Value(static_cast<bool>(f.identity.determined[j])) : Value(),
+           have ? Value(static_cast<bool>(f.identity.identified[j])) : Value()});
   }
   return t;
 }
@@ -167,6 +161,10 @@ void identifiabilitySummary(const FitOptions& o, const Identifiability& id, Valu
          std::isfinite(id.condition_number) ? Value(id.condition_number) : Value("inf"));
   s->set("jtj_eigenvalues", Value::numbers(id.eigenvalues));
   s->set("undetermined_combinations", combos);
+  Value unidentified = Value::array();
+  for (size_t j = 0; j < id.identified.size(); ++j)
+    if (!id.identified[j]) unidentified.push(Value(o.free[j].name));
+  s->set("not_identified", unidentified);
   s->set("correlated_pairs", pairs);
 }
 }  // namespace
@@ -176,15 +174,20 @@ void fitOptions(OptionParser& p) {
   p.section("fit");
   std::string names;
   for (const ModelParameter& q : modelParameters()) names += (names.empty() ? "" : ", ") + q.name;
-  p.add("free", "NAME=MIN:MAX[,..]", "the free parameters and their bounds: " + names);
+  p.add("free", "NAME=MIN:MAX[,..]",
+        "the free parameters and their bounds, absolute (MIN:MAX) or around the start model's "
+        "value (P%: v (1 -+ P/100); -A%:+B%): " +
+            names);
   p.add("target", "FIGURE=V[,..]",
         "gait figures to match: period (s, two steps), step-length, step-length-inner, "
         "step-length-outer (m), velocity (m/s), clearance (m)");
+  addRecordedWalkOptions(p);
   p.add("samples", "N", "points of the global stage (a Halton sample of the box)", "256");
   p.add("refine", "N", "best points refined by least squares (Ceres)", "3");
   p.add("max-iterations", "N", "least-squares iterations per start", "25");
   p.add("diff-step", "H", "difference step, as a fraction of each parameter's range", "1e-3");
-  p.add("target-sigma", "REL", "relative uncertainty of each target (standard errors)", "0.01");
+  p.add("target-sigma", "REL", "--target: relative uncertainty of each figure (standard errors)",
+        "0.01");
   p.flag("stable-only", "only stable gaits count (multipliers at every solve: slower)");
   addCycleOptions(p);
   addContinuationOptions(p);
@@ -193,40 +196,67 @@ void fitOptions(OptionParser& p) {
   addOutputOptions(p);
 }
 
-Report fit(const OptionParser& p) {
-  const GaitModel model = buildModel(modelSpec(p));
-  FitOptions o = fitSettings(p);
-  const GaitFigureData data(targets(p));
-  checkFreeParameters(model, o.free);
+namespace {
+// The data: gait figures (--target) or a recorded walk (--bag), exactly one of them.
+std::unique_ptr<FitData> fitData(const OptionParser& p, const FitOptions& o) {
+  if (p.has("bag") == p.has("target"))
+    throw UsageError(std::string(p.has("bag") ? "give either --bag or --target, not both"
+                                              : "--target or --bag is required") +
+                     ": --target FIGURE=VALUE[,..] (gait figures) or --bag FILE (a recorded walk)");
+  if (p.has("target")) return std::make_unique<GaitFigureData>(targets(p));
   const auto t0 = std::chrono::steady_clock::now();
-  if (p.has("continue-from")) startGait(p, model, &o);
-  const FitResult f = fitModel(model, data, o);
-  if (!f.found) throw std::runtime_error("fit: " + f.failure);
-  Report r;
-  r.title = "Fit of the model to gait figures";
-  r.summary.set("model", modelSummary(model));
-  r.summary.set("cost", f.cost);
-  r.summary.set("stable", f.cycle.has_multipliers && f.cycle.stable);
-  r.summary.set("stability",
-                f.cycle.has_multipliers ? stabilityName(f.cycle.stability) : "unknown");
-  r.summary.set("floquet_multipliers", magnitudes(f.cycle.multipliers));
+  std::unique_ptr<RecordedWalkData> data = recordedWalkData(p, o.tolerance);
+  if (o.progress)
+    std::cerr << "fit: " << p.text("bag") << ": " << data->walk().heel_strikes
+              << " heel strikes in " << formatNumber(data->walk().duration_s, 4) << " s, read in "
+              << formatNumber(secondsSince(t0), 3) << " s\n";
+  return data;
+}
+
+void resultSummary(const FitOptions& o, const FitResult& f, Value* s) {
+  s->set("cost", f.cost);
+  s->set("stable", f.cycle.has_multipliers && f.cycle.stable);
+  s->set("stability", f.cycle.has_multipliers ? stabilityName(f.cycle.stability) : "unknown");
+  s->set("floquet_multipliers", magnitudes(f.cycle.multipliers));
   Value best = Value::object();
   for (size_t j = 0; j < o.free.size(); ++j) best.set(o.free[j].name, f.values[j]);
-  r.summary.set("best", best);
-  r.summary.set("target_sigma", o.target_sigma);
-  identifiabilitySummary(o, f.identity, &r.summary);
-  if (!f.failure.empty()) r.summary.set("warning", f.failure);
-  r.summary.set("sample_count", f.samples.size());
-  r.summary.set("samples_with_gait", f.samples_found);
-  r.summary.set("refine_iterations", f.refine_iterations);
-  r.summary.set("refine_report", f.refine_report);
-  r.summary.set("shard", shardText(o.shard));
-  r.summary.set("threads", o.threads);
-  r.summary.set("global_s", f.global_seconds);
-  r.summary.set("refine_s", f.refine_seconds);
+  s->set("best", best);
+  identifiabilitySummary(o, f.identity, s);
+  if (!f.failure.empty()) s->set("warning", f.failure);
+  s->set("sample_count", f.samples.size());
+  s->set("samples_with_gait", f.samples_found);
+  s->set("refine_iterations", f.refine_iterations);
+  s->set("refine_report", f.refine_report);
+  s->set("shard", shardText(o.shard));
+  s->set("threads", o.threads);
+  s->set("global_s", f.global_seconds);
+  s->set("refine_s", f.refine_seconds);
+}
+}  // namespace
+
+Report fit(const OptionParser& p) {
+  const GaitModel model = buildModel(modelSpec(p));
+  FitOptions o = fitSettings(p, model);
+  checkFreeParameters(model, o.free);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::unique_ptr<FitData> data = fitData(p, o);
+  const auto* walk = dynamic_cast<const RecordedWalkData*>(data.get());
+  if (p.has("continue-from")) startGait(p, model, &o);
+  const FitResult f = fitModel(model, *data, o);
+  if (!f.found) throw std::runtime_error("fit: " + f.failure);
+  Report r;
+  r.title = walk ? "Fit of the model to a recorded walk" : "Fit of the model to gait figures";
+  r.summary.set("model", modelSummary(model));
+  if (walk)
+    recordedWalkSummary(p, *walk, &r.summary);
+  else
+    r.summary.set("target_sigma", o.target_sigma);
+  resultSummary(o, f, &r.summary);
   r.summary.set("elapsed_s", secondsSince(t0));
   r.tables.push_back(parameterTable(o, f));
-  r.tables.push_back(targetTable(data.names(), o, f));
+  if (walk) r.tables.push_back(residualGroupTable(*walk, f));
+  r.tables.push_back(targetTable(data->names(), o, f));
+  r.tables.back().bulk = walk != nullptr;  // 2 x (2 P + 1) rows: JSON and CSV only
   r.tables.push_back(sampleTable(o, f));
   r.csv_table = "parameters";
   return r;

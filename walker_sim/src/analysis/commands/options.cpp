@@ -45,6 +45,9 @@ void addModelOptions(OptionParser& p) {
   p.add("rotor-inertia", "KGM2", "hip motor rotor inertia J_r (the hip sees gear-ratio^2 J_r)",
         "0");
   p.add("gear-ratio", "N", "hip gear ratio n: rotor turns per hip turn", "10");
+  p.add("support-leg-inertia", "KGM2",
+        "the stance leg's inertia about its centre (Table 1's I1: 0.21); the swing leg's unchanged",
+        "from its links (0.2133 uniform)");
   p.add("theta3", "true|estimate", "theta3 fed back: the true shank angle or eq. (10)",
         "true uniform, estimate robot");
   p.add("max-torque", "NM", "saturation of |T2|", "20");
@@ -67,6 +70,7 @@ void readJointOptions(const OptionParser& p, ModelSpec* s) {
   s->hip_friction_rate_scale_radps = p.number("hip-friction-rate-scale", kNotANumber, 1e-6, 100.0);
   s->rotor_inertia_kgm2 = p.number("rotor-inertia", kNotANumber, 0.0, 1.0);
   s->gear_ratio = p.number("gear-ratio", kNotANumber, 1e-3, 1000.0);
+  s->support_leg_inertia_kgm2 = p.number("support-leg-inertia", kNotANumber, 1e-6, 100.0);
 }
 }  // namespace
 

@@ -1,0 +1,86 @@
+#include "walker_sim/analysis/bag_walk.h"
+
+#include <ros/exception.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/JointState.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+namespace walker_sim {
+namespace analysis {
+namespace {
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s.empty() ? "none" : s;
+}
+
+std::string bagTopics(const rosbag::Bag& bag) {
+  std::set<std::string> topics;
+  rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
+  return joined(std::vector<std::string>(topics.begin(), topics.end()));
+}
+
+// The walker's three angles of one message, in walkerJointNames()' order.
+JointSample sampleOf(const sensor_msgs::JointState& m, double t, const std::string& where) {
+  if (m.position.size() < m.name.size())
+    throw std::invalid_argument(where + ": a message has " + std::to_string(m.name.size()) +
+                                " joint names but " + std::to_string(m.position.size()) +
+                                " positions");
+  double angle[3];
+  const std::vector<std::string>& needed = walkerJointNames();
+  for (size_t j = 0; j < needed.size(); ++j) {
+    const auto it = std::find(m.name.begin(), m.name.end(), needed[j]);
+    if (it == m.name.end())
+      throw std::invalid_argument(where + ": joint '" + needed[j] + "' missing: the message has " +
+                                  joined(m.name) + "; the model's URDF has " + joined(needed));
+    angle[j] = m.position[static_cast<size_t>(it - m.name.begin())];
+  }
+  return {t, angle[0], angle[1], angle[2]};
+}
+}  // namespace
+
+const std::vector<std::string>& walkerJointNames() {
+  static const std::vector<std::string> names = {"hip", "inner_knee", "outer_knee"};
+  return names;
+}
+
+std::vector<JointSample> readJointStatesBag(const std::string& path, const std::string& topic) {
+  const std::string what = "--bag " + path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument(what + ": no such file (or not a regular file)");
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const ros::Exception& e) {
+    throw std::invalid_argument(what + ": not a readable bag (" + e.what() + ")");
+  }
+  std::vector<JointSample> out;
+  try {
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    if (view.size() == 0)
+      throw std::invalid_argument(what + ": no messages on " + topic + " (the bag has: " +
+                                  bagTopics(bag) + "; --joint-states-topic names another)");
+    const std::string where = what + ": " + topic;
+    for (const rosbag::MessageInstance& mi : view) {
+      const sensor_msgs::JointState::ConstPtr m = mi.instantiate<sensor_msgs::JointState>();
+      if (!m)
+        throw std::invalid_argument(where + " is of type " + mi.getDataType() +
+                                    ", not sensor_msgs/JointState");
+      const double t = m->header.stamp.isZero() ? mi.getTime().toSec() : m->header.stamp.toSec();
+      out.push_back(sampleOf(*m, t, where));
+    }
+  } catch (const ros::Exception& e) {
+    throw std::invalid_argument(what + ": cannot read the bag (" + e.what() + ")");
+  }
+  return out;
+}
+
+}  // namespace analysis
+}  // namespace walker_sim
