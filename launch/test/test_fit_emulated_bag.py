@@ -119,22 +119,22 @@ class FitEmulatedBag(unittest.TestCase):
                              timeout=300)
         self.assertEqual(run.returncode, 0, run.stderr)
         report = json.loads(run.stdout)
-        rospy.loginfo('fit_emulated_bag: fit in %.1f s, cost %.3f, recorded stride %.4f s',
-                      time.monotonic() - started, report['cost'], report['recorded_period_s'])
+        print('fit_emulated_bag: fit in %.1f s, cost %.3f, recorded stride %.4f s' %
+              (time.monotonic() - started, report['cost'], report['recorded_period_s']))
         # The encoders' heel strikes: those of the recording but the last (it ends at one).
         self.assertGreaterEqual(report['heel_strikes'], RECORD_STEPS - 2)
         self.assertLessEqual(report['heel_strikes'], RECORD_STEPS)
         fitted = {p['name']: p for p in report['parameters']}
         for name, (truth, tolerance, _) in IDENTIFIED.items():
             p = fitted[name]
-            rospy.loginfo('fit_emulated_bag: %s = %.4f +- %.4f (truth %g)', name, p['value'],
-                          p['standard_error'], truth)
+            print('fit_emulated_bag: %s = %.4f +- %.4f (truth %g)' %
+                  (name, p['value'], p['standard_error'], truth))  # into the test's XML
             self.assertLess(abs(p['value'] - truth), tolerance, '%s: %r' % (name, p))
             self.assertTrue(p['identified'], '%s: %r' % (name, p))
         for name, (truth, _) in NOT_IDENTIFIED.items():
             p = fitted[name]
-            rospy.loginfo('fit_emulated_bag: %s = %.3g +- %.3g (truth %g)', name, p['value'],
-                          p['standard_error'], truth)
+            print('fit_emulated_bag: %s = %.3g +- %.3g (truth %g)' %
+                  (name, p['value'], p['standard_error'], truth))
             self.assertFalse(p['identified'], '%s: %r' % (name, p))
             self.assertIn(name, report['not_identified'])
         self.assertEqual(sorted(report['not_identified']), sorted(NOT_IDENTIFIED))
