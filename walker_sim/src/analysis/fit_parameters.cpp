@@ -20,15 +20,30 @@ ModelParameter field(const std::string& name, const std::string& unit,
           [member, scale](GaitModel* m, double v) { m->parameters.*member = v * scale; }};
 }
 
-// A field of one leg (or of both: the inner leg's is read).
+// Both legs at `v`, the inner leg's value: where the legs differ, the outer's moves by the same
+// factor (by the same amount from an inner 0), so that the start value is the start model itself.
+void setBothLegs(double* inner, double* outer, double v) {
+  if (*inner == *outer)
+    *outer = v;
+  else if (*inner != 0.0)
+    *outer *= v / *inner;
+  else
+    *outer += v;
+  *inner = v;
+}
+
+// A field of one leg (or of both, leg < 0: see setBothLegs).
 ModelParameter legField(const std::string& name, const std::string& unit, int leg,
                         double LegParameters::*member, double scale = 1.0) {
   const Getter get = [=](const GaitModel& m) {
     return m.parameters.legs[leg < 0 ? 0 : leg].*member / scale;
   };
   const Setter set = [=](GaitModel* m, double v) {
-    for (int i = 0; i < 2; ++i)
-      if (leg < 0 || leg == i) m->parameters.legs[i].*member = v * scale;
+    auto& legs = m->parameters.legs;
+    if (leg < 0)
+      setBothLegs(&(legs[0].*member), &(legs[1].*member), v * scale);
+    else
+      legs[leg].*member = v * scale;
   };
   return {name, unit, get, set};
 }
@@ -41,8 +56,11 @@ ModelParameter linkField(const std::string& name, const std::string& unit, int l
     return m.parameters.legs[leg < 0 ? 0 : leg].*link.*member;
   };
   const Setter set = [=](GaitModel* m, double v) {
-    for (int i = 0; i < 2; ++i)
-      if (leg < 0 || leg == i) m->parameters.legs[i].*link.*member = v;
+    auto& legs = m->parameters.legs;
+    if (leg < 0)
+      setBothLegs(&(legs[0].*link.*member), &(legs[1].*link.*member), v);
+    else
+      legs[leg].*link.*member = v;
   };
   return {name, unit, get, set};
 }

@@ -152,3 +152,26 @@ TEST(Fit, EveryParameterNameSetsAndReadsTheModel) {
   EXPECT_NE(findModelParameter("rotor-inertia"), nullptr);
   EXPECT_EQ(findModelParameter("no-such"), nullptr);
 }
+
+// A both-legs parameter on legs that differ (the robot's inner shank 1.20 kg, outer pair 1.29 kg):
+// its start value is the start model itself, and a value moves both legs by the same factor.
+TEST(Fit, ABothLegsParameterKeepsTheLegsRatio) {
+  ModelSpec spec;
+  spec.model = "robot";
+  const GaitModel robot = buildModel(spec);
+  const ModelParameter* shank = findModelParameter("shank-mass");
+  ASSERT_NE(shank, nullptr);
+  const double inner = robot.parameters.legs[0].shank.mass_kg;
+  const double outer = robot.parameters.legs[1].shank.mass_kg;
+  ASSERT_NE(inner, outer);
+  GaitModel m = robot;
+  shank->set(&m, shank->get(robot));
+  EXPECT_EQ(m.parameters.legs[1].shank.mass_kg, outer);
+  shank->set(&m, 1.1 * inner);
+  EXPECT_DOUBLE_EQ(m.parameters.legs[0].shank.mass_kg, 1.1 * inner);
+  EXPECT_DOUBLE_EQ(m.parameters.legs[1].shank.mass_kg, 1.1 * outer);
+  // Equal legs (the robot's knee offsets, 2 deg each) get the value itself.
+  const ModelParameter* offset = findModelParameter("knee-offset-deg");
+  offset->set(&m, 1.5);
+  EXPECT_DOUBLE_EQ(m.parameters.legs[0].knee_offset_rad, m.parameters.legs[1].knee_offset_rad);
+}

@@ -33,7 +33,8 @@ struct ModelParameter {
 };
 // Every fittable parameter: the joint and condition options (k, gamma, hip-damping,
 // rotor-inertia, knee-offset-deg, ...) and each link's mass, centre of mass, inertia and length
-// (thigh-mass for both legs, inner-thigh-mass, outer-shank-com, ...).
+// (thigh-mass for both legs, inner-thigh-mass, outer-shank-com, ...). A both-legs parameter is
+// the inner leg's value; where the legs differ, setting it moves the outer's by the same factor.
 const std::vector<ModelParameter>& modelParameters();
 const ModelParameter* findModelParameter(const std::string& name);  // nullptr when unknown
 
