@@ -85,8 +85,12 @@ int pidOfNode(const std::string& node) {
   return static_cast<int>(r[2]);
 }
 
-// The controller killed (SIGKILL) mid-swing: the device sees zero torque within 20 ms of the last
-// command, and the driver's diagnostics report the command timeout.
+// The controller killed (SIGKILL) mid-swing: the device sees zero torque a command timeout (20 ms)
+// after the last command, and the driver's diagnostics report the command timeout. The test sees
+// the last command when it reaches this node, not when it reaches the driver (another process:
+// under load their receipts differ by ms; CI measured 22.5 ms once), and the zero a driver poll
+// (1 ms) and a device tick (1 ms) later: hence the bound 20 + 5 ms, which a timeout of twice the
+// configured one, or none, still fails.
 TEST_F(Hil, ControllerKilled) {
   waitEnabled();
   walk(2, 30.0);
@@ -134,7 +138,7 @@ TEST_F(Hil, ControllerKilled) {
       torque_at_kill, to_zero * 1e3, (zero_s - kill_s) * 1e3);
   RecordProperty("zero_torque_after_last_command_us", static_cast<int>(std::lround(to_zero * 1e6)));
   EXPECT_GT(to_zero, 0.0);
-  EXPECT_LT(to_zero, 0.020);
+  EXPECT_LT(to_zero, 0.020 + 0.005);
   ASSERT_TRUE(obs_.waitFor(5.0, [this] {
     return obs_.messageHas(kDriver, "safety", "command timeout") &&
            obs_.number(kDriver, "safety", "command timeouts") >= 1.0;
