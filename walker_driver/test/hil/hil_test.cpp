@@ -85,12 +85,14 @@ int pidOfNode(const std::string& node) {
   return static_cast<int>(r[2]);
 }
 
-// The controller killed (SIGKILL) mid-swing: the device sees zero torque a command timeout (20 ms)
-// after the last command, and the driver's diagnostics report the command timeout. The test sees
-// the last command when it reaches this node, not when it reaches the driver (another process:
-// under load their receipts differ by ms; CI measured 22.5 ms once), and the zero a driver poll
-// (1 ms) and a device tick (1 ms) later: hence the bound 20 + 5 ms, which a timeout of twice the
-// configured one, or none, still fails.
+// The controller killed (SIGKILL) mid-swing: the device's current goes to zero a command timeout
+// (20 ms) after the last command and stays zero, and the driver's diagnostics report the command
+// timeout. The test sees the last command when it reaches this node, not when it reaches the
+// driver (another process: under load their receipts differ by ms; CI measured 22.5 ms once), and
+// the zero a driver poll (1 ms) and a device tick (1 ms) later: hence the bound 20 + 5 ms, which a
+// timeout of twice the configured one, or none, still fails. Before the timeout the last command
+// is still applied, and a current may read zero on the way (a command through zero, a 0 mA
+// rounding): what counts is where the final run of zeros starts.
 TEST_F(Hil, ControllerKilled) {
   waitEnabled();
   walk(2, 30.0);
@@ -98,10 +100,8 @@ TEST_F(Hil, ControllerKilled) {
   ASSERT_GT(pid, 0) << "cannot find walker_control's pid";
   bool killed = false;
   double kill_s = 0.0;
-  bool zero_seen = false;
-  double zero_s = 0.0;
-  int nonzero_after_zero = 0;
   double torque_at_kill = 0.0;
+  std::vector<std::pair<double, double>> truth;  // (stamp, device torque) after the kill
   {
     std::lock_guard<std::mutex> lock(obs_.m);
     obs_.on_command = [&](const walker_msgs::HipTorque& c, double now) {
@@ -113,41 +113,36 @@ TEST_F(Hil, ControllerKilled) {
       }
     };
     obs_.on_truth = [&](const walker_msgs::WalkerState& s) {
-      if (!killed) return;
-      if (!zero_seen && s.hip_torque_nm == 0.0) {
-        zero_seen = true;
-        zero_s = s.header.stamp.toSec();
-      } else if (zero_seen && s.hip_torque_nm != 0.0) {
-        ++nonzero_after_zero;
-      }
+      if (killed) truth.emplace_back(s.header.stamp.toSec(), s.hip_torque_nm);
     };
   }
-  ASSERT_TRUE(obs_.waitFor(20.0, [&] { return zero_seen; })) << "killed " << killed;
+  ASSERT_TRUE(obs_.waitFor(20.0, [&] { return killed; }));
   // No command after the kill for 0.3 s: the last one received is the last one sent.
   ASSERT_TRUE(
       obs_.waitFor(5.0, [&] { return ros::Time::now().toSec() - obs_.last_command_s > 0.3; }));
-  double last_command_s;
-  {
-    std::lock_guard<std::mutex> lock(obs_.m);
-    last_command_s = obs_.last_command_s;
-  }
-  const double to_zero = zero_s - last_command_s;
-  ROS_INFO(
-      "hil: controller killed at a command of %.3f N m; the device's current was zero %.2f ms "
-      "after the last command (%.2f ms after the kill)",
-      torque_at_kill, to_zero * 1e3, (zero_s - kill_s) * 1e3);
-  RecordProperty("zero_torque_after_last_command_us", static_cast<int>(std::lround(to_zero * 1e6)));
-  EXPECT_GT(to_zero, 0.0);
-  EXPECT_LT(to_zero, 0.020 + 0.005);
   ASSERT_TRUE(obs_.waitFor(5.0, [this] {
     return obs_.messageHas(kDriver, "safety", "command timeout") &&
            obs_.number(kDriver, "safety", "command timeouts") >= 1.0;
   })) << obs_.describe(kDriver, "safety");
   std::lock_guard<std::mutex> lock(obs_.m);
-  EXPECT_EQ(nonzero_after_zero, 0) << "the torque came back without a controller";
-  EXPECT_EQ(obs_.status(kDriver, "safety")->level, diagnostic_msgs::DiagnosticStatus::WARN);
   obs_.on_command = nullptr;
   obs_.on_truth = nullptr;
+  ASSERT_FALSE(truth.empty());
+  ASSERT_EQ(truth.back().second, 0.0)
+      << "no zero torque " << truth.back().first - kill_s << " s after the kill";
+  size_t first_zero = truth.size() - 1;  // of the final run of zeros
+  while (first_zero > 0 && truth[first_zero - 1].second == 0.0) --first_zero;
+  const double zero_s = truth[first_zero].first;
+  const double to_zero = zero_s - obs_.last_command_s;
+  ROS_INFO(
+      "hil: controller killed at a command of %.3f N m; the device's current was zero for good "
+      "%.2f ms after the last command (%.2f ms after the kill), for the %.2f s observed since",
+      torque_at_kill, to_zero * 1e3, (zero_s - kill_s) * 1e3, truth.back().first - zero_s);
+  RecordProperty("zero_torque_after_last_command_us", static_cast<int>(std::lround(to_zero * 1e6)));
+  EXPECT_GT(to_zero, 0.0);
+  EXPECT_LT(to_zero, 0.020 + 0.005) << "the torque went on (or came back) without a controller";
+  EXPECT_GT(truth.back().first - zero_s, 0.25);  // the 0.3 s without commands, less the 25 ms
+  EXPECT_EQ(obs_.status(kDriver, "safety")->level, diagnostic_msgs::DiagnosticStatus::WARN);
 }
 
 // The emulator disconnects (its pseudo-terminal closed for 2 s): the driver reports it, holds
