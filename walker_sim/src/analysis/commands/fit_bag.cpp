@@ -42,8 +42,10 @@ void addRecordedWalkOptions(OptionParser& p) {
 
 std::unique_ptr<RecordedWalkData> recordedWalkData(const OptionParser& p, double tolerance) {
   RecordedWalkOptions o;
-  o.skip_steps = static_cast<size_t>(p.integer("skip-steps", 4, 0, 100000));
-  o.phase_points = static_cast<size_t>(p.integer("phase-points", 40, 2, 1000));
+  o.skip_steps =
+      static_cast<size_t>(p.integer("skip-steps", static_cast<long>(o.skip_steps), 0, 100000));
+  o.phase_points =
+      static_cast<size_t>(p.integer("phase-points", static_cast<long>(o.phase_points), 2, 1000));
   const double angle_sigma = p.number("angle-sigma-deg", 0.5, 1e-6, 90.0) / kDeg;
   const double time_sigma = p.number("time-sigma", 0.005, 1e-9, 10.0);
   const std::string topic = p.text("joint-states-topic", "/joint_states");
