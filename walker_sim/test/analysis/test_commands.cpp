@@ -467,6 +467,18 @@ TEST(Executable, RefusesHostileValuesOfThePhysicsAndFitOptions) {
       {"fit --free hip-damping=nan:1 --target period=1.3", "--free hip-damping: 'nan'"},
       {fit + " --target-sigma nan", "--target-sigma"},
       {fit + " --samples 1000000000000", "--samples: 1000000000000 is out of range"},
+      {"limit-cycle --support-leg-inertia nan", "--support-leg-inertia"},
+      {"limit-cycle --support-leg-inertia -1", "--support-leg-inertia: -1 is out of range"},
+      {"limit-cycle --support-leg-inertia 1e300", "--support-leg-inertia: 1e300 is out of range"},
+      {"fit --free k=nan% --target period=1.3", "--free k: 'nan' is not a number"},
+      {"fit --free k=1e400% --target period=1.3", "--free k: '1e400' is not a number"},
+      {"fit --free k=-1000% --target period=1.3", "--free: k=-1000%: P% is the box"},
+      {"fit --free k=inf%:+10% --target period=1.3", "--free k: 'inf' is not a number"},
+      {"fit --free k=10% --bag /nonexistent.bag --angle-sigma-deg nan", "--angle-sigma-deg"},
+      {"fit --free k=10% --bag /nonexistent.bag --time-sigma inf", "--time-sigma"},
+      {"fit --free k=10% --bag /nonexistent.bag --phase-points 1", "--phase-points: 1 is out"},
+      {"fit --free k=10% --bag /nonexistent.bag --skip-steps -1", "--skip-steps: -1 is out"},
+      {"fit --free k=10% --bag /nonexistent.bag --skip-steps 1e9", "--skip-steps"},
   };
   for (const auto& [args, words] : cases) {
     const ToolRun r = runTool(args);

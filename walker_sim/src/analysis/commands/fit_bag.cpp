@@ -129,6 +129,9 @@ void parseBounds(const std::string& name, const std::string& range, double start
   double lo = 0.0, hi = 0.0;
   if (colon == std::string::npos) {
     hi = percent(a, what);
+    if (!(hi > 0.0))
+      throw UsageError("--free: " + name + "=" + range + ": P% is the box v (1 -+ P/100), P " +
+                       "must be > 0 (-A%:+B% for a box on one side)");
     lo = -hi;
   } else {
     lo = percent(a, what);
