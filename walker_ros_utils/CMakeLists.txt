@@ -9,14 +9,32 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS roscpp xmlrpcpp)
 
-# The helpers are header-only: the simulator, the controller and the driver include these.
-# The one library, libwalker_bind.so, is preloaded by walker_bound, never linked: not exported.
+# Most helpers are header-only. Two libraries: walker_message_bounds (ROS-free: a serialised
+# message checked against its layout and limits before it is built; also for bag readers) and
+# walker_ros_utils (roscpp: the subscription that connects only to accepted
+# publishers and checks every message; the status a node's process exits with). libwalker_bind.so is preloaded by walker_bound, never
+# linked: not exported.
 #catkin_lint: ignore missing_export_lib
 catkin_package(
   INCLUDE_DIRS include
+  LIBRARIES walker_message_bounds walker_ros_utils
   CATKIN_DEPENDS roscpp xmlrpcpp
 )
 
+add_library(walker_message_bounds src/message_bounds.cpp)
+target_include_directories(walker_message_bounds PUBLIC include)
+target_compile_options(walker_message_bounds PRIVATE -Wall -Wextra)
+
+add_library(walker_ros_utils src/guarded_subscription.cpp src/process_exit.cpp)
+target_include_directories(walker_ros_utils PUBLIC include ${catkin_INCLUDE_DIRS})
+target_compile_options(walker_ros_utils PRIVATE -Wall -Wextra)
+target_link_libraries(walker_ros_utils walker_message_bounds ${catkin_LIBRARIES})
+
+install(TARGETS walker_message_bounds walker_ros_utils
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
@@ -48,6 +66,14 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_stamp_checks test/test_stamp_checks.cpp test/gtest_main.cpp)
   target_include_directories(test_stamp_checks PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_stamp_checks ${catkin_LIBRARIES})
+
+  # A serialised message checked against its layout before it is built.
+  find_package(sensor_msgs REQUIRED)
+  find_package(visualization_msgs REQUIRED)
+  catkin_add_gtest(test_message_bounds test/test_message_bounds.cpp test/gtest_main.cpp)
+  target_include_directories(test_message_bounds PRIVATE include ${catkin_INCLUDE_DIRS}
+    ${sensor_msgs_INCLUDE_DIRS} ${visualization_msgs_INCLUDE_DIRS})
+  target_link_libraries(test_message_bounds walker_message_bounds ${catkin_LIBRARIES})
 
   # The inline and polling callback queues of the state -> command loop.
   catkin_add_gtest(test_callback_queues test/test_callback_queues.cpp)

@@ -11,4 +11,6 @@
   <depend>xmlrpcpp</depend>
   <exec_depend>roslaunch</exec_depend>  <!-- scripts/walker_roslaunch -->
   <test_depend>rosunit</test_depend>
+  <test_depend>sensor_msgs</test_depend>  <!-- test_message_bounds -->
+  <test_depend>visualization_msgs</test_depend>
 </package>

@@ -25,7 +25,9 @@
     <arg name="model" value="$(arg model)"/>
   </include>
 
-  <node if="$(arg rsp)" name="robot_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
+  <!-- Named for the suite: a plain robot_state_publisher of another launch (display.launch) beside
+       it would otherwise shut this one down (one node per name). -->
+  <node if="$(arg rsp)" name="walker_state_publisher" pkg="robot_state_publisher" type="robot_state_publisher">
     <param name="publish_frequency" value="$(arg rsp_frequency)"/>
   </node>
 

@@ -108,7 +108,8 @@ if(CATKIN_ENABLE_TESTING)
       lockstep_walk lockstep_walk_nodelets lockstep_determinism estimate_walk estimate_walk_k6
       realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls duration_ends
       bag_record rviz_screenshot
-      hostile_stamp second_publisher plant_torque_limit reconfigure_refused absurd_reset)
+      hostile_stamp hostile_messages second_publisher plant_torque_limit reconfigure_refused
+      absurd_reset)
     add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
   endforeach()
   # walker_ros_utils' walker_roslaunch (and walker_demo) exit with a failed required node's status.

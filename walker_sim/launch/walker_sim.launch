@@ -84,5 +84,5 @@
 
   <arg name="rviz_config" default="$(find walker_sim)/config/walker_gait.rviz"
        doc="the gait view: fixed frame world, the robot, TF, the markers, a camera that follows the hip"/>
-  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)"/>
+  <node if="$(arg rviz)" name="walker_rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)"/>
 </launch>

@@ -3,6 +3,7 @@
 #include <walker_msgs/HipTorque.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <algorithm>
 #include <boost/make_shared.hpp>
 #include <limits>
 #include <sstream>
@@ -43,6 +44,16 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
   if (p.ok() && !(options->phase.locked_below_rad < options->phase.free_above_rad))
     p.fail("knee_locked_below", "must be below ~knee_free_above (" +
                                     std::to_string(options->phase.free_above_rad) + " rad)");
+  const std::string sources = p.text(spec("state_source"));
+  try {
+    state_sources_ = walker_ros_utils::resolveNodeNames(getNodeHandle(), sources);
+  } catch (const ros::InvalidNameException& e) {
+    p.fail("state_source",
+           "'" + sources + "' names something that is not a node name: " + e.what());
+  }
+  // In a nodelet manager a publisher of this process carries the manager's name.
+  if (!state_sources_.empty() && ros::this_node::getName() != getName())
+    state_sources_.push_back(ros::this_node::getName());
   const std::string description_param = p.text(spec("robot_description_param"));
   std::string urdf;
   if (!getNodeHandle().getParam(description_param, urdf))
@@ -75,15 +86,20 @@ void ControllerNodelet::onInit() {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
 
   command_pub_ = nh.advertise<walker_msgs::HipTorque>("walker/hip_torque", 10);
-  const ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
-  ros::NodeHandle state_nh(nh);
-  state_nh.setCallbackQueue(&state_queue_);
-  // Every state gets an answer (lockstep waits for it): a queue long enough for bursts.
-  joint_state_sub_ =
-      state_nh.subscribe("joint_states", 100, &ControllerNodelet::jointStateCallback, this, hints);
-  if (options.law.theta3_source == Theta3Source::kGroundTruth)
-    walker_state_sub_ = state_nh.subscribe("walker/state", 100,
-                                           &ControllerNodelet::walkerStateCallback, this, hints);
+  // Every state gets an answer (lockstep waits for it): a queue long enough for bursts. Both
+  // topics from ~state_source only; each message's bytes checked before it is built.
+  walker_ros_utils::GuardedSubscriptionOptions guarded;
+  guarded.sources = state_sources_;
+  guarded.queue = &state_queue_;
+  guarded.queue_size = 100;
+  guarded.topic = "joint_states";
+  joint_state_sub_ = walker_ros_utils::GuardedSubscriber<sensor_msgs::JointState>(
+      nh, guarded, [this](const auto& e) { return jointStateCallback(e); });
+  if (options.law.theta3_source == Theta3Source::kGroundTruth) {
+    guarded.topic = "walker/state";
+    walker_state_sub_ = walker_ros_utils::GuardedSubscriber<walker_msgs::WalkerState>(
+        nh, guarded, [this](const auto& e) { return walkerStateCallback(e); });
+  }
 
   reconfigure_server_ =
       std::make_unique<dynamic_reconfigure::Server<ControllerConfig>>(reconfigure_mutex_, pnh);
@@ -120,13 +136,19 @@ void ControllerNodelet::publish(const HipCommand& command) {
   command_pub_.publish(msg);
 }
 
-void ControllerNodelet::jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg) {
+bool ControllerNodelet::jointStateCallback(
+    const ros::MessageEvent<sensor_msgs::JointState const>& event) {
+  const sensor_msgs::JointState& msg = *event.getConstMessage();
   HipCommand command;
   std::string why;
   bool due;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    due = logic_->onJointState(*msg, ros::Time::now(), &command, &why);
+    // Judged against the source's own time too: a /clock another node moves back cannot make
+    // the source's next states look ahead (walker_ros_utils::stampReference).
+    const ros::Time reference = walker_ros_utils::stampReference(
+        ros::Time::now(), logic_->haveState() ? logic_->lastStamp() : ros::Time());
+    due = logic_->onJointState(msg, reference, &command, &why);
     if (why.empty()) {
       last_state_time_ = ros::SteadyTime::now();
       if (stale_) NODELET_INFO("walker_control: joint states are back");
@@ -134,23 +156,28 @@ void ControllerNodelet::jointStateCallback(const sensor_msgs::JointState::ConstP
     }
   }
   if (!why.empty())
-    NODELET_WARN_THROTTLE(1.0, "walker_control: rejected a JointState: %s (%llu rejected so far)",
-                          why.c_str(),
-                          static_cast<unsigned long long>(logic_->counters().rejectedTotal()));
+    NODELET_WARN_THROTTLE(
+        1.0, "walker_control: rejected a JointState from %s: %s (%llu rejected so far)",
+        event.getPublisherName().c_str(), why.c_str(),
+        static_cast<unsigned long long>(logic_->counters().rejectedTotal()));
   if (due) publish(command);
+  return why.empty();
 }
 
-void ControllerNodelet::walkerStateCallback(const walker_msgs::WalkerState::ConstPtr& msg) {
+bool ControllerNodelet::walkerStateCallback(
+    const ros::MessageEvent<walker_msgs::WalkerState const>& event) {
   HipCommand command;
   std::string why;
   bool due;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    due = logic_->onWalkerState(*msg, &command, &why);
+    due = logic_->onWalkerState(*event.getConstMessage(), &command, &why);
   }
   if (!why.empty())
-    NODELET_WARN_THROTTLE(1.0, "walker_control: rejected a WalkerState: %s", why.c_str());
+    NODELET_WARN_THROTTLE(1.0, "walker_control: rejected a WalkerState from %s: %s",
+                          event.getPublisherName().c_str(), why.c_str());
   if (due) publish(command);
+  return why.empty();
 }
 
 void ControllerNodelet::reconfigure(ControllerConfig& config, uint32_t) {
@@ -196,9 +223,20 @@ void ControllerNodelet::watchdog(const ros::SteadyTimerEvent&) {
 }
 
 void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  // The subscriptions' own counts (they lock their own mutex: read before ours).
+  std::vector<std::string> foreign = joint_state_sub_.foreignPublishers();
+  for (const auto& f : walker_state_sub_.foreignPublishers())
+    if (std::find(foreign.begin(), foreign.end(), f) == foreign.end()) foreign.push_back(f);
+  walker_ros_utils::GuardedSubscriptionCounters bounds = joint_state_sub_.counters();
+  const walker_ros_utils::GuardedSubscriptionCounters truth_bounds = walker_state_sub_.counters();
+  bounds.rejected_too_large += truth_bounds.rejected_too_large;
+  bounds.rejected_malformed += truth_bounds.rejected_malformed;
+  bounds.dropped_connections += truth_bounds.dropped_connections;
+  if (bounds.last_rejection.empty()) bounds.last_rejection = truth_bounds.last_rejection;
   std::lock_guard<std::mutex> lock(mutex_);
   const ControllerCounters& c = logic_->counters();
-  const std::uint64_t rejected = c.rejectedTotal();
+  const std::uint64_t rejected =
+      c.rejectedTotal() + bounds.rejected_too_large + bounds.rejected_malformed;
   if (stale_)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                    "joint states stale: commanding zero torque");
@@ -206,6 +244,12 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for joint states");
   else if (rejected > last_rejected_)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "rejecting malformed inputs");
+  else if (!foreign.empty())
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "ignoring " + foreign.front() + " on " + joint_state_sub_.getTopic() +
+                       (foreign.size() > 1 ? " and " + std::to_string(foreign.size() - 1) + " more"
+                                           : std::string()) +
+                       ": not a state source");
   else if (reconfigure_refusals_ > 0 &&
            (ros::SteadyTime::now() - last_refusal_time_).toSec() < kRefusalShownS)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
@@ -228,6 +272,15 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
     status.add(std::string("rejected: ") + jointStateErrorName(static_cast<JointStateError>(e)),
                c.rejected[e]);
   status.add("rejected: walker state", c.rejected_walker_states);
+  status.add("rejected: message too large", bounds.rejected_too_large);
+  status.add("rejected: counts beyond the bytes", bounds.rejected_malformed);
+  status.add("last message refused unread",
+             bounds.last_rejection.empty() ? "none" : bounds.last_rejection);
+  status.add("state source", joint_state_sub_.sourcesText());
+  std::string foreign_text;
+  for (const auto& f : foreign) foreign_text += (foreign_text.empty() ? "" : ", ") + f;
+  status.add("ignored publishers (not connected)", foreign_text.empty() ? "none" : foreign_text);
+  status.add("connections dropped", bounds.dropped_connections);
   status.add("unpaired joint states (ground truth)", c.unpaired);
   status.add("stale episodes", stale_count_);
   status.add("reconfigure refusals", reconfigure_refusals_);

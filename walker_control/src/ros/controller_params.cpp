@@ -27,6 +27,10 @@ const walker_ros_utils::ParamTable& controllerParams() {
                   "above the stopper: the swing knee counts as locked again (below "
                   "knee_free_above)",
                   kClosed, kOpen),
+      textParam("state_source", "walker_sim walker_driver",
+                "node names (space/comma-separated, resolved in the node's namespace) whose "
+                "joint_states and walker/state are read, no other publisher is connected (in a "
+                "nodelet manager the manager is added); '': every publisher (unsafe)"),
       textParam("robot_description_param", "robot_description",
                 "the parameter holding the URDF (its knee lower limits are the stoppers)"),
   };

@@ -31,9 +31,19 @@ DriverNode::DiagData DriverNode::diagData() {
       DiagData{});
 }
 
+namespace {
+std::string joinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+}  // namespace
+
 DriverNode::SourceReport DriverNode::sourceReport() {
   SourceReport r;
-  r.publishers = command_sub_.getNumPublishers();
+  r.ignored = command_sub_.foreignPublishers();
+  r.bounds = command_sub_.counters();
+  r.publishers = command_sub_.getNumPublishers() + static_cast<std::uint32_t>(r.ignored.size());
   std::lock_guard<std::mutex> lock(mailbox_mutex_);
   r.foreign = source_gate_.rejected();
   r.last_foreign = source_gate_.lastForeignSource();
@@ -79,6 +89,10 @@ void DriverNode::warnOfRejections(const DriverCounters& c, const SourceReport& r
     ROS_WARN_THROTTLE(10.0, "walker_driver: %u publishers on %s (obeying only %s)", r.publishers,
                       command_sub_.getTopic().c_str(), source_gate_.allowedText().c_str());
   }
+  if (!r.ignored.empty()) {
+    st.mergeSummary(DiagnosticStatus::WARN, "ignoring " + joinNames(r.ignored) + " on " +
+                                                command_sub_.getTopic() + " (not connected)");
+  }
   if (r.foreign > last_foreign_) {
     st.mergeSummary(DiagnosticStatus::WARN,
                     "rejected commands from a foreign source (" + r.last_foreign + ")");
@@ -105,6 +119,10 @@ void DriverNode::addSafetyValues(const DriverSnapshot& s, const SourceReport& r,
   st.add("last foreign source", r.last_foreign.empty() ? std::string("none") : r.last_foreign);
   st.add("command source", source_gate_.allowedText());
   st.add("command publishers", r.publishers);
+  st.add("ignored command publishers (not connected)",
+         r.ignored.empty() ? std::string("none") : joinNames(r.ignored));
+  st.add("commands rejected: message too large", r.bounds.rejected_too_large);
+  st.add("commands rejected: counts beyond the bytes", r.bounds.rejected_malformed);
   st.add("max command stamp age (s)", options_.command_stamp_window.max_age_s);
   st.add("max command stamp ahead (s)", options_.command_stamp_window.max_ahead_s);
   st.add("commands clamped at max_torque", c.commands_clamped);

@@ -10,7 +10,7 @@ namespace walker_driver {
 // roscpp's poll thread (inline). Only the command source is obeyed; a stamp out of its
 // window (or malformed) is counted and not applied. Never throws: the stamp arithmetic is on
 // 64-bit nanoseconds (stamp_checks.h), not ros::Duration.
-void DriverNode::onCommand(const CommandEvent& event) {
+bool DriverNode::onCommand(const CommandEvent& event) {
   const double now = steadyNow();
   const ros::Time ros_now = ros::Time::now();
   const walker_msgs::HipTorque::ConstPtr msg = event.getConstMessage();
@@ -43,7 +43,7 @@ void DriverNode::onCommand(const CommandEvent& event) {
                       command_sub_.getTopic().c_str(), source.c_str(),
                       source_gate_.allowedText().c_str(),
                       static_cast<unsigned long long>(foreign_count));
-    return;
+    return false;
   }
   if (bad_stamp) {
     ROS_WARN_THROTTLE(1.0, "walker_driver: rejected a %s command from %s (not applied): %s",
@@ -53,6 +53,7 @@ void DriverNode::onCommand(const CommandEvent& event) {
                           .c_str());
   }
   link_.wake();
+  return !bad_stamp;
 }
 
 void DriverNode::drainMailbox(double now) {

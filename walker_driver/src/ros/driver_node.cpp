@@ -51,13 +51,16 @@ void DriverNode::advertiseTopics() {
   joint_msg_.effort.resize(joint_msg_.name.size());
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
 
-  // A MessageEvent callback: the publisher's caller id decides whether the command is obeyed.
-  ros::SubscribeOptions so;
-  so.initByFullCallbackType<const CommandEvent&>("walker/hip_torque", 10,
-                                                 [this](const CommandEvent& e) { onCommand(e); });
-  so.callback_queue = &command_queue_;
-  so.transport_hints = ros::TransportHints().tcpNoDelay();
-  command_sub_ = nh_.subscribe(so);
+  // From the command source only (no other publisher is connected, walker_ros_utils/
+  // guarded_subscriber.h), each message's bytes checked before it is built; the caller id is
+  // checked again for each command (source_gate_).
+  walker_ros_utils::GuardedSubscriptionOptions guarded;
+  guarded.topic = "walker/hip_torque";
+  guarded.sources = options_.command_sources;
+  guarded.queue = &command_queue_;
+  guarded.queue_size = 10;
+  command_sub_ = walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque>(
+      nh_, guarded, [this](const CommandEvent& e) { return onCommand(e); });
 }
 
 void DriverNode::advertiseService(const std::string& name, TriggerHandler handler) {

@@ -25,6 +25,7 @@
 #include <walker_msgs/HipTorque.h>
 #include <walker_ros_utils/callback_queues.h>
 #include <walker_ros_utils/command_source.h>
+#include <walker_ros_utils/guarded_subscriber.h>
 #include <walker_ros_utils/stamp_checks.h>
 
 #include <atomic>
@@ -96,6 +97,8 @@ class DriverNode {
     std::uint32_t publishers = 0;
     std::uint64_t foreign = 0;  // commands rejected from another publisher
     std::string last_foreign;
+    std::vector<std::string> ignored;  // publishers not connected (not the command source)
+    walker_ros_utils::GuardedSubscriptionCounters bounds;
   };
 
   // wiring (driver_node.cpp)
@@ -131,7 +134,7 @@ class DriverNode {
   }
 
   // commands and the I/O thread (driver_io.cpp)
-  void onCommand(const CommandEvent& event);
+  bool onCommand(const CommandEvent& event);
   void drainMailbox(double now);
   void publishJoints(const JointSample& s, const ros::Time& stamp);
   void ioLoop();
@@ -168,7 +171,7 @@ class DriverNode {
   ros::CallbackQueue service_queue_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   ros::Publisher joint_pub_;
-  ros::Subscriber command_sub_;
+  walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque> command_sub_;
   std::vector<ros::ServiceServer> services_;
   ros::SteadyTimer diag_timer_;
   sensor_msgs::JointState joint_msg_;

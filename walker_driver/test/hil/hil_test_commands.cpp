@@ -102,17 +102,18 @@ void reportSecondPublisher(Observer& obs, const ForeignPublisher& foreign,
 }
 
 // A second publisher of walker/hip_torque at 1 kHz with 40 N m beside the controller: the driver
-// obeys only the controller (command_source), so the device's current never reflects it; the
-// rejected commands are counted and the diagnostics report the second publisher.
+// connects only to the controller (command_source), so the device's current never reflects it;
+// the diagnostics name the second publisher as ignored (it is never connected, nothing of it is
+// read: walker_ros_utils/guarded_subscriber.h).
 TEST_F(Hil, SecondPublisher) {
   waitEnabled();
   walk(2, 30.0);
   constexpr double kForeignNm = 40.0;
   const std::string self = ros::this_node::getName();
   ForeignPublisher foreign(kForeignNm);
-  // Subscribed by the driver and by this node's own observer.
-  ASSERT_TRUE(obs_.waitFor(10.0, [&] { return foreign.subscribers() >= 2; }))
-      << "the driver does not subscribe to this node's commands";
+  // Subscribed by this node's own observer only: the driver does not connect to it.
+  ASSERT_TRUE(obs_.waitFor(10.0, [&] { return foreign.subscribers() >= 1; }))
+      << "the observer does not subscribe to this node's commands";
   TorqueMaxima maxima;  // from now on the controller's commands; the device's beside `foreign`
   const ScopeExit unwatch([this] { unwatchTorques(obs_); });
   watchTorques(obs_, foreign, &maxima);
@@ -124,9 +125,10 @@ TEST_F(Hil, SecondPublisher) {
   foreign.start();
   walk(3, 30.0);  // the walk goes on beside it
   const bool reported = obs_.waitFor(5.0, [&] {
-    return obs_.number(kDriver, "safety", "commands rejected: foreign source") >= 1000.0 &&
-           obs_.messageHas(kDriver, "safety", "publishers on");
+    return obs_.value(kDriver, "safety", "ignored command publishers (not connected)") == self &&
+           obs_.messageHas(kDriver, "safety", "ignoring " + self);
   });
+  EXPECT_EQ(foreign.subscribers(), 1u) << "the driver connected to the second publisher";
   foreign.stop();
   std::lock_guard<std::mutex> lock(obs_.m);
   reportSecondPublisher(obs_, foreign, maxima);
@@ -136,7 +138,7 @@ TEST_F(Hil, SecondPublisher) {
   EXPECT_LE(maxima.applied_nm, maxima.controller_nm + 0.01)
       << "the device applied the second publisher's torque";
   EXPECT_GE(obs_.number(kDriver, "safety", "command publishers"), 2.0);
-  EXPECT_EQ(obs_.value(kDriver, "safety", "last foreign source"), self);
+  EXPECT_EQ(obs_.number(kDriver, "safety", "commands rejected: foreign source"), 0.0);
   EXPECT_EQ(obs_.status(kDriver, "safety")->level, diagnostic_msgs::DiagnosticStatus::WARN);
   EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
 }

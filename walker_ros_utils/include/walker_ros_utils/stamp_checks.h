@@ -59,6 +59,14 @@ inline StampVerdict checkStamp(const ros::Time& stamp, const ros::Time& now,
   return StampVerdict::kInWindow;
 }
 
+// The time a stamp from a source is judged against: the receiver's clock, or the last stamp
+// accepted from that source when that is later. A clock another node can move (a foreign
+// /clock going back, rosbag play --clock beside a lockstep run) then cannot make the source's
+// own next stamps look ahead; a stamp far ahead of both is still refused.
+inline ros::Time stampReference(const ros::Time& now, const ros::Time& last_accepted) {
+  return toNanoseconds(last_accepted) > toNanoseconds(now) ? last_accepted : now;
+}
+
 // One line for a log: why the stamp was refused.
 inline std::string describeStamp(const ros::Time& stamp, const ros::Time& now,
                                  const StampWindow& window, StampVerdict verdict) {

@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <topic_tools/shape_shifter.h>
+#include <walker_ros_utils/guarded_subscriber.h>
 
 #include <atomic>
 #include <chrono>
@@ -71,25 +72,39 @@ bool parseArguments(int argc, char** argv, RecordArguments* args) {
   return true;
 }
 
-// One deep-queued, any-type subscriber per topic, each writing into the recorder's bag.
-std::vector<ros::Subscriber> subscribeAll(ros::NodeHandle& nh, const RecordArguments& args,
-                                          Recorder& recorder) {
-  std::vector<ros::Subscriber> subscribers;
+// The largest message recorded on a topic (walker_ros_utils/message_bounds.h checks each one
+// against its declared layout too): the suite's small, fixed-layout topics a few kB, the rest
+// (markers, TF, diagnostics, the log) 1 MiB.
+walker_ros_utils::MessageLimits topicLimits(const std::string& topic) {
+  walker_ros_utils::MessageLimits limits;
+  static const char* const kSmall[] = {"/joint_states", "/walker/hip_torque", "/walker/state",
+                                       "/walker/gait_event", "/clock"};
+  for (const char* small : kSmall)
+    if (topic == small) return limits;
+  limits.max_message_bytes = 1 << 20;
+  limits.max_array_elements = 1 << 20;
+  limits.max_string_bytes = 1 << 20;
+  return limits;
+}
+
+// One deep-queued, any-type subscriber per topic, each writing into the recorder's bag. Every
+// publisher is recorded; a message whose bytes do not hold what it declares (or over its
+// topic's limit) is not, and a connection that sends nothing else is dropped
+// (walker_ros_utils/guarded_subscriber.h).
+using RawSubscriber = walker_ros_utils::GuardedSubscriber<topic_tools::ShapeShifter>;
+std::vector<RawSubscriber> subscribeAll(ros::NodeHandle& nh, const RecordArguments& args,
+                                        Recorder& recorder) {
+  std::vector<RawSubscriber> subscribers;
   for (const std::string& topic : args.topics) {
     const std::string resolved = nh.resolveName(topic);
-    boost::function<void(const ros::MessageEvent<topic_tools::ShapeShifter const>&)> callback =
-        [&recorder, resolved](const ros::MessageEvent<topic_tools::ShapeShifter const>& e) {
-          recorder.write(resolved, e);
-        };
-    ros::SubscribeOptions ops;
-    ops.topic = resolved;
-    ops.queue_size = static_cast<uint32_t>(args.queue);
-    ops.md5sum = ros::message_traits::md5sum<topic_tools::ShapeShifter>();
-    ops.datatype = ros::message_traits::datatype<topic_tools::ShapeShifter>();
-    ops.helper = boost::make_shared<ros::SubscriptionCallbackHelperT<
-        const ros::MessageEvent<topic_tools::ShapeShifter const>&>>(callback);
-    ops.transport_hints = ros::TransportHints().tcpNoDelay();
-    subscribers.push_back(nh.subscribe(ops));
+    walker_ros_utils::GuardedSubscriptionOptions options;
+    options.topic = resolved;
+    options.queue_size = static_cast<uint32_t>(args.queue);
+    options.limits = topicLimits(resolved);
+    subscribers.emplace_back(nh, options, [&recorder, resolved](const RawSubscriber::Event& e) {
+      recorder.write(resolved, e);
+      return true;
+    });
   }
   return subscribers;
 }
@@ -115,7 +130,7 @@ int main(int argc, char** argv) {
   // On sim time, the receipt times need the clock: wait for it (as rosbag record does).
   while (!g_stop && ros::ok() && !ros::Time::isValid())
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::vector<ros::Subscriber> subscribers = subscribeAll(nh, args, recorder);
+  std::vector<RawSubscriber> subscribers = subscribeAll(nh, args, recorder);
   ROS_INFO("walker_record: recording %zu topics into %s", args.topics.size(), path.c_str());
   ros::AsyncSpinner spinner(1);
   spinner.start();
@@ -127,8 +142,8 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   spinner.stop();
+  subscribers.clear();  // each unsubscribes before roscpp goes down
   ros::shutdown();
-  subscribers.clear();
   {
     std::lock_guard<std::mutex> lock(recorder.mutex);
     recorder.bag.close();

@@ -1,8 +1,10 @@
 // walker_sim_node: the SimNodelet in a process of its own (a nodelet::Loader), like
 // pointcloud_to_laserscan's node. Exits with 1 when the nodelet does not start (bad parameters,
-// a bad robot_description).
+// a bad robot_description), and with 1 when its run ends on an error (a lockstep controller that
+// does not answer): a fall or the end of ~duration is 0.
 #include <nodelet/loader.h>
 #include <ros/ros.h>
+#include <walker_ros_utils/process_exit.h>
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "walker_sim");
@@ -20,5 +22,5 @@ int main(int argc, char** argv) {
     return 1;
   }
   ros::spin();
-  return 0;
+  return walker_ros_utils::processExitStatus();
 }

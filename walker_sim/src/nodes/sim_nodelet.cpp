@@ -4,10 +4,13 @@
 #include <ros/network.h>
 #include <rosgraph_msgs/Clock.h>
 #include <walker_ros_utils/master_watch.h>
+#include <walker_ros_utils/process_exit.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "walker_sim/constants.h"
@@ -141,8 +144,15 @@ void SimNodelet::advertise() {
   command_nh.setCallbackQueue(lockstep()
                                   ? static_cast<ros::CallbackQueueInterface*>(&command_queue_)
                                   : &inline_command_queue_);
-  command_sub_ = command_nh.subscribe("walker/hip_torque", 100, &SimNodelet::commandCallback, this,
-                                      ros::TransportHints().tcpNoDelay());
+  // From the command source only (no other publisher is connected), each message's bytes
+  // checked before it is built.
+  walker_ros_utils::GuardedSubscriptionOptions guarded;
+  guarded.topic = "walker/hip_torque";
+  guarded.sources = command_gate_.allowed();
+  guarded.queue = command_nh.getCallbackQueue();
+  guarded.queue_size = 100;
+  command_sub_ = walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque>(
+      command_nh, guarded, [this](const auto& e) { return commandCallback(e); });
 
   reset_srv_ = nh.advertiseService("walker/reset", &SimNodelet::resetService, this);
   pause_srv_ = nh.advertiseService("walker/pause", &SimNodelet::pauseService, this);
@@ -291,15 +301,26 @@ void SimNodelet::stop(const std::string& why, bool error) {
     NODELET_INFO("walker_sim: %s", why.c_str());
   if (updater_) updater_->force_update();
   if ((error && options_.shutdown_on_error) || (!error && options_.shutdown_after_duration))
-    endProcess();
+    endProcess(error);
 }
 
-void SimNodelet::endProcess() {
+void SimNodelet::endProcess(bool error) {
   if (ros::this_node::getName() == getName()) {
-    // Our own process (walker_sim_node): shut it down.
-    NODELET_INFO("walker_sim: shutting down");
+    // Our own process (walker_sim_node): shut it down, with status 1 after an error.
+    NODELET_INFO("walker_sim: shutting down%s",
+                 error ? " (exit status 1: the run ended on an error)" : "");
+    if (error) walker_ros_utils::setProcessExitStatus(1);
     ros::requestShutdown();
     return;
+  }
+  if (error) {
+    // In a nodelet manager, whose own exit status is always 0 (and its load client's too): the
+    // run ended on an error, so end the manager with 1, which roslaunch reports and
+    // walker_roslaunch returns. The other nodelets of this manager end with it.
+    NODELET_FATAL("walker_sim: ending the nodelet manager %s with exit status 1: %s",
+                  ros::this_node::getName().c_str(), session_->stopReason().c_str());
+    std::fflush(nullptr);
+    std::_Exit(1);
   }
   // In a nodelet manager: ask our load client (the node of our name) to shut down; it unloads
   // us, and roslaunch (required="true") ends the rest in order. Shutting the manager down

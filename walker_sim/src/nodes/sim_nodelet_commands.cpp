@@ -6,14 +6,15 @@
 
 namespace walker_sim {
 
-void SimNodelet::commandCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event) {
+bool SimNodelet::commandCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event) {
   const SteadyClock::time_point now = SteadyClock::now();
   const ros::Time ros_now = options_.mode == SimMode::kRealtime ? ros::Time::now() : ros::Time();
-  if (!admitCommand(event, ros_now, now)) return;
+  if (!admitCommand(event, ros_now, now)) return false;
   if (lockstep())
     takeLockstepAnswer(*event.getConstMessage(), now);
   else
     takeRealtimeCommand(*event.getConstMessage(), ros_now, now);
+  return true;
 }
 
 bool SimNodelet::admitCommand(const ros::MessageEvent<walker_msgs::HipTorque const>& event,
@@ -71,6 +72,7 @@ void SimNodelet::takeLockstepAnswer(const walker_msgs::HipTorque& msg,
   // Runs on the loop thread (it serves this queue).
   if (answered_ || msg.header.stamp != awaited_stamp_) {
     ++commands_stale_;
+    last_stale_stamp_s_ = msg.header.stamp.toSec();
     return;
   }
   answered_ = true;
@@ -111,7 +113,10 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
     diag_cycles_ = cycles;
     diag_time_ = now;
   }
-  const int publishers = static_cast<int>(command_sub_.getNumPublishers());
+  // Connected publishers and those not connected (not the command source, or dropped).
+  const std::vector<std::string> ignored = command_sub_.foreignPublishers();
+  const walker_ros_utils::GuardedSubscriptionCounters bounds = command_sub_.counters();
+  const int publishers = static_cast<int>(command_sub_.getNumPublishers() + ignored.size());
   std::string foreign_source, allowed_sources;
   bool foreign_recently = false;
   {
@@ -119,6 +124,12 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
     foreign_source = last_foreign_source_;
     allowed_sources = command_gate_.allowedText();
     foreign_recently = !foreign_source.empty() && now - last_foreign_at_ < std::chrono::seconds(5);
+  }
+  std::string ignored_text;
+  for (const auto& name : ignored) ignored_text += (ignored_text.empty() ? "" : ", ") + name;
+  if (!ignored.empty()) {
+    foreign_source = ignored_text;
+    foreign_recently = true;
   }
   std::lock_guard<std::mutex> lock(mutex_);
   summarize(status, publishers, foreign_source, foreign_recently);
@@ -142,6 +153,11 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("command source", allowed_sources);
   status.add("command publishers", publishers);
   status.add("last foreign command source", foreign_source.empty() ? "none" : foreign_source);
+  status.add("ignored command publishers (not connected)",
+             ignored_text.empty() ? "none" : ignored_text);
+  status.add("commands rejected: message too large", bounds.rejected_too_large);
+  status.add("commands rejected: counts beyond the bytes", bounds.rejected_malformed);
+  status.add("command connections dropped", bounds.dropped_connections);
   status.add("hip torque limit (N m)", options_.hip_torque_limit_nm);
   status.add("ticks with the hip torque saturated", session_->torqueSaturatedTicks());
   status.add("command timeouts", session_->commandTimeouts());
@@ -193,7 +209,7 @@ void SimNodelet::summarize(diagnostic_updater::DiagnosticStatusWrapper& status, 
     status.summary(DiagnosticStatus::WARN,
                    std::to_string(publishers) + " publishers on " + command_sub_.getTopic() +
                        (foreign_source.empty() ? std::string()
-                                               : ": rejecting the commands of " + foreign_source));
+                                               : ": ignoring the commands of " + foreign_source));
   else
     status.summary(DiagnosticStatus::OK, "walking");
 }

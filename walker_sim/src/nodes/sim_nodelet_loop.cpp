@@ -138,6 +138,8 @@ bool SimNodelet::waitForAnswer(const ros::Time& stamp) {
   const SteadyClock::time_point deadline = start + seconds(options_.lockstep_command_wait_s);
   const auto resend_every = seconds(options_.lockstep_resend_s);
   SteadyClock::time_point next_resend = start + resend_every;
+  const std::uint64_t stale_before = commands_stale_.load();
+  lockstep_resends_since_ = 0;
   while (running_) {
     if (answered_) return true;
     const auto now = SteadyClock::now();
@@ -147,16 +149,31 @@ bool SimNodelet::waitForAnswer(const ros::Time& stamp) {
       s << "lockstep: no HipTorque on " << command_sub_.getTopic() << " answered the state stamped "
         << stamp.toSec() << " s within " << options_.lockstep_command_wait_s
         << " s (~lockstep_command_wait; " << command_sub_.getNumPublishers()
-        << " publishers connected): the controller is gone or does not echo the JointState's stamp";
+        << " publishers connected, " << lockstep_resends_since_ << " resends of the state)";
+      const std::uint64_t stale = commands_stale_.load() - stale_before;
+      if (command_sub_.getNumPublishers() == 0)
+        s << ": the command source (" << command_sub_.sourcesText() << ") is gone";
+      else if (stale > 0)
+        s << ": " << stale << " HipTorques with other stamps came meanwhile, the last stamped "
+          << last_stale_stamp_s_.load() << " s: the controller does not echo this state's stamp";
+      else
+        s << ": the controller is connected but answered nothing (it rejects the state: see its "
+             "log and diagnostics)";
       stop(s.str(), true);
       return false;
     }
     if (now >= next_resend) {
       ++lockstep_resends_;
+      ++lockstep_resends_since_;
       NODELET_WARN(
           "walker_sim: lockstep: no answer to the state stamped %.6f s after %.2f s; sending it "
-          "again",
+          "again, with /clock at its stamp",
           stamp.toSec(), std::chrono::duration<double>(now - start).count());
+      // The clock first: a node that saw /clock moved by someone else (a rosbag play --clock, a
+      // stray publisher) is back on the simulator's time before the state comes again.
+      auto clock = boost::make_shared<rosgraph_msgs::Clock>();
+      clock->clock = stamp;
+      clock_pub_.publish(clock);
       walker_state_pub_.publish(walker_state_msg_);
       joint_state_pub_.publish(joint_state_msg_);
       next_resend = now + resend_every;

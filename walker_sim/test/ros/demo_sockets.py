@@ -242,7 +242,7 @@ def serve(argv):
     extra = {'ROS_IP': host} if 'ROS_IP' in os.environ else {}
     demo = Demo(args, host=host, port=port, **extra)
     with demo:
-        connected = wait_for_inbound(demo.nodes['/robot_state_publisher'][0], '/joint_states')
+        connected = wait_for_inbound(demo.nodes['/walker_state_publisher'][0], '/joint_states')
         print(json.dumps({'sockets': demo.sockets, 'nodes': demo.nodes, 'tree': demo.tree,
                           'joint_states_connected': connected}), flush=True)
         sys.stdin.readline()

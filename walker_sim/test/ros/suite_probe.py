@@ -15,7 +15,7 @@ FAILURES = {GaitEvent.SCUFF, GaitEvent.FALL_FORWARD, GaitEvent.FALL_BACKWARD, Ga
 
 
 class SuiteProbe:
-    def __init__(self, test):
+    def __init__(self, test, watch_joint_states=True):
         self.test = test
         self.lock = threading.Lock()
         self.diag = {}
@@ -28,7 +28,10 @@ class SuiteProbe:
         self.non_finite = []
         rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, queue_size=50)
         rospy.Subscriber('/walker/gait_event', GaitEvent, self.on_event, queue_size=100)
-        rospy.Subscriber('/joint_states', JointState, self.on_joint_state, queue_size=2000, tcp_nodelay=True)
+        # Not for tests that send huge messages on /joint_states: rospy would decode them too.
+        self.watch_joint_states = watch_joint_states
+        if watch_joint_states:
+            rospy.Subscriber('/joint_states', JointState, self.on_joint_state, queue_size=2000, tcp_nodelay=True)
 
     def on_diag(self, m):
         with self.lock:
@@ -60,6 +63,10 @@ class SuiteProbe:
     def counter(self, node, key):
         return int(self.value(node, key))
 
+    def diagnostics_received(self, node):
+        with self.lock:
+            return len(self.summaries.get(node, []))
+
     def saw_summary(self, node, level, text):
         with self.lock:
             return any(lv == level and text in msg for lv, msg in self.summaries.get(node, []))
@@ -82,5 +89,7 @@ class SuiteProbe:
         self.wait('%d more heel strikes' % steps, lambda: self.heel_strikes >= strikes + steps, timeout)
         with self.lock:
             self.test.assertEqual(self.falls, [], 'the walker fell: %s' % self.falls)
+            if not self.watch_joint_states:
+                return
             self.test.assertGreater(self.joint_states - states, 500)
             self.test.assertEqual(self.non_finite, [], 'non-finite joint states were published')

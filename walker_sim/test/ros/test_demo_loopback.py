@@ -22,7 +22,7 @@ class DemoLoopback(unittest.TestCase):
         args = ['mode:=realtime', 'duration:=300'] + list(args)
         with demo_sockets.Demo(args, **env) as demo:
             try:
-                connected = demo_sockets.wait_for_inbound(demo.nodes['/robot_state_publisher'][0], '/joint_states')
+                connected = demo_sockets.wait_for_inbound(demo.nodes['/walker_state_publisher'][0], '/joint_states')
                 sockets = demo.sockets
                 print('walker_demo %s: %d processes, %d listening sockets:\n%s'
                       % (' '.join(args), len(demo.tree), len(sockets), demo_sockets.describe(sockets)))

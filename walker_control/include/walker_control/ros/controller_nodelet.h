@@ -3,6 +3,8 @@
 //
 // Subscribes  joint_states        sensor_msgs/JointState (tcpNoDelay)
 //             walker/state        walker_msgs/WalkerState (only with theta3_source: ground_truth)
+//             both from ~state_source only (walker_ros_utils/guarded_subscriber.h: no other
+//             publisher is connected; every message's bytes checked before it is built)
 // Publishes   walker/hip_torque   walker_msgs/HipTorque, stamped with the JointState it answers,
 //                                 from the state's callback, which runs inline on the thread
 //                                 that delivers the state (InlineCallbackQueue: roscpp's poll
@@ -28,6 +30,7 @@
 #include "walker_control/ControllerConfig.h"
 #include "walker_control/ros/controller_logic.h"
 #include "walker_ros_utils/callback_queues.h"
+#include "walker_ros_utils/guarded_subscriber.h"
 
 namespace walker_control {
 class ControllerNodelet : public nodelet::Nodelet {
@@ -38,8 +41,8 @@ class ControllerNodelet : public nodelet::Nodelet {
  private:
   void onInit() override;
   bool loadOptions(ControllerOptions* options, std::string* error);
-  void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
-  void walkerStateCallback(const walker_msgs::WalkerState::ConstPtr& msg);
+  bool jointStateCallback(const ros::MessageEvent<sensor_msgs::JointState const>& event);
+  bool walkerStateCallback(const ros::MessageEvent<walker_msgs::WalkerState const>& event);
   void reconfigure(ControllerConfig& config, uint32_t level);
   void watchdog(const ros::SteadyTimerEvent& event);
   void publish(const HipCommand& command);
@@ -62,8 +65,9 @@ class ControllerNodelet : public nodelet::Nodelet {
   // The state subscriptions answer at once, on the delivering thread: no hand-over to a
   // spinner between the transport and the law.
   walker_ros_utils::InlineCallbackQueue state_queue_;
-  ros::Subscriber joint_state_sub_;
-  ros::Subscriber walker_state_sub_;
+  std::vector<std::string> state_sources_;  // resolved; empty: every publisher
+  walker_ros_utils::GuardedSubscriber<sensor_msgs::JointState> joint_state_sub_;
+  walker_ros_utils::GuardedSubscriber<walker_msgs::WalkerState> walker_state_sub_;
   ros::Publisher command_pub_;
   ros::SteadyTimer watchdog_timer_;
   ros::SteadyTimer diagnostics_timer_;

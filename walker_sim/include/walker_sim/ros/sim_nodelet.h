@@ -38,6 +38,7 @@
 #include <walker_msgs/Reset.h>
 #include <walker_msgs/WalkerState.h>
 #include <walker_ros_utils/callback_queues.h>
+#include <walker_ros_utils/guarded_subscriber.h>
 #include <walker_ros_utils/realtime_buffer.h>
 
 #include <array>
@@ -94,7 +95,7 @@ class SimNodelet : public nodelet::Nodelet {
   bool pauseService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool resumeService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   void stop(const std::string& why, bool error);
-  void endProcess();
+  void endProcess(bool error);
 
   // ---- Pacing and the tick (sim_nodelet_loop.cpp).
   void loop();
@@ -116,7 +117,7 @@ class SimNodelet : public nodelet::Nodelet {
   void onGaitEvent(const GaitEventRecord& record, double tick_time_s);
 
   // ---- Commands, diagnostics and the run's figures (sim_nodelet_commands.cpp).
-  void commandCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event);
+  bool commandCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event);
   // The gate's verdict, counted and logged; true when the command is to be obeyed.
   bool admitCommand(const ros::MessageEvent<walker_msgs::HipTorque const>& event,
                     const ros::Time& ros_now, SteadyClock::time_point now);
@@ -180,6 +181,7 @@ class SimNodelet : public nodelet::Nodelet {
   std::atomic<std::uint64_t> commands_rejected_nan_{0};
   std::atomic<std::uint64_t> commands_rejected_range_{0};
   std::atomic<std::uint64_t> commands_stale_{0};
+  std::atomic<double> last_stale_stamp_s_{0.0};  // of the last command with another stamp
   std::atomic<std::uint64_t> commands_rejected_stamp_{0};
   std::atomic<std::uint64_t> commands_rejected_source_{0};
   CommandChecks command_checks_;
@@ -188,6 +190,7 @@ class SimNodelet : public nodelet::Nodelet {
   std::string last_foreign_source_;  // under gate_mutex_
   SteadyClock::time_point last_foreign_at_{};
   std::atomic<std::uint64_t> lockstep_resends_{0};
+  std::uint64_t lockstep_resends_since_ = 0;  // of the state now awaited (loop thread)
   std::atomic<std::uint64_t> realtime_overruns_{0};
   std::atomic<std::uint64_t> realtime_late_ticks_{0};
   LatencyStats latency_;  // realtime: state published -> command arrived; lockstep: round trip
@@ -210,7 +213,7 @@ class SimNodelet : public nodelet::Nodelet {
 
   // ---- ROS.
   ros::Publisher joint_state_pub_, walker_state_pub_, event_pub_, marker_pub_, clock_pub_;
-  ros::Subscriber command_sub_;
+  walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque> command_sub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
   ros::ServiceServer reset_srv_, pause_srv_, resume_srv_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

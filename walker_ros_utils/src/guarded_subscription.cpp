@@ -1,0 +1,686 @@
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <ros/callback_queue.h>
+#include <ros/header.h>
+#include <ros/master.h>
+#include <ros/names.h>
+#include <ros/network.h>
+#include <ros/publisher_link.h>
+#include <ros/subscription.h>
+#include <ros/topic_manager.h>
+#include <ros/xmlrpc_manager.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <xmlrpcpp/XmlRpcClient.h>
+#include <xmlrpcpp/XmlRpcValue.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <sstream>
+
+#include "walker_ros_utils/guarded_subscriber.h"
+
+namespace walker_ros_utils {
+namespace {
+
+bool master(const std::string& method, const XmlRpc::XmlRpcValue& args,
+            XmlRpc::XmlRpcValue* payload) {
+  XmlRpc::XmlRpcValue result;
+  return ros::master::execute(method, args, result, *payload, false);
+}
+
+// The node names publishing `topic`, and whether `me` is among its subscribers (getSystemState).
+bool topicGraph(const std::string& me, const std::string& topic,
+                std::vector<std::string>* publishers, bool* subscribed) {
+  XmlRpc::XmlRpcValue args, state;
+  args[0] = me;
+  if (!master("getSystemState", args, &state)) return false;
+  if (state.getType() != XmlRpc::XmlRpcValue::TypeArray || state.size() < 2) return false;
+  *subscribed = false;
+  for (int kind = 0; kind < 2; ++kind) {
+    XmlRpc::XmlRpcValue& entries = state[kind];
+    if (entries.getType() != XmlRpc::XmlRpcValue::TypeArray) return false;
+    for (int i = 0; i < entries.size(); ++i) {
+      XmlRpc::XmlRpcValue& entry = entries[i];
+      if (entry.getType() != XmlRpc::XmlRpcValue::TypeArray || entry.size() < 2 ||
+          entry[0].getType() != XmlRpc::XmlRpcValue::TypeString ||
+          static_cast<std::string>(entry[0]) != topic ||
+          entry[1].getType() != XmlRpc::XmlRpcValue::TypeArray)
+        continue;
+      for (int n = 0; n < entry[1].size(); ++n) {
+        if (entry[1][n].getType() != XmlRpc::XmlRpcValue::TypeString) continue;
+        const std::string name = entry[1][n];
+        if (kind == 0)
+          publishers->push_back(name);
+        else if (name == me)
+          *subscribed = true;
+      }
+    }
+  }
+  return true;
+}
+
+bool lookUpNode(const std::string& me, const std::string& name, std::string* uri) {
+  XmlRpc::XmlRpcValue args, payload;
+  args[0] = me;
+  args[1] = name;
+  if (!master("lookupNode", args, &payload) || payload.getType() != XmlRpc::XmlRpcValue::TypeString)
+    return false;
+  *uri = static_cast<std::string>(payload);
+  return !uri->empty();
+}
+
+std::string headerValue(const ros::M_string& header, const std::string& key) {
+  const auto it = header.find(key);
+  return it == header.end() ? std::string() : it->second;
+}
+
+}  // namespace
+
+std::vector<std::string> resolveNodeNames(const ros::NodeHandle& nh, const std::string& text) {
+  std::vector<std::string> names;
+  std::string word;
+  std::istringstream in(text);
+  while (in >> word) {
+    std::string::size_type start = 0;
+    while (start <= word.size()) {
+      const auto comma = word.find(',', start);
+      const std::string name =
+          word.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      if (!name.empty()) names.push_back(nh.resolveName(name));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  return names;
+}
+
+namespace {
+
+constexpr std::uint32_t kMaxHeaderBytes = 64 * 1024;  // a connection header is a few hundred
+constexpr double kNegotiationTimeoutS = 3.0;          // requestTopic and the TCP handshake
+
+// roscpp's PublisherLink, standing for one of our connections inside the ros::Subscription (which
+// counts the messages and names the publisher from it); the reading is ours.
+class LinkRecord : public ros::PublisherLink {
+ public:
+  LinkRecord(const ros::SubscriptionPtr& parent, const std::string& uri,
+             const ros::TransportHints& hints, std::string info)
+      : ros::PublisherLink(parent, uri, hints), info_(std::move(info)) {}
+  void handleMessage(const ros::SerializedMessage&, bool, bool) override {}
+  std::string getTransportType() override { return "TCPROS"; }
+  std::string getTransportInfo() override { return info_; }
+  void drop() override {}
+  void received(std::uint32_t bytes) {
+    stats_.bytes_received_ += bytes;
+    ++stats_.messages_received_;
+  }
+
+ private:
+  std::string info_;
+};
+
+void appendField(std::vector<std::uint8_t>* out, const std::string& key, const std::string& value) {
+  const std::string field = key + "=" + value;
+  const std::uint32_t n = static_cast<std::uint32_t>(field.size());
+  const std::uint8_t* p = reinterpret_cast<const std::uint8_t*>(&n);
+  out->insert(out->end(), p, p + 4);
+  out->insert(out->end(), field.begin(), field.end());
+}
+
+}  // namespace
+
+// One accepted remote publisher, read on a thread of its own: requestTopic, the TCPROS header
+// exchange, then length-prefixed messages. Ends (finished()) on an error, the publisher's close,
+// or stop(); the poller starts another while the publisher stays accepted.
+class GuardedSubscription::RemoteConnection {
+ public:
+  RemoteConnection(GuardedSubscription* owner, std::string publisher, std::string uri)
+      : owner_(owner), publisher_(std::move(publisher)), uri_(std::move(uri)) {}
+  ~RemoteConnection() { stop(); }
+
+  void start() {
+    thread_ = std::thread([this] { run(); });
+  }
+  void stop() {
+    stop_ = true;
+    {
+      std::lock_guard<std::mutex> lock(fd_mutex_);
+      if (fd_ >= 0) ::shutdown(fd_, SHUT_RDWR);  // wakes a blocked read
+    }
+    if (thread_.joinable()) thread_.join();
+  }
+  bool finished() const { return finished_.load(); }
+  const std::string& uri() const { return uri_; }
+
+ private:
+  void run() {
+    std::string why;
+    if (connect(&why) && handshake(&why)) {
+      ++owner_->streaming_;
+      read(&why);
+      --owner_->streaming_;
+    }
+    {
+      std::lock_guard<std::mutex> lock(fd_mutex_);
+      if (fd_ >= 0) ::close(fd_);
+      fd_ = -1;
+    }
+    if (!stop_ && !why.empty())
+      ROS_WARN_THROTTLE(5.0, "%s: the connection to %s (%s) for %s ended: %s", owner_->me_.c_str(),
+                        publisher_.c_str(), uri_.c_str(), owner_->topic_.c_str(), why.c_str());
+    finished_ = true;
+  }
+
+  // requestTopic over XML-RPC, then a TCP connection to the host and port it names.
+  bool connect(std::string* why) {
+    std::string host;
+    std::uint32_t port = 0;
+    if (!ros::network::splitURI(uri_, host, port)) {
+      *why = "the publisher's URI cannot be read";
+      return false;
+    }
+    XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+    XmlRpc::XmlRpcValue params, protocols, tcpros, result;
+    tcpros[0] = std::string("TCPROS");
+    protocols[0] = tcpros;
+    params[0] = owner_->me_;
+    params[1] = owner_->topic_;
+    params[2] = protocols;
+    if (!client.executeNonBlock("requestTopic", params)) {
+      *why = "requestTopic could not be sent";
+      return false;
+    }
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(kNegotiationTimeoutS);
+    // The client's own dispatcher, driven here in slices: a deadline and stop() end the wait.
+    while (!client.executeCheckDone(result)) {
+      if (stop_ || std::chrono::steady_clock::now() > deadline) {
+        *why = "requestTopic was not answered";
+        return false;
+      }
+      client._disp.work(0.01);
+    }
+    if (client.isFault() || result.getType() != XmlRpc::XmlRpcValue::TypeArray ||
+        result.size() < 3 || result[0].getType() != XmlRpc::XmlRpcValue::TypeInt ||
+        static_cast<int>(result[0]) != 1 || result[2].getType() != XmlRpc::XmlRpcValue::TypeArray ||
+        result[2].size() < 3 || result[2][1].getType() != XmlRpc::XmlRpcValue::TypeString ||
+        result[2][2].getType() != XmlRpc::XmlRpcValue::TypeInt) {
+      *why = "requestTopic was refused or answered in no form of TCPROS";
+      return false;
+    }
+    const std::string tcp_host = result[2][1];
+    const int tcp_port = result[2][2];
+    addrinfo hints{}, *found = nullptr;
+    hints.ai_family = AF_UNSPEC;
+    hints.ai_socktype = SOCK_STREAM;
+    if (getaddrinfo(tcp_host.c_str(), std::to_string(tcp_port).c_str(), &hints, &found) != 0 ||
+        !found) {
+      *why = "the publisher's host " + tcp_host + " cannot be resolved";
+      return false;
+    }
+    int fd = ::socket(found->ai_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd >= 0 && ::connect(fd, found->ai_addr, found->ai_addrlen) != 0) {
+      ::close(fd);
+      fd = -1;
+    }
+    freeaddrinfo(found);
+    if (fd < 0) {
+      *why = "cannot connect to " + tcp_host + ":" + std::to_string(tcp_port) + ": " +
+             std::strerror(errno);
+      return false;
+    }
+    const int one = 1;
+    setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    std::lock_guard<std::mutex> lock(fd_mutex_);
+    fd_ = fd;
+    if (stop_) ::shutdown(fd_, SHUT_RDWR);
+    info_ =
+        "TCPROS connection to " + tcp_host + ":" + std::to_string(tcp_port) + " (walker guarded)";
+    return true;
+  }
+
+  bool handshake(std::string* why) {
+    std::vector<std::uint8_t> header(4);
+    appendField(&header, "callerid", owner_->me_);
+    appendField(&header, "topic", owner_->topic_);
+    appendField(&header, "md5sum", owner_->md5sum_);
+    appendField(&header, "type", owner_->datatype_);
+    appendField(&header, "tcp_nodelay",
+                owner_->options_.transport_hints.getTCPNoDelay() ? "1" : "0");
+    const std::uint32_t length = static_cast<std::uint32_t>(header.size() - 4);
+    std::memcpy(header.data(), &length, 4);
+    if (!writeFully(header.data(), header.size())) {
+      *why = "the connection header could not be sent";
+      return false;
+    }
+    // The publisher's header, with a deadline (a peer that never answers is not waited for).
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(kNegotiationTimeoutS * 1000)) <= 0) {
+      *why = "no connection header came back";
+      return false;
+    }
+    std::uint32_t size = 0;
+    if (!readFully(reinterpret_cast<std::uint8_t*>(&size), 4) || size > kMaxHeaderBytes) {
+      *why = "no usable connection header came back";
+      return false;
+    }
+    boost::shared_array<std::uint8_t> bytes(new std::uint8_t[size]);
+    if (!readFully(bytes.get(), size)) {
+      *why = "the connection header was cut short";
+      return false;
+    }
+    ros::Header parsed;
+    std::string error;
+    if (!parsed.parse(bytes, size, error)) {
+      *why = "the connection header is not one: " + error;
+      return false;
+    }
+    std::string value;
+    if (parsed.getValue("error", value)) {
+      *why = "the publisher refused: " + value;
+      return false;
+    }
+    std::string callerid;
+    parsed.getValue("callerid", callerid);
+    if (!owner_->options_.sources.empty() && callerid != publisher_) {
+      *why = "the publisher at that URI calls itself '" + callerid + "', not " + publisher_;
+      return false;
+    }
+    std::string md5;
+    parsed.getValue("md5sum", md5);
+    if (owner_->md5sum_ != "*" && md5 != owner_->md5sum_ && md5 != "*") {
+      *why = "it publishes another type (md5sum " + md5 + ")";
+      return false;
+    }
+    header_values_ = parsed.getValues();
+    link_ = boost::make_shared<LinkRecord>(owner_->subscription_, uri_,
+                                           owner_->options_.transport_hints, info_);
+    if (!link_->setHeader(parsed)) {
+      *why = "the connection header lacks md5sum or type";
+      return false;
+    }
+    return true;
+  }
+
+  void read(std::string* why) {
+    const std::uint32_t limit = static_cast<std::uint32_t>(
+        std::min<std::size_t>(owner_->options_.limits.max_message_bytes, 0x7FFFFFFF));
+    while (!stop_) {
+      std::uint32_t size = 0;
+      if (!readFully(reinterpret_cast<std::uint8_t*>(&size), 4)) {
+        *why = stop_ ? "" : "closed by the publisher";
+        return;
+      }
+      if (size > limit) {
+        // Refused from its length alone: read through a small buffer, never stored.
+        std::ostringstream s;
+        s << size << " bytes: more than the " << limit << " bytes allowed on " << owner_->topic_;
+        owner_->rejected(publisher_, s.str(), true);
+        std::uint8_t sink[4096];
+        for (std::uint64_t left = size; left > 0 && !stop_;) {
+          const std::size_t n =
+              static_cast<std::size_t>(std::min<std::uint64_t>(left, sizeof sink));
+          if (!readFully(sink, n)) {
+            *why = stop_ ? "" : "closed by the publisher";
+            return;
+          }
+          left -= n;
+        }
+        if (owner_->isDropped(publisher_)) {
+          *why = "dropped for rejected messages";
+          return;
+        }
+        continue;
+      }
+      boost::shared_array<std::uint8_t> body(new std::uint8_t[size > 0 ? size : 1]);
+      if (!readFully(body.get(), size)) {
+        *why = stop_ ? "" : "closed by the publisher";
+        return;
+      }
+      link_->received(size);
+      ros::SerializedMessage m(body, size);
+      owner_->subscription_->handleMessage(m, true, false, header_values_, link_);
+      if (owner_->isDropped(publisher_)) {
+        *why = "dropped for rejected messages";
+        return;
+      }
+    }
+  }
+
+  bool readFully(std::uint8_t* data, std::size_t size) {
+    while (size > 0) {
+      const ssize_t n = ::recv(fd_, data, size, MSG_WAITALL);
+      if (n > 0) {
+        data += n;
+        size -= static_cast<std::size_t>(n);
+      } else if (n < 0 && errno == EINTR) {
+        continue;
+      } else {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  bool writeFully(const std::uint8_t* data, std::size_t size) {
+    while (size > 0) {
+      const ssize_t n = ::send(fd_, data, size, MSG_NOSIGNAL);
+      if (n > 0) {
+        data += n;
+        size -= static_cast<std::size_t>(n);
+      } else if (n < 0 && errno == EINTR) {
+        continue;
+      } else {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  GuardedSubscription* owner_;
+  const std::string publisher_;
+  const std::string uri_;
+  std::string info_;
+  boost::shared_ptr<ros::M_string> header_values_;
+  boost::shared_ptr<LinkRecord> link_;
+  std::mutex fd_mutex_;
+  int fd_ = -1;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> finished_{false};
+  std::thread thread_;
+};
+
+GuardedSubscription::GuardedSubscription(const ros::NodeHandle& nh,
+                                         const GuardedSubscriptionOptions& options,
+                                         const std::string& md5sum, const std::string& datatype,
+                                         std::shared_ptr<const MessageSchema> schema)
+    : nh_(nh),
+      options_(options),
+      topic_(nh.resolveName(options.topic)),
+      md5sum_(md5sum),
+      datatype_(datatype),
+      me_(ros::this_node::getName()),
+      schema_(std::move(schema)) {}
+
+GuardedSubscription::~GuardedSubscription() { shutdown(); }
+
+void GuardedSubscription::start(const ros::SubscriptionCallbackHelperPtr& helper) {
+  subscription_ =
+      boost::make_shared<ros::Subscription>(topic_, md5sum_, datatype_, options_.transport_hints);
+  ros::CallbackQueueInterface* queue = options_.queue ? options_.queue : nh_.getCallbackQueue();
+  if (!queue) queue = ros::getGlobalCallbackQueue();
+  subscription_->addCallback(helper, md5sum_, queue, options_.queue_size, ros::VoidConstPtr(),
+                             false);
+  if (options_.sources.empty())
+    ROS_INFO("%s: %s from every publisher (messages checked: at most %zu bytes)", me_.c_str(),
+             topic_.c_str(), options_.limits.max_message_bytes);
+  else
+    ROS_INFO("%s: %s from %s only (no other publisher is connected; at most %zu bytes a message)",
+             me_.c_str(), topic_.c_str(), sourcesText().c_str(), options_.limits.max_message_bytes);
+  pollOnce();  // connects to publishers already there before start() returns
+  poller_ = std::thread([this] { pollLoop(); });
+}
+
+void GuardedSubscription::shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_) return;
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (poller_.joinable()) poller_.join();
+  for (auto& c : connections_) c.second->stop();
+  connections_.clear();
+  if (subscription_) subscription_->shutdown();
+  bool registered;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    registered = registered_;
+  }
+  if (registered && ros::isStarted() && !ros::isShuttingDown()) {
+    XmlRpc::XmlRpcValue args, payload;
+    args[0] = me_;
+    args[1] = topic_;
+    args[2] = ros::XMLRPCManager::instance()->getServerURI();
+    master("unregisterSubscriber", args, &payload);
+  }
+}
+
+std::string GuardedSubscription::sourcesText() const {
+  if (options_.sources.empty()) return "every publisher";
+  std::string s;
+  for (const auto& n : options_.sources) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+std::uint32_t GuardedSubscription::numPublishers() const {
+  // roscpp's subscription holds the in-process links; the remote ones are ours.
+  return (subscription_ ? subscription_->getNumPublishers() : 0) + streaming_.load();
+}
+
+bool GuardedSubscription::isDropped(const std::string& publisher) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return dropped_.count(publisher) > 0;
+}
+
+void GuardedSubscription::updateConnections(const std::map<std::string, std::string>& wanted) {
+  for (auto it = connections_.begin(); it != connections_.end();) {
+    const auto w = wanted.find(it->first);
+    if (w == wanted.end() || w->second != it->second->uri() || it->second->finished()) {
+      it->second->stop();
+      it = connections_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (const auto& w : wanted) {
+    if (connections_.count(w.first)) continue;
+    auto c = std::make_shared<RemoteConnection>(this, w.first, w.second);
+    c->start();
+    connections_[w.first] = c;
+  }
+}
+
+std::vector<std::string> GuardedSubscription::foreignPublishers() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> names(foreign_.begin(), foreign_.end());
+  for (const auto& d : dropped_)
+    if (!foreign_.count(d)) names.push_back(d);
+  return names;
+}
+
+GuardedSubscriptionCounters GuardedSubscription::counters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_;
+}
+
+std::shared_ptr<const MessageSchema> GuardedSubscription::schemaFor(const ros::M_string& header) {
+  if (schema_) return schema_;
+  // A "*" subscription: the layout the publisher declares, parsed once per type.
+  const std::string md5 = headerValue(header, "md5sum");
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = header_schemas_.find(md5);
+    if (it != header_schemas_.end()) return it->second;
+  }
+  std::shared_ptr<const MessageSchema> schema;
+  try {
+    schema = std::make_shared<const MessageSchema>(MessageSchema::parse(
+        headerValue(header, "type"), headerValue(header, "message_definition")));
+  } catch (const std::invalid_argument&) {
+    schema.reset();  // cached as unusable: every message of that connection is refused
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (header_schemas_.size() < 64) header_schemas_[md5] = schema;
+  return schema;
+}
+
+std::string GuardedSubscription::checkBytes(const std::uint8_t* data, std::uint32_t size,
+                                            const ros::M_string& header) {
+  const std::string publisher = headerValue(header, "callerid");
+  if (size > options_.limits.max_message_bytes) {
+    std::ostringstream s;
+    s << size << " bytes: more than the " << options_.limits.max_message_bytes
+      << " bytes allowed on " << topic_;
+    rejected(publisher, s.str(), true);
+    return s.str();
+  }
+  const std::shared_ptr<const MessageSchema> schema = schemaFor(header);
+  std::string why = schema ? schema->check(data, size, options_.limits)
+                           : "its connection's message_definition is not a message definition";
+  if (!why.empty()) rejected(publisher, why, false);
+  return why;
+}
+
+void GuardedSubscription::rejected(const std::string& publisher, const std::string& why,
+                                   bool too_large) {
+  std::uint64_t total;
+  bool drop = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++(too_large ? counters_.rejected_too_large : counters_.rejected_malformed);
+    counters_.last_rejection = "from " + publisher + ": " + why;
+    total = counters_.rejected_too_large + counters_.rejected_malformed;
+    if (options_.sources.empty() &&
+        ++rejections_in_a_row_[publisher] >= options_.drop_after_rejections &&
+        !dropped_.count(publisher)) {
+      dropped_.insert(publisher);
+      ++counters_.dropped_connections;
+      drop = true;
+    }
+  }
+  ROS_WARN_THROTTLE(1.0, "%s: rejected a message on %s from %s: %s (%llu rejected so far)",
+                    me_.c_str(), topic_.c_str(), publisher.c_str(), why.c_str(),
+                    static_cast<unsigned long long>(total));
+  if (drop) {
+    ROS_ERROR(
+        "%s: dropped the connection from %s on %s: its last %u messages were all rejected "
+        "(last: %s); it is not connected again while it stays registered",
+        me_.c_str(), publisher.c_str(), topic_.c_str(), options_.drop_after_rejections,
+        why.c_str());
+    wake_.notify_all();
+  }
+}
+
+void GuardedSubscription::delivered(const std::string& publisher, bool accepted) {
+  bool drop = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.delivered;
+    if (accepted) {
+      if (options_.sources.empty()) rejections_in_a_row_[publisher] = 0;
+      return;
+    }
+    ++counters_.rejected_by_callback;
+    if (options_.sources.empty() &&
+        ++rejections_in_a_row_[publisher] >= options_.drop_after_rejections &&
+        !dropped_.count(publisher) && publisher != me_) {
+      dropped_.insert(publisher);
+      ++counters_.dropped_connections;
+      drop = true;
+    }
+  }
+  if (drop) {
+    ROS_ERROR(
+        "%s: dropped the connection from %s on %s: its last %u messages were all rejected; it is "
+        "not connected again while it stays registered",
+        me_.c_str(), publisher.c_str(), topic_.c_str(), options_.drop_after_rejections);
+    wake_.notify_all();
+  }
+}
+
+void GuardedSubscription::pollLoop() {
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options_.poll_period_s));
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stop_) {
+    wake_.wait_for(lock, period);
+    if (stop_) break;
+    lock.unlock();
+    pollOnce();
+    lock.lock();
+  }
+}
+
+void GuardedSubscription::registerWithMaster() {
+  XmlRpc::XmlRpcValue args, payload;
+  args[0] = me_;
+  args[1] = topic_;
+  args[2] = datatype_;
+  args[3] = ros::XMLRPCManager::instance()->getServerURI();
+  if (master("registerSubscriber", args, &payload)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    registered_ = true;
+  }
+}
+
+bool GuardedSubscription::pollOnce() {
+  std::vector<std::string> publishers;
+  bool subscribed = false;
+  if (!topicGraph(me_, topic_, &publishers, &subscribed))
+    return false;                             // the master is away: the connections made go on
+  if (!subscribed) registerWithMaster();      // at start, and again with a restarted master
+  std::map<std::string, std::string> wanted;  // accepted remote publishers: name -> URI
+  std::vector<std::string> newly_foreign;
+  bool in_process = false;
+  std::set<std::string> present(publishers.begin(), publishers.end());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // A dropped publisher that left the topic may come back (a new connection, a new chance).
+    for (auto it = dropped_.begin(); it != dropped_.end();)
+      it = present.count(*it) ? std::next(it) : dropped_.erase(it);
+    foreign_.clear();
+    for (auto it = reported_.begin(); it != reported_.end();)
+      it = present.count(*it) ? std::next(it) : reported_.erase(it);
+  }
+  for (const std::string& name : publishers) {
+    const bool accepted =
+        options_.sources.empty() ||
+        std::find(options_.sources.begin(), options_.sources.end(), name) != options_.sources.end();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!accepted || dropped_.count(name)) {
+        foreign_.insert(name);
+        if (!accepted && reported_.insert(name).second) {
+          ++counters_.foreign_publishers_seen;
+          newly_foreign.push_back(name);
+        }
+        continue;
+      }
+    }
+    if (name == me_) {
+      in_process = true;
+      continue;
+    }
+    std::string uri;
+    if (lookUpNode(me_, name, &uri)) wanted[name] = uri;
+  }
+  for (const std::string& name : newly_foreign)
+    ROS_WARN(
+        "%s: %s has a publisher that is not an accepted source: %s (accepted: %s); it is not "
+        "connected and nothing it sends is read",
+        me_.c_str(), topic_.c_str(), name.c_str(), sourcesText().c_str());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_) return true;
+  }
+  updateConnections(wanted);
+  if (in_process) {
+    // Linked once per publication (a nodelet that advertises again makes a new one).
+    const ros::PublicationPtr publication =
+        ros::TopicManager::instance()->lookupPublication(topic_);
+    if (publication && publication != in_process_publication_.lock()) {
+      subscription_->addLocalConnection(publication);
+      in_process_publication_ = publication;
+    }
+  }
+  return true;
+}
+
+}  // namespace walker_ros_utils
