@@ -10,11 +10,13 @@ endif()
 # ROS components are for the controller node only; the law library uses none of them.
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_updater
+  geometry_msgs
   dynamic_reconfigure
   nodelet
   pluginlib
   roscpp
   sensor_msgs
+  tf2_ros
   walker_msgs
   walker_ros_utils
 )
@@ -26,7 +28,7 @@ generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES walker_control_law walker_control_urdf
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure nodelet roscpp sensor_msgs walker_msgs walker_ros_utils
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs nodelet roscpp sensor_msgs tf2_ros walker_msgs walker_ros_utils
   DEPENDS urdfdom
 )
 
@@ -35,8 +37,9 @@ add_library(walker_control_law src/self_excitation_law.cpp src/xml_limits.cpp)
 target_include_directories(walker_control_law PUBLIC include)
 target_compile_options(walker_control_law PRIVATE -Wall -Wextra)
 
-# The knee stoppers of a URDF (urdfdom, no ROS): the controller and the driver's calibration pose.
-add_library(walker_control_urdf src/knee_stoppers.cpp)
+# The knee stoppers of a URDF (urdfdom, no ROS): the controller and the driver's calibration pose;
+# the transforms its joints make (walker_state_publisher).
+add_library(walker_control_urdf src/knee_stoppers.cpp src/joint_transforms.cpp)
 target_include_directories(walker_control_urdf PUBLIC include)
 target_include_directories(walker_control_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(walker_control_urdf walker_control_law ${urdfdom_LIBRARIES})
@@ -68,19 +71,27 @@ target_link_libraries(walker_control_nodelet walker_control_urdf walker_control_
 target_compile_options(walker_control_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(walker_control_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
+# walker_state_publisher: the suite's robot_state_publisher (TF of the legs from the state source's
+# /joint_states only, through walker_ros_utils' guarded subscription).
+add_executable(walker_state_publisher src/ros/state_publisher_node.cpp)
+target_include_directories(walker_state_publisher PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_state_publisher walker_control_urdf ${catkin_LIBRARIES})
+target_compile_options(walker_state_publisher PRIVATE -Wall -Wextra)
+add_dependencies(walker_state_publisher ${catkin_EXPORTED_TARGETS})
+
 add_executable(walker_control_node src/ros/controller_node.cpp)
 target_include_directories(walker_control_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_control_node ${catkin_LIBRARIES})
 target_compile_options(walker_control_node PRIVATE -Wall -Wextra)
 # ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed binaries name
 # no path of the machine that built them (tools/install-test.sh checks).
-foreach(_target ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node)
+foreach(_target ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node walker_state_publisher)
   target_compile_options(${_target} PRIVATE
     -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
     -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
 endforeach()
 
-install(TARGETS walker_control_node walker_control_nodelet
+install(TARGETS walker_control_node walker_control_nodelet walker_state_publisher
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -100,6 +111,17 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_xml_limits test/test_xml_limits.cpp test/gtest_main.cpp)
   target_include_directories(test_xml_limits PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_xml_limits walker_control_law)
+
+  # walker_state_publisher's transforms against KDL's (robot_state_publisher's) for the URDFs.
+  find_package(kdl_parser REQUIRED)
+  find_package(orocos_kdl REQUIRED)
+  catkin_add_gtest(test_joint_transforms test/test_joint_transforms.cpp test/gtest_main.cpp)
+  target_include_directories(test_joint_transforms PRIVATE ${kdl_parser_INCLUDE_DIRS}
+    ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(test_joint_transforms walker_control_urdf ${kdl_parser_LIBRARIES}
+    ${orocos_kdl_LIBRARIES})
+  target_compile_definitions(test_joint_transforms PRIVATE
+    WALKER_DESCRIPTION_DIR="${PROJECT_SOURCE_DIR}/../walker_description")
 
   # The controller node's logic without a master: message validation, pairing, the law.
   catkin_add_gtest(test_controller_logic test/test_controller_logic.cpp)

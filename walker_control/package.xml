@@ -13,13 +13,16 @@
   <depend>dynamic_reconfigure</depend>
   <depend>diagnostic_updater</depend>
   <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>tf2_ros</depend>
   <depend>walker_msgs</depend>
   <depend>walker_ros_utils</depend>
   <depend>urdfdom</depend>
-  <!-- launch/common.launch: robot_description (walker_description's load.launch) and
-       robot_state_publisher beside the controller -->
+  <!-- launch/common.launch: robot_description (walker_description's load.launch) beside the
+       controller and walker_state_publisher -->
   <exec_depend>walker_description</exec_depend>
-  <exec_depend>robot_state_publisher</exec_depend>
+  <test_depend>kdl_parser</test_depend>  <!-- test_joint_transforms: robot_state_publisher's KDL -->
+  <test_depend>orocos_kdl</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>

@@ -48,6 +48,8 @@
     <arg name="controller" value="$(arg controller)"/>
     <arg name="knee_free_above" value="$(arg knee_free_above)"/>
     <arg name="knee_locked_below" value="$(arg knee_locked_below)"/>
+    <!-- /joint_states come from the driver only. -->
+    <arg name="state_source" value="walker_driver"/>
   </include>
 
   <include if="$(arg emulated)" file="$(find walker_driver)/launch/emulator.launch">

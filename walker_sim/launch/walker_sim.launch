@@ -55,6 +55,8 @@
     <arg name="controller" value="$(arg controller)"/>
     <arg name="controller_required" value="$(arg controller_required)"/>
     <arg name="controller_prefix" value="$(arg rt_prefix)"/>
+    <!-- /joint_states come from the simulator's node (the manager's, as nodelets) only. -->
+    <arg name="state_source" value="$(eval manager if nodelets else 'walker_sim')"/>
     <!-- The simulated encoders are exact: the phase estimator needs almost no margin. -->
     <arg name="knee_free_above" value="0.001"/>
     <arg name="knee_locked_below" value="0.00025"/>

@@ -20,7 +20,9 @@ const walker_ros_utils::ParamTable& controllerParams() {
       numberParam("state_timeout", 0.05, 0.0, 10.0, "s",
                   "(wall) no joint state for this long -> one zero command and a warning", kOpen),
       numberParam("max_stamp_ahead", 10.0, 0.0, 3600.0, "s",
-                  "a joint state stamped further ahead of the clock is rejected (counted)", kOpen),
+                  "a joint state stamped further ahead of the clock (or of the source's last "
+                  "state, when that is later) is rejected (counted)",
+                  kOpen),
       numberParam("knee_free_above", 0.02, 0.0, 0.5, "rad",
                   "above the stopper: the swing knee counts as free (hysteresis)", kOpen),
       numberParam("knee_locked_below", 0.005, 0.0, 0.5, "rad",

@@ -108,6 +108,7 @@ class HostileMessages(unittest.TestCase):
         probe.wait_connected(cmd_pub)
         timeouts = probe.counter('walker_sim', 'command timeouts')
         before_kb = peak_rss_kb('/walker_control')
+        tf_before_kb = peak_rss_kb('/walker_state_publisher')
 
         for data in (joint_state_59_bytes(), joint_state_20_bytes(), joint_state_75_bytes()):
             js_pub.publish(RawJointState(data))
@@ -137,6 +138,9 @@ class HostileMessages(unittest.TestCase):
                         'the controller\'s peak memory grew by %d kB on a 100 MB message' % (large_kb - before_kb))
 
         self.assertEqual(during, 0, 'commands timed out while the messages came')
+        tf_growth_kb = peak_rss_kb('/walker_state_publisher') - tf_before_kb
+        self.assertLess(tf_growth_kb, SMALL_GROWTH_BOUND_KB,
+                        'walker_state_publisher (gated: not connected to this node) grew by %d kB' % tf_growth_kb)
         probe.walking_on()
         self.assertEqual(probe.counter('walker_control', 'rejected: counts beyond the bytes'), 3)
         self.assertEqual(probe.counter('walker_control', 'rejected: message too large'), 1)
@@ -145,8 +149,8 @@ class HostileMessages(unittest.TestCase):
         self.assertIn(rospy.get_name(), refused)
         print('[ MEASURED ] refused unread: 3 small JointStates and 3 HipTorques (counts beyond their bytes), '
               'a 100 MB JointState (too large); the controller\'s peak memory %d kB before, +%d kB after the small '
-              'ones, +%d kB after the 100 MB one; no command timeout; last refusal: %s' % (
-                  before_kb, small_kb - before_kb, large_kb - before_kb, refused))
+              'ones, +%d kB after the 100 MB one; walker_state_publisher +%d kB; no command timeout; last refusal: %s' % (
+                  before_kb, small_kb - before_kb, large_kb - before_kb, tf_growth_kb, refused))
 
 
 if __name__ == '__main__':
