@@ -109,6 +109,7 @@ if(CATKIN_ENABLE_TESTING)
       realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls duration_ends
       bag_record rviz_screenshot
       hostile_stamp hostile_messages second_publisher plant_torque_limit reconfigure_refused
+      lockstep_clock
       absurd_reset)
     add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
   endforeach()

@@ -117,7 +117,13 @@ bool SimNodelet::waitForPeers() {
     }
     const int subscribers = static_cast<int>(joint_state_pub_.getNumSubscribers());
     const int publishers = static_cast<int>(command_sub_.getNumPublishers());
-    if (subscribers >= options_.start_subscribers && publishers >= 1) return true;
+    if (subscribers >= options_.start_subscribers && publishers >= 1) {
+      NODELET_INFO("walker_sim: lockstep: %d subscribers of %s and %d publishers of %s connected: "
+                   "walking",
+                   subscribers, joint_state_pub_.getTopic().c_str(), publishers,
+                   command_sub_.getTopic().c_str());
+      return true;
+    }
     if (SteadyClock::now() > deadline) {
       std::ostringstream s;
       s << "lockstep: after " << options_.startup_timeout_s << " s (~startup_timeout) "

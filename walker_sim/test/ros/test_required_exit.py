@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """rostest node: walker_ros_utils' walker_roslaunch (and walker_demo, which runs it) exits with the
 status of a required node that ends with a non-zero one (plain roslaunch exits 0 then): a bad
-parameter (k:=99 stops walker_control with 1), a simulator killed by SIGKILL (128 + 9); a launch
-that ends cleanly (duration:=) or by Ctrl-C still exits 0. Each launch has a master of its own."""
+parameter (k:=99 stops walker_control with 1), a simulator killed by SIGKILL (128 + 9), a lockstep
+run that ends on an error (its controller killed: walker_sim exits 1); a launch that ends cleanly
+(duration:=, also after a fall) or by Ctrl-C still exits 0. Each launch has a master of its own."""
 import os
 import shutil
 import signal
@@ -36,6 +37,7 @@ class Launch:
         env = dict(os.environ, ROS_HOME=self.home, ROS_LOG_DIR=os.path.join(self.home, 'log'), ROS_IP='127.0.0.1',
                    ROS_MASTER_URI=self.master_uri)
         env.pop('ROS_HOSTNAME', None)
+        self.env = env
         self.log = open(os.path.join(self.home, 'out.log'), 'w+')
         self.p = subprocess.Popen(command + ['rviz:=false', 'rsp:=false'] + list(args),
                                   stdout=self.log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
@@ -66,6 +68,14 @@ class Launch:
                 pass
             time.sleep(0.1)  # polling the condition, with a deadline
         raise AssertionError('the suite did not come up within %g s:\n%s' % (UP_TIMEOUT_S, self.output()[-3000:]))
+
+    def wait_for_message(self, topic, timeout=UP_TIMEOUT_S):
+        """Until one message comes on topic (rostopic echo against this launch's master)."""
+        try:
+            subprocess.run(['rostopic', 'echo', '-n', '1', '--noarr', topic], env=self.env, timeout=timeout,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True)
+        except (subprocess.TimeoutExpired, subprocess.CalledProcessError) as e:
+            raise AssertionError('no message on %s (%s):\n%s' % (topic, e, self.output()[-3000:]))
 
     def node_pid(self, master, node):
         code, msg, uri = master.lookupNode('/test_required_exit', node)
@@ -107,12 +117,13 @@ class RequiredExit(unittest.TestCase):
     def test_bad_parameter(self):
         out = self.expect_exit(self.run_launch(WALKER_ROSLAUNCH, 'k:=99'), 1)
         self.assertIn('parameter /walker_control/k = 99 is out of range', out)
-        self.assertIn('REQUIRED process [walker_control-', out)
-        self.assertIn('walker_roslaunch: the required process [walker_control-', out)
+        # The simulator refuses it too (~reference_k): whichever of the two ends first is named.
+        self.assertRegex(out, r'REQUIRED process \[(walker_control|walker_sim)-')
+        self.assertRegex(out, r'walker_roslaunch: the required process \[(walker_control|walker_sim)-')
 
     def test_walker_demo_bad_parameter(self):
         out = self.expect_exit(self.run_launch(WALKER_DEMO, 'k:=99'), 1)
-        self.assertIn('REQUIRED process [walker_control-', out)
+        self.assertRegex(out, r'REQUIRED process \[(walker_control|walker_sim)-')
 
     def test_killed_simulator(self):
         launch = self.run_launch(WALKER_ROSLAUNCH)
@@ -124,6 +135,21 @@ class RequiredExit(unittest.TestCase):
     def test_duration_ends_with_zero(self):
         out = self.expect_exit(self.run_launch(WALKER_ROSLAUNCH, 'mode:=lockstep', 'duration:=2'), 0)
         self.assertIn('duration 2 s of simulated time reached', out)
+
+    def test_lockstep_error_ends_non_zero(self):
+        launch = self.run_launch(WALKER_ROSLAUNCH, 'mode:=lockstep', 'max_speed:=5', 'controller_required:=false')
+        master = launch.wait_until_walking()
+        launch.wait_for_message('/joint_states')  # the lockstep loop has started
+        os.kill(launch.node_pid(master, '/walker_control'), signal.SIGKILL)
+        out = self.expect_exit(launch, 1)
+        self.assertIn('lockstep: no HipTorque on /walker/hip_torque answered the state stamped', out)
+        self.assertIn('the command source (/walker_control) is gone', out)
+        self.assertIn('walker_roslaunch: the required process [walker_sim-', out)
+
+    def test_a_fall_ends_with_zero(self):
+        out = self.expect_exit(self.run_launch(WALKER_ROSLAUNCH, 'mode:=lockstep', 'k:=1', 'duration:=8'), 0)
+        self.assertIn('the walker fell', out)
+        self.assertIn('duration 8 s of simulated time reached', out)
 
     def test_ctrl_c_ends_with_zero(self):
         launch = self.run_launch(WALKER_ROSLAUNCH)
