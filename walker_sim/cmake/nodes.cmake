@@ -103,13 +103,21 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests test_param_table)
   add_rostest(test/ros/param_table.test DEPENDENCIES test_param_table walker_sim_node)
 
+  # A foreign publisher of commands as fast as it can (command_flood, command_flood_open).
+  add_executable(walker_test_flood test/ros/flood_publisher.cpp)
+  target_include_directories(walker_test_flood PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(walker_test_flood ${catkin_LIBRARIES})
+  add_dependencies(walker_test_flood ${catkin_EXPORTED_TARGETS})
+  set_target_properties(walker_test_flood PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  add_dependencies(tests walker_test_flood)
+
   # One .test per behaviour, each with its time limit inside.
   foreach(t
       lockstep_walk lockstep_walk_nodelets lockstep_determinism estimate_walk estimate_walk_k6
       realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls duration_ends
       bag_record rviz_screenshot
       hostile_stamp hostile_messages second_publisher plant_torque_limit reconfigure_refused
-      lockstep_clock
+      lockstep_clock command_flood command_flood_open
       absurd_reset)
     add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
   endforeach()
