@@ -261,6 +261,24 @@ if(CATKIN_ENABLE_TESTING)
       COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus ${_fuzz_messages_line} --junit ${_fuzz_messages_result}"
       DEPENDENCIES ${PROJECT_NAME}_fuzz_messages
     )
+    # The bounds a guarded subscription checks before a message is built: no accepted message
+    # allocates beyond 16 x its size, none beyond 64 MB at all (-malloc_limit_mb).
+    set(_fuzz_bounds_dir ${PROJECT_BINARY_DIR}/fuzz_bounds)
+    set(_fuzz_bounds_args --target bounds --devel-include ${CATKIN_DEVEL_PREFIX}/include
+        --dir ${_fuzz_bounds_dir} --cxx ${WALKER_DRIVER_CLANGXX})
+    add_custom_target(${PROJECT_NAME}_fuzz_bounds
+      COMMAND ${_fuzz_script} --build-only ${_fuzz_bounds_args}
+      COMMENT "Building the ${PROJECT_NAME} message bounds fuzzer with ${WALKER_DRIVER_CLANGXX}"
+      VERBATIM
+    )
+    add_dependencies(${PROJECT_NAME}_fuzz_bounds ${catkin_EXPORTED_TARGETS})
+    add_dependencies(tests ${PROJECT_NAME}_fuzz_bounds)
+    string(REPLACE ";" " " _fuzz_bounds_line "${_fuzz_bounds_args}")
+    set(_fuzz_bounds_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-bounds.xml)
+    catkin_run_tests_target("fuzz" "bounds" "fuzz-bounds.xml"
+      COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus ${_fuzz_bounds_line} --junit ${_fuzz_bounds_result} -- -malloc_limit_mb=64 -rss_limit_mb=1024"
+      DEPENDENCIES ${PROJECT_NAME}_fuzz_bounds
+    )
   else()
     message(STATUS "${PROJECT_NAME}: clang++ with libFuzzer not found, fuzz test skipped")
   endif()

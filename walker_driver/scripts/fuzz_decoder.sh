@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Builds a libFuzzer target of the walker suite with clang++ (-fsanitize=fuzzer,address,undefined)
-# and runs it: the walker_driver protocol decoder (fuzz/fuzz_decoder.cpp), or the ROS messages
+# and runs it: the walker_driver protocol decoder (fuzz/fuzz_decoder.cpp), the ROS messages
 # the nodes accept (fuzz/fuzz_messages.cpp: HipTorque, JointState, Reset requests, reconfigure
-# values through the simulator's and the controller's checks).
+# values through the simulator's and the controller's checks), or the bounds every guarded
+# subscription checks on a message's bytes before it is built (fuzz/fuzz_bounds.cpp).
 #
 #   fuzz_decoder.sh [SECONDS] [options] [-- extra libFuzzer arguments]
 #
 #   SECONDS          how long to fuzz (default 60)
-#   --target T       decoder (default) or messages
-#   --devel-include D  messages: the devel space's include directory (the generated messages)
+#   --target T       decoder (default), messages or bounds
+#   --devel-include D  messages, bounds: the devel space's include directory (the generated messages)
 #   --runs N         stop after N executions instead (the test uses this)
 #   --seed N         libFuzzer's random seed (default: random)
 #   --dir DIR        build and corpus directory (default /tmp/walker_driver_fuzz)
@@ -90,7 +91,18 @@ case "${target}" in
     libs=(-lrostime -lroscpp_serialization -lurdfdom_model -lconsole_bridge)
     max_len=1024
     ;;
-  *) echo "fuzz_decoder.sh: unknown --target '${target}' (decoder or messages)" >&2; exit 2 ;;
+  bounds)
+    if [[ -z "${devel_include}" || ! -d "${devel_include}/walker_msgs" ]]; then
+      echo "fuzz_decoder.sh: --target bounds needs --devel-include DIR (the generated walker_msgs headers)" >&2
+      exit 2
+    fi
+    sources=("${root_dir}/walker_ros_utils/src/message_bounds.cpp")
+    headers=("${root_dir}"/walker_ros_utils/include/walker_ros_utils/message_bounds.h)
+    flags=(-I"${root_dir}/walker_ros_utils/include" -I"${devel_include}")
+    libs=(-lrostime -lroscpp_serialization)
+    max_len=4200
+    ;;
+  *) echo "fuzz_decoder.sh: unknown --target '${target}' (decoder, messages or bounds)" >&2; exit 2 ;;
 esac
 fuzzer="${dir}/fuzz_${target}"
 seeder="${dir}/make_seed_corpus"

@@ -4,6 +4,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/JointState.h>
+#include <walker_ros_utils/message_bounds.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -43,6 +44,31 @@ JointSample sampleOf(const sensor_msgs::JointState& m, double t, const std::stri
   }
   return {t, angle[0], angle[1], angle[2]};
 }
+
+// A recorded JointState is checked against its layout before it is built: its declared counts
+// must fit its bytes (roscpp's deserialiser would allocate what they claim), within a limit far
+// above any robot's joint list.
+const walker_ros_utils::MessageLimits kRecordedJointStateLimits{65536, 4096, 4096};
+
+const walker_ros_utils::MessageSchema& jointStateSchema() {
+  static const walker_ros_utils::MessageSchema schema = walker_ros_utils::MessageSchema::parse(
+      ros::message_traits::datatype<sensor_msgs::JointState>(),
+      ros::message_traits::definition<sensor_msgs::JointState>());
+  return schema;
+}
+
+// "" when the message's bytes hold what it declares; else why not.
+std::string checkRecordedBytes(const rosbag::MessageInstance& mi,
+                               std::vector<std::uint8_t>* bytes) {
+  if (mi.size() > kRecordedJointStateLimits.max_message_bytes)
+    return std::to_string(mi.size()) + " bytes: more than the " +
+           std::to_string(kRecordedJointStateLimits.max_message_bytes) +
+           " bytes a recorded sensor_msgs/JointState may have";
+  bytes->resize(mi.size());
+  ros::serialization::OStream out(bytes->data(), static_cast<std::uint32_t>(bytes->size()));
+  mi.write(out);
+  return jointStateSchema().check(bytes->data(), bytes->size(), kRecordedJointStateLimits);
+}
 }  // namespace
 
 const std::vector<std::string>& walkerJointNames() {
@@ -68,7 +94,17 @@ std::vector<JointSample> readJointStatesBag(const std::string& path, const std::
       throw std::invalid_argument(what + ": no messages on " + topic + " (the bag has: " +
                                   bagTopics(bag) + "; --joint-states-topic names another)");
     const std::string where = what + ": " + topic;
+    std::vector<std::uint8_t> bytes;
+    std::size_t index = 0;
     for (const rosbag::MessageInstance& mi : view) {
+      ++index;
+      if (mi.getDataType() == ros::message_traits::datatype<sensor_msgs::JointState>()) {
+        const std::string refused = checkRecordedBytes(mi, &bytes);
+        if (!refused.empty())
+          throw std::invalid_argument(where + ": message " + std::to_string(index) + " (bag time " +
+                                      std::to_string(mi.getTime().toSec()) +
+                                      " s) is not a whole JointState: " + refused);
+      }
       const sensor_msgs::JointState::ConstPtr m = mi.instantiate<sensor_msgs::JointState>();
       if (!m)
         throw std::invalid_argument(where + " is of type " + mi.getDataType() +

@@ -118,10 +118,11 @@ bool SimNodelet::waitForPeers() {
     const int subscribers = static_cast<int>(joint_state_pub_.getNumSubscribers());
     const int publishers = static_cast<int>(command_sub_.getNumPublishers());
     if (subscribers >= options_.start_subscribers && publishers >= 1) {
-      NODELET_INFO("walker_sim: lockstep: %d subscribers of %s and %d publishers of %s connected: "
-                   "walking",
-                   subscribers, joint_state_pub_.getTopic().c_str(), publishers,
-                   command_sub_.getTopic().c_str());
+      NODELET_INFO(
+          "walker_sim: lockstep: %d subscribers of %s and %d publishers of %s connected: "
+          "walking",
+          subscribers, joint_state_pub_.getTopic().c_str(), publishers,
+          command_sub_.getTopic().c_str());
       return true;
     }
     if (SteadyClock::now() > deadline) {

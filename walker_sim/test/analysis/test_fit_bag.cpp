@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/JointState.h>
+#include <sys/resource.h>
+#include <topic_tools/shape_shifter.h>
 #include <walker_ros_utils/temp_dir.h>
 
 #include <algorithm>
@@ -264,6 +266,64 @@ TEST(RecordedWalk, BadBagsAreRefusedNamingTheOptionOrTopic) {
   r = runMain({"fit", free, "--bag", dir.file("text.bag"), "--json"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(parseJson(r.out)["command"].asString(), "fit");
+}
+
+// A recorded JointState whose counts exceed its bytes is refused before it is built, naming the
+// message: roscpp's deserialiser would allocate 1 GB for the 59-byte one (125,000,000 positions),
+// and a 4.3 GB vector for the 75-byte one whose 8 x n wraps in 32 bits. Peak memory stays flat.
+TEST(RecordedWalk, AJointStateWhoseCountsExceedItsBytesIsRefusedUnbuilt) {
+  walker_ros_utils::TempDir dir("walker_fit_bag");
+  auto le32 = [](std::vector<std::uint8_t>* b, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) b->push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  };
+  std::vector<std::vector<std::uint8_t>> hostile(3);
+  for (auto& m : hostile) {  // header: seq, stamp 1 s, frame_id ""
+    le32(&m, 1);
+    le32(&m, 1);
+    le32(&m, 0);
+    le32(&m, 0);
+  }
+  le32(&hostile[0], 1);  // one name, "hip", 125,000,000 positions
+  le32(&hostile[0], 3);
+  hostile[0].insert(hostile[0].end(), {'h', 'i', 'p'});
+  le32(&hostile[0], 125000000);
+  hostile[0].resize(59, 0);
+  le32(&hostile[1], 1u << 25);  // 2^25 names in 20 bytes
+  le32(&hostile[2], 0);         // no names, 536,870,913 positions
+  le32(&hostile[2], 536870913);
+  hostile[2].resize(75, 0);
+  const std::string names[3] = {"59", "20", "75"};
+  const std::string expected[3] = {
+      "position: 125000000 float64 elements declared, more than the 4096 allowed",
+      "name: 33554432 string elements declared, more than the 4096 allowed",
+      "position: 536870913 float64 elements declared, more than the 4096 allowed"};
+  struct rusage before;
+  getrusage(RUSAGE_SELF, &before);
+  for (int i = 0; i < 3; ++i) {
+    const std::string path = dir.file("hostile_" + names[i] + ".bag");
+    {
+      rosbag::Bag bag(path, rosbag::bagmode::Write);
+      topic_tools::ShapeShifter raw;
+      raw.morph(ros::message_traits::md5sum<sensor_msgs::JointState>(),
+                ros::message_traits::datatype<sensor_msgs::JointState>(),
+                ros::message_traits::definition<sensor_msgs::JointState>(), "0");
+      ros::serialization::IStream in(hostile[i].data(),
+                                     static_cast<std::uint32_t>(hostile[i].size()));
+      raw.read(in);
+      bag.write("/joint_states", ros::Time(1.0), raw);
+    }
+    const MainRun r = runMain({"fit", "--free=hip-damping=0:0.2", "--bag", path});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err, "walker_analysis fit: --bag " + path +
+                         ": /joint_states: message 1 (bag time 1.000000 s) is not a whole "
+                         "JointState: " +
+                         expected[i] + "\n");
+  }
+  struct rusage after;
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 64 * 1024) << "kB more peak memory";
 }
 
 // --free NAME=P% and NAME=-A%:+B%: bounds around the start model's value, shown as absolute

@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     ++sent;
     if (connected) ++to_subscribers;
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("flood: %llu messages in %.3f s (%.0f messages/s), %llu to connected subscribers\n",
               sent, wall, sent / wall, to_subscribers);
   std::fflush(stdout);
