@@ -2,7 +2,7 @@
 <package format="3">
   <name>walker_ros_utils</name>
   <version>0.1.0</version>
-  <description>ROS helpers the walker's nodes share, none of them about walking: parameter tables and their fail-fast checks, total arithmetic on received stamps, the one-command-source gate, the master watch, inline and polling callback queues, a realtime buffer (header-only); and the network and launch tools: walker_bound and libwalker_bind.so, which keep every listening socket of the processes they start on one address; walker_firewall, the nftables rules that admit only listed peers over the robot's link; walker_roslaunch, roslaunch that exits with the status of a required node that fails.</description>
+  <description>ROS helpers the walker's nodes share, none of them about walking: the guarded subscription (only the accepted publishers connected, each message's bytes checked against its layout before it is built), parameter tables and their fail-fast checks, total arithmetic on received stamps, the one-command-source gate, the master watch, inline and polling callback queues, a realtime buffer, the process's exit status; and the network and launch tools: walker_bound and libwalker_bind.so, which keep every listening socket of the processes they start on one address; walker_firewall, the nftables rules that admit only listed peers over the robot's link; walker_roslaunch, roslaunch that exits with the status of a required node that fails.</description>
   <maintainer email="walker@example.org">walker developers</maintainer>
   <license>BSD</license>
 

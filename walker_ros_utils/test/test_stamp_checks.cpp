@@ -88,3 +88,21 @@ TEST(CommandSourceGate, EmptyListObeysEveryone) {
   EXPECT_EQ(gate.rejected(), 0U);
   EXPECT_EQ(gate.allowedText(), "any publisher");
 }
+
+// A /clock moved back by another node (1 s while the source is at 17 s) does not make the
+// source's next stamp look ahead: it is judged against the source's own last stamp.
+TEST(StampChecks, TheSourcesOwnTimeIsTheReferenceWhenTheClockLagsIt) {
+  StampWindow window;
+  window.max_ahead_s = 10.0;
+  window.max_age_s = std::numeric_limits<double>::infinity();
+  const ros::Time moved_clock(1.0), last(17.0), next(17.001);
+  EXPECT_EQ(walker_ros_utils::checkStamp(next, moved_clock, window), StampVerdict::kAhead);
+  EXPECT_EQ(walker_ros_utils::checkStamp(next, walker_ros_utils::stampReference(moved_clock, last),
+                                         window),
+            StampVerdict::kInWindow);
+  // A clock ahead of the source stays the reference; a hostile stamp is still far ahead of both.
+  EXPECT_EQ(walker_ros_utils::stampReference(ros::Time(20.0), last), ros::Time(20.0));
+  EXPECT_EQ(walker_ros_utils::checkStamp(
+                ros::Time(4e9), walker_ros_utils::stampReference(moved_clock, last), window),
+            StampVerdict::kAhead);
+}

@@ -8,7 +8,7 @@ integration_step: 0.00025    # s, RK4 step; must divide the tick (events are loc
 command_timeout: 0.02        # s, (0, 10]: realtime: a command is held at most this long, then zero torque
 max_hip_torque: 50.0         # N m: commands beyond it are rejected (and counted)
 hip_torque_limit: 20.0       # N m, (0, max_hip_torque]: the simulated motor saturates here (the plant's own limit)
-command_source: walker_control  # node names (space/comma-separated, resolved in the node's namespace) obeyed; "": any
+command_source: walker_control  # node names (space/comma-separated, resolved in the node's namespace) obeyed, no other connected; "": any
 max_stamp_ahead: 1.0         # s: realtime: a command stamped further ahead of the clock is rejected (counted)
 max_stamp_age: 10.0          # s: realtime: a command stamped longer ago is rejected (counted)
 wait_for_command: true       # realtime: hold the start pose until the first command arrives

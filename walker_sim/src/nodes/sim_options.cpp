@@ -41,8 +41,8 @@ const walker_ros_utils::ParamTable& simParams() {
       numberParam("hip_torque_limit", d.hip_torque_limit_nm, 0.0, 1000.0, "N m",
                   "the simulated motor saturates here (at most max_hip_torque)", kOpen),
       textParam("command_source", "walker_control",
-                "node names (space/comma-separated, resolved in the node's namespace) obeyed; "
-                "'': any"),
+                "node names (space/comma-separated, resolved in the node's namespace) obeyed, no "
+                "other publisher is connected; '': any"),
       numberParam("max_stamp_ahead", d.max_stamp_ahead_s, 0.0, 3600.0, "s",
                   "realtime: a command stamped further ahead is rejected (counted)", kOpen),
       numberParam("max_stamp_age", d.max_stamp_age_s, 0.0, 1e6, "s",
