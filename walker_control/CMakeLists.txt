@@ -30,12 +30,15 @@ catkin_package(
   DEPENDS urdfdom
 )
 
-# The ROS-free law: shared by the controller node, the simulator's tools and the tests.
-add_library(walker_control_law src/self_excitation_law.cpp src/xml_limits.cpp)
+# The ROS-free law: shared by the controller node, the simulator's tools and the tests; with the
+# joints' plausibility check (joint_plausibility.h), the controller's and the driver's.
+add_library(walker_control_law src/joint_plausibility.cpp src/self_excitation_law.cpp
+  src/xml_limits.cpp)
 target_include_directories(walker_control_law PUBLIC include)
 target_compile_options(walker_control_law PRIVATE -Wall -Wextra)
 
-# The knee stoppers of a URDF (urdfdom, no ROS): the controller and the driver's calibration pose.
+# The knee stoppers and the joint limits of a URDF (urdfdom, no ROS): the controller's and the
+# driver's (the calibration pose, the plausibility checks).
 add_library(walker_control_urdf src/knee_stoppers.cpp)
 target_include_directories(walker_control_urdf PUBLIC include)
 target_include_directories(walker_control_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})

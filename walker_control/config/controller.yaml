@@ -7,3 +7,5 @@ state_timeout: 0.05      # s (wall): no joint state for this long -> zero comman
 max_stamp_ahead: 10.0    # s: a joint state stamped further ahead of the clock is rejected (counted)
 knee_free_above: 0.02    # rad above the stopper: the swing knee counts as free (hysteresis)
 knee_locked_below: 0.005 # rad above the stopper: the swing knee counts as locked again
+joint_angle_margin: 0.1    # rad beyond the URDF's joint ranges: a joint state there is rejected (counted)
+joint_velocity_factor: 1.5 # x the URDF's velocity limits: a joint state with a faster rate is rejected

@@ -2,36 +2,77 @@
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "walker_control/xml_limits.h"
 
 namespace walker_control {
-std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
-                                 double* outer_rad) {
-  // Size, depth and text first: urdfdom's XML parser overflows the stack on deep nesting.
+namespace {
+// The text's limits first, then urdfdom (whose XML parser overflows the stack on deep nesting).
+std::string parse(const std::string& urdf_xml, urdf::ModelInterfaceSharedPtr* model) {
   const std::string refused = checkXmlText(urdf_xml);
   if (!refused.empty()) return refused;
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
-  if (!model) return "the URDF does not parse";
-  // The joint names of docs/conventions.md (kInnerKneeJoint, kOuterKneeJoint of
-  // walker_control/ros/joint_state_reader.h).
-  const char* names[2] = {"inner_knee", "outer_knee"};
+  *model = urdf::parseURDF(urdf_xml);
+  return *model ? "" : "the URDF does not parse";
+}
+
+// The <limit> of joint `name` (the joint names of docs/conventions.md, walkerJointName()).
+std::string limitOf(const urdf::ModelInterfaceSharedPtr& model, const char* name,
+                    urdf::JointLimitsConstSharedPtr* limits) {
+  urdf::JointConstSharedPtr joint = model->getJoint(name);
+  if (!joint) return std::string("the URDF has no joint '") + name + "'";
+  if (!joint->limits)
+    return std::string("joint '") + name +
+           "' has no <limit> (its range, velocity limit and, on a knee, stopper)";
+  *limits = joint->limits;
+  return "";
+}
+}  // namespace
+
+std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
+                                 double* outer_rad) {
+  urdf::ModelInterfaceSharedPtr model;
+  const std::string unparsed = parse(urdf_xml, &model);
+  if (!unparsed.empty()) return unparsed;
   double* out[2] = {inner_rad, outer_rad};
   for (int i = 0; i < 2; ++i) {
-    urdf::JointConstSharedPtr joint = model->getJoint(names[i]);
-    if (!joint) return std::string("the URDF has no joint '") + names[i] + "'";
-    if (!joint->limits)
-      return std::string("joint '") + names[i] +
-             "' has no <limit> (its lower limit is the knee stopper)";
-    if (!(joint->limits->lower <= 0.0 && joint->limits->lower > -0.5)) {
+    const char* name = walkerJointName(1 + i);
+    urdf::JointLimitsConstSharedPtr limits;
+    const std::string missing = limitOf(model, name, &limits);
+    if (!missing.empty()) return missing;
+    if (!(limits->lower <= 0.0 && limits->lower > -0.5)) {
       std::ostringstream s;
-      s << "joint '" << names[i] << "' has lower limit " << joint->limits->lower
+      s << "joint '" << name << "' has lower limit " << limits->lower
         << " rad; the knee stopper must be in (-0.5, 0] rad";
       return s.str();
     }
-    *out[i] = joint->limits->lower;
+    *out[i] = limits->lower;
   }
+  return "";
+}
+
+std::string jointLimitsFromUrdf(const std::string& urdf_xml, WalkerJointLimits* limits) {
+  urdf::ModelInterfaceSharedPtr model;
+  const std::string unparsed = parse(urdf_xml, &model);
+  if (!unparsed.empty()) return unparsed;
+  WalkerJointLimits read{};
+  for (int j = 0; j < kWalkerJointCount; ++j) {
+    const char* name = walkerJointName(j);
+    urdf::JointLimitsConstSharedPtr l;
+    const std::string missing = limitOf(model, name, &l);
+    if (!missing.empty()) return missing;
+    std::ostringstream s;
+    if (!(std::isfinite(l->lower) && std::isfinite(l->upper) && l->lower < l->upper))
+      s << "joint '" << name << "' has the range [" << l->lower << ", " << l->upper
+        << "] rad: lower and upper must be finite, lower < upper";
+    else if (!(std::isfinite(l->velocity) && l->velocity > 0.0))
+      s << "joint '" << name << "' has <limit velocity=\"" << l->velocity
+        << "\">: it must be a finite rate > 0 rad/s";
+    if (s.tellp() > 0) return s.str();
+    read[j] = JointLimit{l->lower, l->upper, l->velocity};
+  }
+  *limits = read;
   return "";
 }
 

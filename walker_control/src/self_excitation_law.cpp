@@ -5,7 +5,9 @@
 #include <sstream>
 
 namespace walker_control {
-SelfExcitationLaw::SelfExcitationLaw(const SelfExcitationConfig& config) : config_(config) {}
+SelfExcitationLaw::SelfExcitationLaw(const SelfExcitationConfig& config) : config_(config) {
+  config_.gain_nm_per_rad = unsignedZero(config.gain_nm_per_rad);
+}
 
 std::string SelfExcitationLaw::validate(const SelfExcitationConfig& config) {
   std::ostringstream error;

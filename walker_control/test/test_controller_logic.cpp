@@ -237,3 +237,136 @@ TEST(ControllerLogic, TunablesMustBeFiniteAndInRange) {
   EXPECT_NE(walker_control::checkTunables(6.0, 101.0), "");
   EXPECT_NE(walker_control::checkTunables(std::nan(""), 20.0).find("k = nan"), std::string::npos);
 }
+
+namespace {
+// The test URDF of KneeStoppers.FromTheUrdfLowerLimits: hip [-1.5, 1.5] rad, 10 rad/s; the knees
+// [-0.0349, 1.6] and [0, 1.6] rad, 20 rad/s.
+std::string limitsUrdf(const std::string& inner_knee_limit =
+                           R"(lower="-0.0349" upper="1.6" effort="10" velocity="20")") {
+  return R"(<robot name="w"><link name="base_link"/><link name="a"/><link name="b"/><link name="c"/>
+    <joint name="hip" type="revolute"><parent link="base_link"/><child link="a"/><axis xyz="0 1 0"/>
+      <limit lower="-1.5" upper="1.5" effort="10" velocity="10"/></joint>
+    <joint name="inner_knee" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/>
+      <limit )" +
+         inner_knee_limit + R"(/></joint>
+    <joint name="outer_knee" type="revolute"><parent link="base_link"/><child link="c"/><axis xyz="0 1 0"/>
+      <limit lower="0" upper="1.6" effort="10" velocity="20"/></joint></robot>)";
+}
+
+walker_control::JointPlausibility urdfPlausibility() {
+  walker_control::WalkerJointLimits limits;
+  EXPECT_EQ(walker_control::jointLimitsFromUrdf(limitsUrdf(), &limits), "");
+  return walker_control::JointPlausibility(limits, walker_control::PlausibilityMargins{});
+}
+}  // namespace
+
+TEST(JointLimits, RangesAndVelocitiesFromTheUrdf) {
+  walker_control::WalkerJointLimits limits;
+  ASSERT_EQ(walker_control::jointLimitsFromUrdf(limitsUrdf(), &limits), "");
+  EXPECT_DOUBLE_EQ(limits[0].lower_rad, -1.5);
+  EXPECT_DOUBLE_EQ(limits[0].upper_rad, 1.5);
+  EXPECT_DOUBLE_EQ(limits[0].velocity_radps, 10.0);
+  EXPECT_DOUBLE_EQ(limits[1].lower_rad, -0.0349);
+  EXPECT_DOUBLE_EQ(limits[1].upper_rad, 1.6);
+  EXPECT_DOUBLE_EQ(limits[2].lower_rad, 0.0);
+  EXPECT_DOUBLE_EQ(limits[2].velocity_radps, 20.0);
+  // What the checks cannot use is refused with the joint's name, and *limits is kept.
+  const std::string zero_velocity = walker_control::jointLimitsFromUrdf(
+      limitsUrdf(R"(lower="-0.0349" upper="1.6" effort="10" velocity="0")"), &limits);
+  EXPECT_NE(zero_velocity.find("joint 'inner_knee'"), std::string::npos) << zero_velocity;
+  EXPECT_NE(zero_velocity.find("velocity"), std::string::npos) << zero_velocity;
+  const std::string empty_range = walker_control::jointLimitsFromUrdf(
+      limitsUrdf(R"(lower="1.6" upper="1.6" effort="10" velocity="20")"), &limits);
+  EXPECT_NE(empty_range.find("joint 'inner_knee' has the range [1.6, 1.6]"), std::string::npos)
+      << empty_range;
+  EXPECT_DOUBLE_EQ(limits[1].lower_rad, -0.0349);
+}
+
+// A JointState with an angle outside the URDF's range + joint_angle_margin, or a rate beyond its
+// velocity limit x joint_velocity_factor, is rejected and counted (a broken encoder's 3.4e6 rad
+// was accepted as finite), with the joint, the value and the bound in the explanation.
+TEST(ControllerLogic, RejectsAndCountsImplausibleAnglesAndRates) {
+  ControllerOptions o = options();
+  o.plausibility = urdfPlausibility();
+  ControllerLogic logic(o);
+  HipCommand c;
+  std::string why;
+  EXPECT_FALSE(logic.onJointState(state(3.4e6, 0.0, 0.2), &c, &why));
+  EXPECT_EQ(why,
+            "hip angle 3.4e+06 rad is outside [-1.6, 1.6] rad (the URDF's range widened by "
+            "joint_angle_margin)");
+  EXPECT_FALSE(logic.onJointState(state(0.1, -0.14, 0.2), &c, &why));  // 0.1 rad below -0.0349
+  EXPECT_NE(why.find("inner_knee angle -0.14 rad is outside [-0.1349, 1.7] rad"), std::string::npos)
+      << why;
+  sensor_msgs::JointState fast = state(0.1, 0.0, 0.2);
+  fast.velocity[2] = -1.6e9;
+  EXPECT_FALSE(logic.onJointState(fast, &c, &why));
+  EXPECT_NE(why.find("outer_knee rate -1.6e+09 rad/s is beyond +-30 rad/s"), std::string::npos)
+      << why;
+  fast.velocity = {15.5, 0.0, 0.0};  // the hip's 10 rad/s x 1.5
+  EXPECT_FALSE(logic.onJointState(fast, &c, &why));
+  EXPECT_NE(why.find("hip rate 15.5"), std::string::npos) << why;
+  const auto& n = logic.counters();
+  EXPECT_EQ(n.rejected[static_cast<int>(JointStateError::kImplausible)], 4u);
+  EXPECT_EQ(n.joint_states, 0u);
+  EXPECT_EQ(n.commands, 0u);
+  EXPECT_STREQ(walker_control::jointStateErrorName(JointStateError::kImplausible),
+               "implausible angle or rate");
+  // Inside the bounds (the margin included) it is answered.
+  why.clear();
+  fast.velocity = {14.9, -29.9, 29.9};
+  fast.position = {1.59, -0.13, 1.69};
+  EXPECT_TRUE(logic.onJointState(fast, &c, &why)) << why;
+  EXPECT_TRUE(logic.onJointState(state(0.3, 0.0, 0.5), &c, &why)) << why;
+  EXPECT_EQ(logic.counters().rejectedTotal(), 4u);
+}
+
+// Finite angles near 1.7e308 overflow eq. (10) to inf; k = 0 times inf is NaN, which the
+// saturation passed through: the controller published torque_nm = NaN. Now such an answer is
+// refused (no command) and counted; with k > 0 the saturated inf is refused too.
+TEST(ControllerLogic, NeverCommandsANonFiniteTorque) {
+  ControllerOptions o = options();
+  o.law.gain_nm_per_rad = 0.0;
+  ControllerLogic logic(o);  // no URDF limits: the output check alone
+  HipCommand c;
+  c.torque_nm = 123.0;
+  std::string why;
+  // The inner knee flexed: the inner leg swings, theta3 = hip / 2 + inner knee = inf.
+  EXPECT_FALSE(logic.onJointState(state(1.7e308, 1.7e308, 0.0, 2.0), &c, &why));
+  EXPECT_EQ(c.torque_nm, 123.0);
+  EXPECT_NE(why.find("theta3 = inf rad, torque = "), std::string::npos) << why;
+  EXPECT_NE(why.find("nan N m (k = 0 N m/rad"), std::string::npos) << why;
+  logic.setGain(6.0);
+  why.clear();
+  EXPECT_FALSE(logic.onJointState(state(1.7e308, 1.7e308, 0.0, 2.001), &c, &why));
+  EXPECT_NE(why.find("theta3 = inf rad"), std::string::npos) << why;
+  EXPECT_EQ(logic.counters().non_finite_torques, 2u);
+  EXPECT_EQ(logic.counters().commands, 0u);
+  EXPECT_EQ(logic.lastAnsweredStamp(), ros::Time(0));
+  // With the URDF's limits such a state does not get as far as the law.
+  o.plausibility = urdfPlausibility();
+  ControllerLogic bounded(o);
+  EXPECT_FALSE(bounded.onJointState(state(1.7e308, 1.7e308, 0.0), &c, &why));
+  EXPECT_EQ(bounded.counters().rejected[static_cast<int>(JointStateError::kImplausible)], 1u);
+  EXPECT_EQ(bounded.counters().non_finite_torques, 0u);
+  // A finite answer still goes out.
+  why.clear();
+  ASSERT_TRUE(logic.onJointState(state(0.3, 0.5, 0.0, 2.002), &c, &why)) << why;
+  EXPECT_TRUE(std::isfinite(c.torque_nm));
+  EXPECT_EQ(c.stamp, ros::Time(2.002));
+}
+
+// k = -0.0 (inside [0, 15]; dynparam accepts it) reads as 0: as a start parameter (the options)
+// and through reconfigure (setGain).
+TEST(ControllerLogic, AGainOfMinusZeroReadsZero) {
+  ControllerOptions o = options();
+  o.law.gain_nm_per_rad = -0.0;
+  ControllerLogic logic(o);
+  EXPECT_EQ(logic.law().config().gain_nm_per_rad, 0.0);
+  EXPECT_FALSE(std::signbit(logic.law().config().gain_nm_per_rad));
+  logic.setGain(6.0);
+  logic.setGain(-0.0);
+  EXPECT_FALSE(std::signbit(logic.law().config().gain_nm_per_rad));
+  EXPECT_FALSE(std::signbit(walker_control::SelfExcitationLaw::unsignedZero(-0.0)));
+  EXPECT_EQ(walker_control::SelfExcitationLaw::unsignedZero(-2.5), -2.5);
+}

@@ -4,7 +4,8 @@
 // does not deserialize is dropped, as roscpp drops it):
 //   0  walker_msgs/HipTorque   -> walker_sim::checkCommand (real time and lockstep rules)
 //   1  sensor_msgs/JointState  -> walker_control::ControllerLogic::onJointState (stamp window,
-//                                 names, sizes, finiteness; an accepted one gives a finite torque)
+//                                 names, sizes, finiteness; an accepted one gives a finite torque,
+//                                 at k = 6 and at k = 0)
 //   2  walker_msgs/Reset request -> walker_sim::whyNotIntegrable; an accepted state is reset into
 //                                 the simulator and integrated 5 ms: the state stays finite
 //   3  two float64 reconfigure values (k, max_torque) -> walker_control::checkTunables; accepted
@@ -103,15 +104,17 @@ bool jointStateLengthsFit(const std::uint8_t* data, std::size_t size) {
 void jointState(const std::uint8_t* data, std::size_t size) {
   sensor_msgs::JointState m;
   if (!jointStateLengthsFit(data, size) || !deserialize(data, size, &m)) return;
-  walker_control::ControllerOptions o;
-  o.law.gain_nm_per_rad = 6.0;
-  o.law.max_torque_nm = 20.0;
-  walker_control::ControllerLogic logic(o);
-  walker_control::HipCommand c;
-  std::string why;
-  if (logic.onJointState(m, ros::Time(1.7e9), &c, &why))
-    require(std::isfinite(c.torque_nm) && std::abs(c.torque_nm) <= 20.0,
-            "an answered JointState gives a finite, saturated torque");
+  for (double k : {0.0, 6.0}) {  // k = 0 times an overflowed eq. (10) was NaN
+    walker_control::ControllerOptions o;
+    o.law.gain_nm_per_rad = k;
+    o.law.max_torque_nm = 20.0;
+    walker_control::ControllerLogic logic(o);
+    walker_control::HipCommand c;
+    std::string why;
+    if (logic.onJointState(m, ros::Time(1.7e9), &c, &why))
+      require(std::isfinite(c.torque_nm) && std::abs(c.torque_nm) <= 20.0,
+              "an answered JointState gives a finite, saturated torque");
+  }
 }
 
 void resetRequest(const std::uint8_t* data, std::size_t size) {

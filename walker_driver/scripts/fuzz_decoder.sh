@@ -73,6 +73,7 @@ case "${target}" in
       exit 2
     fi
     sources=(
+      "${root_dir}/walker_control/src/joint_plausibility.cpp"
       "${root_dir}/walker_control/src/self_excitation_law.cpp"
       "${root_dir}/walker_control/src/xml_limits.cpp"
       "${root_dir}/walker_control/src/ros/controller_logic.cpp"

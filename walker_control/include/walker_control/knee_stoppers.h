@@ -1,14 +1,23 @@
-// The knee stoppers of a walker URDF (the lower limits of inner_knee and outer_knee), ROS-free
-// (urdfdom only): the controller's phase estimator and the driver's calibration pose read them
-// here, without the simulator's model (library walker_control_urdf).
+// The walker URDF's joint limits, ROS-free (urdfdom only; library walker_control_urdf): the knee
+// stoppers (the lower limits of inner_knee and outer_knee: the controller's phase estimator and
+// the driver's calibration pose) and the ranges and velocity limits of hip, inner_knee and
+// outer_knee (the joint plausibility checks of the driver and the controller,
+// walker_control/joint_plausibility.h), without the simulator's model.
 #pragma once
 
 #include <string>
+
+#include "walker_control/joint_plausibility.h"
 
 namespace walker_control {
 // Reads the knee stoppers from a URDF string. Returns an empty string, or why not (naming the
 // joint, or the limit of walker_control/xml_limits.h the text breaks: it is checked before
 // urdfdom parses it).
 std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad, double* outer_rad);
+
+// Reads <limit lower upper velocity> of hip, inner_knee and outer_knee (in that order) from a
+// URDF string: finite, lower < upper, velocity > 0. Returns an empty string, or why not (naming
+// the joint and the limit, or the text's broken limit as above); *limits is untouched then.
+std::string jointLimitsFromUrdf(const std::string& urdf_xml, WalkerJointLimits* limits);
 
 }  // namespace walker_control

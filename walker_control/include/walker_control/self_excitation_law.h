@@ -38,7 +38,10 @@ class SelfExcitationLaw {
   static std::string validate(const SelfExcitationConfig& config);
 
   const SelfExcitationConfig& config() const { return config_; }
-  void setGain(double gain_nm_per_rad) { config_.gain_nm_per_rad = gain_nm_per_rad; }
+  // k = -0.0 is read as 0 (here and in the constructor): a gain has no sign of zero to show.
+  void setGain(double gain_nm_per_rad) { config_.gain_nm_per_rad = unsignedZero(gain_nm_per_rad); }
+  // x, with -0.0 as +0.0.
+  static double unsignedZero(double x) { return x == 0.0 ? 0.0 : x; }
 
   // T2 = -k * theta3, saturated at +-max_torque. theta3 is the swing shank's absolute angle.
   double swingThighTorque(double theta3_rad) const;

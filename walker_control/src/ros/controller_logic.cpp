@@ -18,7 +18,10 @@ std::string checkTunables(double k_nm_per_rad, double max_torque_nm) {
 }
 
 ControllerLogic::ControllerLogic(const ControllerOptions& options)
-    : options_(options), law_(options.law), estimator_(options.phase) {}
+    : options_(options),
+      law_(options.law),
+      estimator_(options.phase),
+      reader_(options.plausibility) {}
 
 void ControllerLogic::setMaxTorque(double max_torque_nm) {
   SelfExcitationConfig config = law_.config();
@@ -26,18 +29,34 @@ void ControllerLogic::setMaxTorque(double max_torque_nm) {
   law_ = SelfExcitationLaw(config);
 }
 
-bool ControllerLogic::compute(double true_theta3_rad, HipCommand* command) {
+bool ControllerLogic::compute(double true_theta3_rad, HipCommand* command, std::string* why) {
   const JointAngles& q = pending_reading_.position;
   const SwingLeg swing = estimator_.swingLeg();
   const bool free = estimator_.swingKneeFree();
+  const double theta3 = law_.config().theta3_source == Theta3Source::kGroundTruth
+                            ? true_theta3_rad
+                            : SelfExcitationLaw::estimateTheta3(q, swing);
+  const double torque = law_.hipMotorTorque(q, swing, free, true_theta3_rad);
+  pending_ = false;
+  // Finite angles can overflow eq. (10) to inf, and k = 0 times inf is NaN, which the
+  // saturation passes through: such an answer is no torque to command.
+  if (!std::isfinite(theta3) || !std::isfinite(torque)) {
+    ++counters_.non_finite_torques;
+    if (why) {
+      std::ostringstream s;
+      s << "no command for the JointState stamped " << last_stamp_
+        << " s: the law gave theta3 = " << theta3 << " rad, torque = " << torque
+        << " N m (k = " << law_.config().gain_nm_per_rad << " N m/rad; joints hip " << q.hip_rad
+        << ", inner_knee " << q.inner_knee_rad << ", outer_knee " << q.outer_knee_rad << " rad)";
+      *why = s.str();
+    }
+    return false;
+  }
   command->stamp = last_stamp_;
   command->swing = swing;
   command->knee_free = free;
-  command->theta3_rad = law_.config().theta3_source == Theta3Source::kGroundTruth
-                            ? true_theta3_rad
-                            : SelfExcitationLaw::estimateTheta3(q, swing);
-  command->torque_nm = law_.hipMotorTorque(q, swing, free, true_theta3_rad);
-  pending_ = false;
+  command->theta3_rad = theta3;
+  command->torque_nm = torque;
   answered_stamp_ = last_stamp_;
   ++counters_.commands;
   return true;
@@ -73,8 +92,8 @@ bool ControllerLogic::onJointState(const sensor_msgs::JointState& msg, HipComman
   pending_ = true;
   last_stamp_ = msg.header.stamp;
   have_state_ = true;
-  if (law_.config().theta3_source == Theta3Source::kEstimate) return compute(0.0, command);
-  if (have_truth_ && truth_stamp_ == last_stamp_) return compute(truth_theta3_rad_, command);
+  if (law_.config().theta3_source == Theta3Source::kEstimate) return compute(0.0, command, why);
+  if (have_truth_ && truth_stamp_ == last_stamp_) return compute(truth_theta3_rad_, command, why);
   return false;
 }
 
@@ -97,7 +116,7 @@ bool ControllerLogic::onWalkerState(const walker_msgs::WalkerState& msg, HipComm
   have_truth_ = true;
   if (law_.config().theta3_source == Theta3Source::kGroundTruth && pending_ &&
       truth_stamp_ == last_stamp_)
-    return compute(theta3, command);
+    return compute(theta3, command, why);
   return false;
 }
 

@@ -28,7 +28,7 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
     return walker_ros_utils::findParam(table, name);
   };
   walker_ros_utils::ParamChecker p(pnh);
-  options->law.gain_nm_per_rad = p.number(spec("k"));
+  options->law.gain_nm_per_rad = SelfExcitationLaw::unsignedZero(p.number(spec("k")));
   options->law.max_torque_nm = p.number(spec("max_torque"));
   options->law.theta3_source = p.choice(spec("theta3_source")) == "ground_truth"
                                    ? Theta3Source::kGroundTruth
@@ -43,6 +43,9 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
   if (p.ok() && !(options->phase.locked_below_rad < options->phase.free_above_rad))
     p.fail("knee_locked_below", "must be below ~knee_free_above (" +
                                     std::to_string(options->phase.free_above_rad) + " rad)");
+  PlausibilityMargins margins;
+  margins.angle_margin_rad = p.number(spec("joint_angle_margin"));
+  margins.velocity_factor = p.number(spec("joint_velocity_factor"));
   const std::string description_param = p.text(spec("robot_description_param"));
   std::string urdf;
   if (!getNodeHandle().getParam(description_param, urdf))
@@ -51,9 +54,14 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
            "walker_control common.launch loads it");
   else {
     // resolveName through the public handle, as the URDF lives there.
-    const std::string why = kneeStoppersFromUrdf(urdf, &options->phase.inner_stopper_rad,
-                                                 &options->phase.outer_stopper_rad);
-    if (!why.empty()) p.fail(description_param, "is not a usable walker URDF: " + why);
+    std::string why = kneeStoppersFromUrdf(urdf, &options->phase.inner_stopper_rad,
+                                           &options->phase.outer_stopper_rad);
+    WalkerJointLimits limits;
+    if (why.empty()) why = jointLimitsFromUrdf(urdf, &limits);
+    if (!why.empty())
+      p.fail(description_param, "is not a usable walker URDF: " + why);
+    else
+      options->plausibility = JointPlausibility(limits, margins);
   }
   const std::string law_error = SelfExcitationLaw::validate(options->law);
   if (p.ok() && !law_error.empty()) p.fail("k", law_error);
@@ -124,19 +132,27 @@ void ControllerNodelet::jointStateCallback(const sensor_msgs::JointState::ConstP
   HipCommand command;
   std::string why;
   bool due;
+  bool refused_answer;
+  std::uint64_t refused_answers, rejected;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint64_t refused_before = logic_->counters().non_finite_torques;
     due = logic_->onJointState(*msg, ros::Time::now(), &command, &why);
+    refused_answers = logic_->counters().non_finite_torques;
+    refused_answer = refused_answers != refused_before;
+    rejected = logic_->counters().rejectedTotal();
     if (why.empty()) {
       last_state_time_ = ros::SteadyTime::now();
       if (stale_) NODELET_INFO("walker_control: joint states are back");
       stale_ = false;
     }
   }
-  if (!why.empty())
+  if (refused_answer)
+    NODELET_WARN_THROTTLE(1.0, "walker_control: %s (%llu refused so far)", why.c_str(),
+                          static_cast<unsigned long long>(refused_answers));
+  else if (!why.empty())
     NODELET_WARN_THROTTLE(1.0, "walker_control: rejected a JointState: %s (%llu rejected so far)",
-                          why.c_str(),
-                          static_cast<unsigned long long>(logic_->counters().rejectedTotal()));
+                          why.c_str(), static_cast<unsigned long long>(rejected));
   if (due) publish(command);
 }
 
@@ -171,6 +187,7 @@ void ControllerNodelet::reconfigure(ControllerConfig& config, uint32_t) {
   }
   logic_->setGain(config.k);
   logic_->setMaxTorque(config.max_torque);
+  config.k = logic_->law().config().gain_nm_per_rad;  // -0.0 reads 0
   NODELET_INFO("walker_control: k = %.3f N m/rad, max torque %.2f N m", config.k,
                config.max_torque);
 }
@@ -204,8 +221,12 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
                    "joint states stale: commanding zero torque");
   else if (!logic_->haveState())
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for joint states");
+  else if (c.non_finite_torques > last_non_finite_)
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "refusing non-finite torques (eq. (10) overflowed)");
   else if (rejected > last_rejected_)
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "rejecting malformed inputs");
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "rejecting malformed or implausible inputs");
   else if (reconfigure_refusals_ > 0 &&
            (ros::SteadyTime::now() - last_refusal_time_).toSec() < kRefusalShownS)
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
@@ -213,6 +234,7 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   else
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
   last_rejected_ = rejected;
+  last_non_finite_ = c.non_finite_torques;
   const SelfExcitationConfig& law = logic_->law().config();
   status.add("k (N m/rad)", law.gain_nm_per_rad);
   status.add("max torque (N m)", law.max_torque_nm);
@@ -229,6 +251,8 @@ void ControllerNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
                c.rejected[e]);
   status.add("rejected: walker state", c.rejected_walker_states);
   status.add("unpaired joint states (ground truth)", c.unpaired);
+  status.add("commands refused: non-finite torque", c.non_finite_torques);
+  status.add("joint limits", logic_->options().plausibility.describeLimits());
   status.add("stale episodes", stale_count_);
   status.add("reconfigure refusals", reconfigure_refusals_);
   status.add("last reconfigure refusal", last_refusal_.empty() ? "none" : last_refusal_);

@@ -1,5 +1,6 @@
 #include "walker_control/ros/controller_params.h"
 
+#include "walker_control/joint_plausibility.h"
 #include "walker_control/ros/controller_logic.h"
 
 namespace walker_control {
@@ -27,8 +28,16 @@ const walker_ros_utils::ParamTable& controllerParams() {
                   "above the stopper: the swing knee counts as locked again (below "
                   "knee_free_above)",
                   kClosed, kOpen),
+      numberParam("joint_angle_margin", kDefaultJointAngleMarginRad, 0.0, 0.5, "rad",
+                  "a joint state with an angle this far outside the URDF's range is rejected "
+                  "(counted)"),
+      numberParam("joint_velocity_factor", kDefaultJointVelocityFactor, 1.0, 10.0,
+                  "x the URDF's velocity limit",
+                  "a joint state with a rate beyond the URDF's limit times this is rejected "
+                  "(counted)"),
       textParam("robot_description_param", "robot_description",
-                "the parameter holding the URDF (its knee lower limits are the stoppers)"),
+                "the parameter holding the URDF (the knee stoppers: its knee lower limits; the "
+                "joints' ranges and velocity limits)"),
   };
   return table;
 }

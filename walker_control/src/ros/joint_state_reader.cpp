@@ -20,6 +20,8 @@ const char* jointStateErrorName(JointStateError error) {
       return "non-finite value";
     case JointStateError::kStampOutOfRange:
       return "stamp out of range";
+    case JointStateError::kImplausible:
+      return "implausible angle or rate";
     case JointStateError::kCount:
       break;
   }
@@ -80,6 +82,14 @@ JointStateError JointStateReader::read(const sensor_msgs::JointState& msg,
       }
       return JointStateError::kNonFinite;
     }
+  }
+  const std::array<double, 3> angles{{position[0], position[1], position[2]}};
+  const std::array<double, 3> rates{{velocity[0], velocity[1], velocity[2]}};
+  const PlausibilityFinding implausible =
+      plausibility_.check(angles, has_velocity ? &rates : nullptr);
+  if (implausible.found()) {
+    if (detail) *detail = describe(implausible);
+    return JointStateError::kImplausible;
   }
   reading->position = JointAngles{position[0], position[1], position[2]};
   reading->velocity = JointAngles{velocity[0], velocity[1], velocity[2]};

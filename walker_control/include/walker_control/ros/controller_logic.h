@@ -1,7 +1,9 @@
-// The controller node's logic without node handles (unit-testable): validates each JointState,
+// The controller node's logic without node handles (unit-testable): validates each JointState
+// (its form, its stamp, and the plausibility of its angles and rates against the URDF's limits),
 // feeds the GaitPhaseEstimator, takes theta3 from the estimate (eq. 10) or, with
 // theta3_source = ground_truth, from the WalkerState of the same stamp, and computes the hip
-// motor torque with SelfExcitationLaw. The ROS wiring is ControllerNodelet.
+// motor torque with SelfExcitationLaw; a non-finite theta3 or torque is never commanded. The ROS
+// wiring is ControllerNodelet.
 #pragma once
 
 #include <ros/time.h>
@@ -24,6 +26,9 @@ struct ControllerOptions {
   // A JointState whose stamp lies outside this window around the controller's clock is
   // rejected (its stamp would be echoed in the command).
   walker_ros_utils::StampWindow stamp_window;
+  // The URDF's joint limits with the margins (joint_angle_margin, joint_velocity_factor); the
+  // default has none (only non-finite values are refused).
+  JointPlausibility plausibility;
 };
 
 // The live-tunable values (dynamic_reconfigure) and the start parameters share these ranges.
@@ -39,6 +44,9 @@ struct ControllerCounters {
   std::array<std::uint64_t, static_cast<int>(JointStateError::kCount)> rejected{};
   std::uint64_t rejected_walker_states = 0;  // non-finite ground truth
   std::uint64_t unpaired = 0;  // ground_truth: a JointState whose WalkerState never came
+  // Answers refused: the law gave a non-finite theta3 or torque (eq. (10) overflowed, k = 0
+  // times an infinite theta3); no command was sent.
+  std::uint64_t non_finite_torques = 0;
   std::uint64_t rejectedTotal() const {
     std::uint64_t n = rejected_walker_states;
     for (auto r : rejected) n += r;
@@ -60,7 +68,8 @@ class ControllerLogic {
  public:
   explicit ControllerLogic(const ControllerOptions& options);
 
-  // Both return true when a command is due (filled in *command). On a rejected message they
+  // Both return true when a command is due (filled in *command). On a rejected message, or an
+  // answer refused for a non-finite theta3 or torque (counters().non_finite_torques), they
   // return false and explain in *why (left untouched otherwise).
   bool onJointState(const sensor_msgs::JointState& msg, HipCommand* command, std::string* why);
   // The same, with the stamp judged against now first (options().stamp_window).
@@ -81,7 +90,7 @@ class ControllerLogic {
   const ros::Time& lastAnsweredStamp() const { return answered_stamp_; }
 
  private:
-  bool compute(double true_theta3_rad, HipCommand* command);
+  bool compute(double true_theta3_rad, HipCommand* command, std::string* why);
 
   ControllerOptions options_;
   SelfExcitationLaw law_;

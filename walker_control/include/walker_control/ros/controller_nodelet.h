@@ -10,8 +10,9 @@
 //             diagnostics         diagnostic_msgs/DiagnosticArray (1 Hz, wall clock)
 // Parameters (private, checked at start; an out-of-range value stops the node with its resolved
 // name and the allowed range): the table in controller_params.h, documented in
-// walker_control/README.md. The URDF (~robot_description_param) gives the knee stoppers: the
-// lower limits of inner_knee and outer_knee.
+// walker_control/README.md. The URDF (~robot_description_param) gives the knee stoppers (the
+// lower limits of inner_knee and outer_knee) and the joints' ranges and velocity limits, which
+// bound the joint states accepted.
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -52,6 +53,7 @@ class ControllerNodelet : public nodelet::Nodelet {
   bool stale_ = false;
   std::uint64_t stale_count_ = 0;
   std::uint64_t last_rejected_ = 0;
+  std::uint64_t last_non_finite_ = 0;
   // dynamic_reconfigure requests refused (non-finite or out of range): the summary warns for
   // kRefusalShownS after each.
   static constexpr double kRefusalShownS = 10.0;
