@@ -75,7 +75,14 @@ add_library(${PROJECT_NAME}_core
   src/serial_link.cpp
   src/serial_port.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${PROJECT_NAME}_protocol)
+# walker_control's law library alone (JointPlausibility, the joint checks the controller makes
+# too), not the ROS libraries walker_control_LIBRARIES carries beside it.
+set(WALKER_CONTROL_LAW_LIBRARY ${walker_control_LIBRARIES})
+list(FILTER WALKER_CONTROL_LAW_LIBRARY INCLUDE REGEX "walker_control_law")
+# catkin_INCLUDE_DIRS for walker_control's headers (walker_control_INCLUDE_DIRS is a part of
+# it): driver_core.h includes walker_control/joint_plausibility.h.
+target_include_directories(${PROJECT_NAME}_core PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core ${PROJECT_NAME}_protocol ${WALKER_CONTROL_LAW_LIBRARY})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
 # walker_driver_emulation: the robot behind the emulated device (walker_sim's core + encoders).
@@ -161,12 +168,14 @@ if(CATKIN_ENABLE_TESTING)
 
   # DriverCore without ROS: one TEST per safety behaviour.
   catkin_add_gtest(${PROJECT_NAME}_core_test test/gtest_main.cpp test/test_driver_core.cpp
-    test/test_driver_core_operator.cpp)
+    test/test_driver_core_operator.cpp test/test_driver_core_plausibility.cpp)
+  target_include_directories(${PROJECT_NAME}_core_test PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
 
   # The safety state machine's transitions and the diagnostics' summaries: one TEST per behaviour.
   catkin_add_gtest(${PROJECT_NAME}_state_machine_test test/gtest_main.cpp
     test/test_driver_state_machine.cpp)
+  target_include_directories(${PROJECT_NAME}_state_machine_test PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_state_machine_test ${PROJECT_NAME}_core)
 
   # The device side (the emulator's firmware), the pty and the serial port.

@@ -17,6 +17,14 @@ reject_torque: 50.0      # N m, (0, 1000]: a command beyond it is treated as gar
 auto_enable: false       # enable by itself when a controller publishes (never after a fault
                          # other than the watchdog's, an e-stop or ~disable: then only ~enable)
 
+# Plausibility: every State frame, before the torque path. A count jump, an angle or a rate the
+# joint cannot have (the URDF's limits, robot_description_param) or a motor current beyond the
+# amplifier's is a fault: torque zero in that sample, Disable sent, until ~enable with plausible readings.
+joint_angle_margin: 0.1     # rad, [0, 0.5]: beyond the URDF's joint ranges (and a change between two
+                            # frames beyond the velocity limit's travel by more than this): a fault
+joint_velocity_factor: 1.5  # [1, 10] x the URDF's velocity limits: a faster joint rate is a fault
+max_motor_current: 3300     # mA, [1, 32767]: a measured or applied current beyond it is a fault
+
 # Commands (walker/hip_torque)
 command_source: walker_control  # the only publisher obeyed (its node name, resolved in the
                          # driver's namespace; or a list of names); others are rejected and

@@ -14,6 +14,7 @@ initial_omega_ratio: 7.53   # 1/s: theta1' / theta0 of the start
 hold_until_enabled: true    # hold the start pose until enabled and commanded, then let go
 auto_reset: false           # after a fall, start again by itself (after auto_reset_delay)
 auto_reset_delay: 2.0       # s
+reset_duration: 0.5         # s: ~reset and auto_reset carry the walker back this long (0: the encoders jump)
 
 # The device (firmware) and the drive train
 current_limit: 3000         # mA: the amplifier's peak current (the device clamps to it)

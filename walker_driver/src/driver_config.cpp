@@ -26,6 +26,27 @@ std::string rangeError(const char* field, double value, const char* range, const
 
 }  // namespace
 
+std::string describeReading(const ReadingFinding& f) {
+  std::ostringstream s;
+  switch (f.kind) {
+    case ReadingFault::kNone:
+      return "";
+    case ReadingFault::kCountJump:
+      s << jointName(f.joint.joint) << " encoder jumped " << f.count_change
+        << " counts: " << walker_control::describe(f.joint);
+      break;
+    case ReadingFault::kAngle:
+    case ReadingFault::kRate:
+      s << walker_control::describe(f.joint);
+      break;
+    case ReadingFault::kCurrent:
+      s << "motor current " << f.current_ma << " mA (" << f.current_name << ") is beyond +-"
+        << f.max_current_ma << " mA (max_motor_current)";
+      break;
+  }
+  return s.str();
+}
+
 const char* jointName(int joint) {
   switch (joint) {
     case kHip:
@@ -91,6 +112,23 @@ std::string DriverConfig::validate() const {
   }
   if (!inRange(velocity_cutoff_hz, 0.0, 1e4, true)) {
     return rangeError("velocity_cutoff", velocity_cutoff_hz, "(0, 1e4]", "Hz");
+  }
+  const std::string margins = plausibility.margins().validate();
+  if (!margins.empty()) {
+    return "joint plausibility: " + margins;
+  }
+  if (max_motor_current_ma < 1 || max_motor_current_ma > 32767) {
+    return rangeError("max_motor_current", max_motor_current_ma, "[1, 32767]", "mA");
+  }
+  // The driver must not fault on its own saturated command.
+  const double max_command_ma =
+      max_torque_nm / (units.torque_constant_nm_per_a * units.gear_ratio) * 1e3;
+  if (max_command_ma > max_motor_current_ma) {
+    std::ostringstream s;
+    s << "max_torque = " << max_torque_nm << " N m needs " << max_command_ma
+      << " mA, more than max_motor_current = " << max_motor_current_ma
+      << " mA (a current beyond it is a fault): lower max_torque or raise max_motor_current";
+    return s.str();
   }
   return "";
 }

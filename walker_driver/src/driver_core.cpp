@@ -93,7 +93,89 @@ void DriverCore::handleState(const StateFrame& s, std::uint16_t seq, double now_
   const double dt_s = trackStatePeriod(s, seq, now_s);
   applyDeviceReport(s, now_s);
   measureRoundTrip(s, now_s);
+  const bool had_sample = have_sample_;
+  const std::array<std::int32_t, kJointCount> previous_counts = raw_counts_;
   updateJoints(s, dt_s, now_s);
+  // Before the torque path: poll() after this frame sends zero when it latched the fault.
+  onReadings(judgeReadings(had_sample, previous_counts, dt_s));
+}
+
+ReadingFinding DriverCore::judgeReadings(bool with_previous,
+                                         const std::array<std::int32_t, kJointCount>& previous,
+                                         double dt_s) const {
+  const walker_control::JointPlausibility& check = config_.plausibility;
+  ReadingFinding r;
+  // The velocity filter's interval: a longer gap (or a device clock that did not advance)
+  // bounds no change.
+  if (with_previous && dt_s > 0.0 && dt_s <= 0.1) {
+    for (int j = 0; j < kJointCount; ++j) {
+      const std::int32_t d = countDifference(raw_counts_[j], previous[j]);
+      const double rad = j == kHip ? config_.units.hipRad(d) : config_.units.kneeRad(d);
+      r.joint = check.step(j, rad, dt_s);
+      if (r.joint.found()) {
+        r.kind = ReadingFault::kCountJump;
+        r.count_change = d;
+        return r;
+      }
+    }
+  }
+  r.joint = check.check(sample_.position_rad, &sample_.velocity_radps);
+  if (r.joint.found()) {
+    r.kind = r.joint.kind == walker_control::Implausibility::kAngle ? ReadingFault::kAngle
+                                                                    : ReadingFault::kRate;
+    return r;
+  }
+  r.joint = {};
+  const std::int32_t limit = config_.max_motor_current_ma;
+  const std::pair<const char*, std::int32_t> currents[] = {{"measured", measured_ma_},
+                                                           {"applied", applied_ma_}};
+  for (const auto& c : currents) {
+    if (c.second > limit || c.second < -limit) {
+      r.kind = ReadingFault::kCurrent;
+      r.current_name = c.first;
+      r.current_ma = c.second;
+      r.max_current_ma = limit;
+      return r;
+    }
+  }
+  return r;
+}
+
+void DriverCore::onReadings(const ReadingFinding& finding) {
+  readings_plausible_ = !finding.found();
+  if (readings_plausible_) {
+    return;
+  }
+  last_implausible_ = finding;
+  switch (finding.kind) {
+    case ReadingFault::kCountJump:
+      ++counters_.implausible_count_jumps;
+      break;
+    case ReadingFault::kAngle:
+      ++counters_.implausible_angles;
+      break;
+    case ReadingFault::kRate:
+      ++counters_.implausible_rates;
+      break;
+    default:
+      ++counters_.implausible_currents;
+      break;
+  }
+  const bool latched = safety_.arming == Arming::kFaultLatched;
+  apply(SafetyEvent::kImplausibleReading);
+  if (latched || safety_.arming != Arming::kFaultLatched) {
+    return;  // latched before, or the host e-stop stays
+  }
+  ++counters_.reading_faults;
+  latched_reading_ = finding;
+  output_nm_ = 0.0;  // the zero is not ramped
+  if (request_.active && request_.type == FrameType::kEnable) {
+    finishRequest(false, "a reading is implausible: torque stays zero");
+  }
+  if ((device_status_ & status::kEnabled) &&
+      !(request_.active && request_.type == FrameType::kDisable)) {
+    startRequest(FrameType::kDisable);  // goes out with the zero in the next poll()
+  }
 }
 
 double DriverCore::trackStatePeriod(const StateFrame& s, std::uint16_t seq, double now_s) {

@@ -40,6 +40,12 @@ DiagnosticSummary safetySummary(const DriverSnapshot& s, const SafetySummaryCont
       return error(s.host_estop ? "e-stop latched (host): torque zero; ~reset_estop, then ~enable"
                                 : "e-stop: the device's e-stop circuit is open; torque zero");
     case DriverState::kFault:
+      if (s.reading_fault) {
+        return error("fault: implausible reading: " + describeReading(s.latched_reading) +
+                     "; torque zero; ~enable clears it once the readings are plausible" +
+                     (s.device_faults != 0 ? "; device faults: " + faultNames(s.device_faults)
+                                           : std::string()));
+      }
       return error("device fault (" + faultNames(s.device_faults) +
                    "): torque zero; ~enable clears it");
     case DriverState::kEnabled:
@@ -66,6 +72,20 @@ std::vector<std::string> commandRejectionWarnings(const DriverCounters& now,
   }
   if (now.commands_bad_stamp > previous.commands_bad_stamp) {
     warnings.emplace_back("rejected commands with a stamp out of range (not applied)");
+  }
+  return warnings;
+}
+
+std::vector<std::string> readingWarnings(const DriverSnapshot& now,
+                                         const DriverCounters& previous) {
+  const DriverCounters& c = now.counters;
+  std::vector<std::string> warnings;
+  if (c.implausible_count_jumps + c.implausible_angles + c.implausible_rates +
+          c.implausible_currents >
+      previous.implausible_count_jumps + previous.implausible_angles + previous.implausible_rates +
+          previous.implausible_currents) {
+    warnings.emplace_back("implausible readings (latest: " + describeReading(now.last_implausible) +
+                          ")");
   }
   return warnings;
 }

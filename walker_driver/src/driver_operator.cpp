@@ -52,6 +52,11 @@ std::uint32_t DriverCore::requestEnable(double now_s, std::string* why) {
     *why = "the device's e-stop circuit is open";
     return 0;
   }
+  if (!readings_plausible_) {
+    *why = "the readings are still implausible (" + describeReading(last_implausible_) +
+           "): the fault clears by an enable once they are plausible";
+    return 0;
+  }
   apply(SafetyEvent::kEnableRequested);
   return startRequest(FrameType::kEnable);
 }
@@ -93,6 +98,12 @@ bool DriverCore::calibrate(std::string* why) {
     sample_.position_rad[j] = jointAngle(j, raw_counts_[j]);
     sample_.velocity_radps[j] = 0.0;
   }
+  // The angles are new: a fault's cause may be gone (or appear). The counts did not change.
+  const ReadingFinding finding = judgeReadings(false, raw_counts_, 0.0);
+  readings_plausible_ = !finding.found();
+  if (!readings_plausible_) {
+    last_implausible_ = finding;
+  }
   std::ostringstream s;
   s << "calibrated: counts at the pose hip " << raw_counts_[kHip] << ", inner_knee "
     << raw_counts_[kInnerKnee] << ", outer_knee " << raw_counts_[kOuterKnee];
@@ -112,6 +123,10 @@ DriverSnapshot DriverCore::snapshot(double now_s) const {
   s.want_enabled = torqueWanted(safety_.arming);
   s.host_estop = safety_.arming == Arming::kEstopLatched;
   s.enable_required = enableRequired(safety_.arming);
+  s.reading_fault = safety_.arming == Arming::kFaultLatched;
+  s.readings_plausible = readings_plausible_;
+  s.latched_reading = latched_reading_;
+  s.last_implausible = last_implausible_;
   s.have_command = have_command_;
   s.command_fresh = commandFresh(now_s);
   s.request_pending = request_.active;

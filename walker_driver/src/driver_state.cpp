@@ -56,11 +56,20 @@ SafetyTransition operatorTransition(const SafetyState& s, SafetyEvent event) {
       if (s.link != Link::kAnswering) {
         return ignored(s, "the device is not connected (no State frames)");
       }
+      if (s.arming == Arming::kFaultLatched) {
+        return to(s.link, Arming::kOff,
+                  "the operator's enable clears the implausible reading's fault");
+      }
       return to(s.link, torqueWanted(s.arming) ? Arming::kOn : Arming::kOff,
                 "the operator's enable");
     case SafetyEvent::kDisableRequested:
-      return latched ? to(s.link, s.arming, "the host e-stop stays latched")
-                     : to(s.link, Arming::kOffUntilEnable, "the operator's disable: torque zero");
+      if (latched) {
+        return to(s.link, s.arming, "the host e-stop stays latched");
+      }
+      if (s.arming == Arming::kFaultLatched) {
+        return to(s.link, s.arming, "the implausible reading's fault stays latched: call enable");
+      }
+      return to(s.link, Arming::kOffUntilEnable, "the operator's disable: torque zero");
     case SafetyEvent::kEstop:
       return to(s.link, Arming::kEstopLatched, "host e-stop latched: torque zero");
     default:  // kEstopReset
@@ -83,6 +92,9 @@ SafetyTransition deviceTransition(const SafetyState& s, SafetyEvent event) {
       if (s.arming == Arming::kOffUntilEnable) {
         return ignored(s, "an Enable sent before the e-stop or ~disable: call enable");
       }
+      if (s.arming == Arming::kFaultLatched) {
+        return ignored(s, "an Enable sent before the implausible reading: call enable");
+      }
       return to(s.link, s.arming == Arming::kOnUntilEnable ? Arming::kOnUntilEnable : Arming::kOn,
                 "the device enabled the amplifier");
     case SafetyEvent::kEnableRefused:
@@ -95,6 +107,12 @@ SafetyTransition deviceTransition(const SafetyState& s, SafetyEvent event) {
                 : s.arming == Arming::kOn ? Arming::kOnUntilEnable
                                           : s.arming,
                 "the device's e-stop circuit is open: torque only after an enable");
+    case SafetyEvent::kImplausibleReading:
+      if (s.arming == Arming::kEstopLatched) {
+        return to(s.link, s.arming, "an implausible reading; the host e-stop stays latched");
+      }
+      return to(s.link, Arming::kFaultLatched,
+                "an implausible reading (a broken encoder or amplifier): torque zero until enable");
     default:  // kAmplifierOff
       if (enableRequired(s.arming)) {
         return ignored(s, "the amplifier is off and waits for an enable");
@@ -151,18 +169,18 @@ const char* linkName(Link link) {
 }
 
 const char* armingName(Arming arming) {
-  static const char* const kNames[] = {"off", "on", "off until enable", "on until enable",
-                                       "e-stop latched"};
+  static const char* const kNames[] = {
+      "off", "on", "off until enable", "on until enable", "e-stop latched", "fault latched"};
   const auto i = static_cast<std::size_t>(arming);
   return i < sizeof(kNames) / sizeof(kNames[0]) ? kNames[i] : "?";
 }
 
 const char* eventName(SafetyEvent event) {
-  static const char* const kNames[] = {"port opened",    "port closed",       "state frame",
-                                       "device timeout", "enable requested",  "enable accepted",
-                                       "enable refused", "disable requested", "estop",
-                                       "estop reset",    "device fault",      "device estop",
-                                       "amplifier off"};
+  static const char* const kNames[] = {"port opened",    "port closed",        "state frame",
+                                       "device timeout", "enable requested",   "enable accepted",
+                                       "enable refused", "disable requested",  "estop",
+                                       "estop reset",    "device fault",       "device estop",
+                                       "amplifier off",  "implausible reading"};
   static_assert(sizeof(kNames) / sizeof(kNames[0]) == kSafetyEventCount, "a name per event");
   const auto i = static_cast<std::size_t>(event);
   return i < sizeof(kNames) / sizeof(kNames[0]) ? kNames[i] : "?";

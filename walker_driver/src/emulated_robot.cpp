@@ -58,6 +58,17 @@ void EmulatedRobot::reset(double t_s) {
   start.time_s = t;
   held_.set(0.0);
   sim_->reset(start);
+  carry_end_s_ = -1.0;
+}
+
+void EmulatedRobot::carryBack(double t_s, double carry_s) {
+  const std::array<double, 3> from = anglesFromPose();
+  reset(t_s + std::max(carry_s, 0.0));  // the start at the carry's end: nothing integrates before
+  if (carry_s > 0.0) {
+    carry_from_ = from;
+    carry_start_s_ = t_s;
+    carry_end_s_ = t_s + carry_s;
+  }
 }
 
 double EmulatedRobot::hipTorqueForCurrent(std::int16_t current_ma) const {
@@ -73,9 +84,23 @@ void EmulatedRobot::advanceTo(double t_s, std::int16_t applied_current_ma) {
   }
 }
 
-DeviceSample EmulatedRobot::sample(std::int16_t applied_current_ma) {
+std::array<double, 3> EmulatedRobot::anglesFromPose() const {
   const walker_sim::HybridState& s = sim_->state();
   const walker_control::JointAngles q = walker_sim::jointAngles(*model_, s.stance, s.theta_rad);
+  // Angles from the calibration pose: hip 0, each knee on its stopper (-phi_off).
+  const walker_sim::WalkerParameters& p = model_->parameters();
+  return {{q.hip_rad, q.inner_knee_rad + p.leg(walker_sim::Leg::kInner).knee_offset_rad,
+           q.outer_knee_rad + p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
+}
+
+DeviceSample EmulatedRobot::sample(std::int16_t applied_current_ma, double t_s) {
+  std::array<double, 3> from_pose = anglesFromPose();
+  if (carrying(t_s)) {
+    const double f = std::clamp((t_s - carry_start_s_) / (carry_end_s_ - carry_start_s_), 0.0, 1.0);
+    for (int j = 0; j < 3; ++j) {
+      from_pose[j] = carry_from_[j] + f * (from_pose[j] - carry_from_[j]);
+    }
+  }
   const double hip_counts_per_rad = options_.motor_counts_per_rev * options_.gear_ratio / kTwoPi;
   const double knee_counts_per_rad = options_.knee_counts_per_rev / kTwoPi;
   auto counts = [this](double angle_rad, double per_rad, std::int32_t at_pose) {
@@ -86,14 +111,10 @@ DeviceSample EmulatedRobot::sample(std::int16_t applied_current_ma) {
     return static_cast<std::int32_t>(static_cast<std::uint32_t>(at_pose) +
                                      static_cast<std::uint32_t>(std::lround(c)));
   };
-  // Angles from the calibration pose: hip 0, each knee on its stopper (-phi_off).
-  const walker_sim::WalkerParameters& p = model_->parameters();
-  const double inner_from_pose = q.inner_knee_rad + p.leg(walker_sim::Leg::kInner).knee_offset_rad;
-  const double outer_from_pose = q.outer_knee_rad + p.leg(walker_sim::Leg::kOuter).knee_offset_rad;
   DeviceSample d;
-  d.motor_counts = counts(q.hip_rad, hip_counts_per_rad, options_.counts_at_pose[0]);
-  d.inner_knee_counts = counts(inner_from_pose, knee_counts_per_rad, options_.counts_at_pose[1]);
-  d.outer_knee_counts = counts(outer_from_pose, knee_counts_per_rad, options_.counts_at_pose[2]);
+  d.motor_counts = counts(from_pose[0], hip_counts_per_rad, options_.counts_at_pose[0]);
+  d.inner_knee_counts = counts(from_pose[1], knee_counts_per_rad, options_.counts_at_pose[1]);
+  d.outer_knee_counts = counts(from_pose[2], knee_counts_per_rad, options_.counts_at_pose[2]);
   double measured = applied_current_ma;
   if (options_.current_noise_ma > 0.0) {
     measured += options_.current_noise_ma * normal_(rng_);

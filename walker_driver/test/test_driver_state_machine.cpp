@@ -20,8 +20,9 @@ namespace fault = protocol::fault;
 using test::Harness;
 
 constexpr Link kLinks[] = {Link::kPortClosed, Link::kAwaitingDevice, Link::kAnswering};
-constexpr Arming kArmings[] = {Arming::kOff, Arming::kOn, Arming::kOffUntilEnable,
-                               Arming::kOnUntilEnable, Arming::kEstopLatched};
+constexpr Arming kArmings[] = {
+    Arming::kOff,           Arming::kOn,           Arming::kOffUntilEnable,
+    Arming::kOnUntilEnable, Arming::kEstopLatched, Arming::kFaultLatched};
 
 SafetyState at(Link link, Arming arming) { return SafetyState{link, arming}; }
 
@@ -239,8 +240,8 @@ TEST(SafetyStateMachine, AnAmplifierOffByItselfTurnsTheTorqueOffUnlessAnEnableIs
 
 TEST(SafetyStateMachine, TheReachableStatesKeepTheInvariants) {
   const std::vector<SafetyState> states = reachableStates();
-  // Every arming but the torque without an answering device: 3 + 3 + 5.
-  EXPECT_EQ(states.size(), 11u);
+  // Every arming but the torque without an answering device: 3 + 3 + 6.
+  EXPECT_EQ(states.size(), 14u);
   for (const SafetyState& s : states) {
     if (torqueWanted(s.arming)) {
       EXPECT_EQ(s.link, Link::kAnswering) << armingName(s.arming);
@@ -262,6 +263,48 @@ TEST(SafetyStateMachine, ARefusedEventChangesNothingAndEveryEventSaysWhy) {
   }
   EXPECT_EQ(names.size(), static_cast<std::size_t>(kSafetyEventCount));
   EXPECT_EQ(names.count("?"), 0u);
+}
+
+// ---------------------------------------------------------------- implausible readings
+
+TEST(SafetyStateMachine, AnImplausibleReadingLatchesTheFaultFromEveryStateButTheEstop) {
+  for (Link l : kLinks) {
+    for (Arming a : kArmings) {
+      const SafetyState n = after(at(l, a), SafetyEvent::kImplausibleReading);
+      EXPECT_TRUE(transition(at(l, a), SafetyEvent::kImplausibleReading).accepted);
+      EXPECT_EQ(n,
+                at(l, a == Arming::kEstopLatched ? Arming::kEstopLatched : Arming::kFaultLatched))
+          << armingName(a);
+    }
+  }
+  const SafetyState fault = at(Link::kAnswering, Arming::kFaultLatched);
+  EXPECT_FALSE(torqueWanted(fault.arming));
+  EXPECT_TRUE(enableRequired(fault.arming));  // auto_enable waits for the operator
+  EXPECT_EQ(driverStateOf(fault, status::kEnabled, 0), DriverState::kFault);
+  EXPECT_EQ(driverStateOf(fault, 0, 0), DriverState::kFault);
+  EXPECT_EQ(driverStateOf(fault, status::kEstop, 0), DriverState::kEstop);  // the e-stop first
+  EXPECT_EQ(driverStateOf(at(Link::kAwaitingDevice, Arming::kFaultLatched), 0, 0),
+            DriverState::kDisconnected);
+}
+
+TEST(SafetyStateMachine, TheReadingsFaultClearsByTheOperatorsEnableOnly) {
+  const SafetyState fault = at(Link::kAnswering, Arming::kFaultLatched);
+  // Nothing the device or the link does, and no ~disable, clears it.
+  for (SafetyEvent e :
+       {SafetyEvent::kStateFrame, SafetyEvent::kDeviceTimeout, SafetyEvent::kPortOpened,
+        SafetyEvent::kPortClosed, SafetyEvent::kEnableAccepted, SafetyEvent::kEnableRefused,
+        SafetyEvent::kDeviceFault, SafetyEvent::kDeviceEstop, SafetyEvent::kAmplifierOff,
+        SafetyEvent::kDisableRequested, SafetyEvent::kEstopReset}) {
+    EXPECT_EQ(after(fault, e).arming, Arming::kFaultLatched) << eventName(e);
+  }
+  EXPECT_TRUE(refused(fault, SafetyEvent::kEnableAccepted, "before the implausible reading"));
+  EXPECT_TRUE(refused(at(Link::kAwaitingDevice, Arming::kFaultLatched),
+                      SafetyEvent::kEnableRequested, "not connected"));
+  const SafetyTransition enable = transition(fault, SafetyEvent::kEnableRequested);
+  EXPECT_EQ(enable.next, at(Link::kAnswering, Arming::kOff));
+  EXPECT_STREQ(enable.reason, "the operator's enable clears the implausible reading's fault");
+  EXPECT_EQ(after(enable.next, SafetyEvent::kEnableAccepted).arming, Arming::kOn);
+  EXPECT_EQ(after(fault, SafetyEvent::kEstop).arming, Arming::kEstopLatched);
 }
 
 TEST(SafetyStateMachine, TheUsersStateFromTheHostsStateAndTheDevicesReport) {
@@ -375,6 +418,33 @@ TEST(DriverDiagnostics, EstopAndFaultAreErrorsThatSayTheWayOut) {
   EXPECT_EQ(f.level, diagnostics::DiagnosticLevel::kError);
   EXPECT_EQ(f.message,
             "device fault (command_timeout, amplifier_alarm): torque zero; ~enable clears it");
+}
+
+TEST(DriverDiagnostics, AnImplausibleReadingsFaultNamesTheReadingAndTheWayOut) {
+  const diagnostics::SafetySummaryContext context;
+  DriverSnapshot s = snapshotIn(DriverState::kFault);
+  s.reading_fault = true;
+  s.latched_reading.kind = ReadingFault::kCurrent;
+  s.latched_reading.current_name = "measured";
+  s.latched_reading.current_ma = 32767;
+  s.latched_reading.max_current_ma = 3300;
+  const diagnostics::DiagnosticSummary f = diagnostics::safetySummary(s, context);
+  EXPECT_EQ(f.level, diagnostics::DiagnosticLevel::kError);
+  EXPECT_EQ(f.message,
+            "fault: implausible reading: motor current 32767 mA (measured) is beyond +-3300 mA "
+            "(max_motor_current); torque zero; ~enable clears it once the readings are plausible");
+  s.device_faults = fault::kMotorEncoder;
+  EXPECT_NE(diagnostics::safetySummary(s, context).message.find("; device faults: motor_encoder"),
+            std::string::npos);
+  // The WARN of the period: only when frames were judged implausible in it.
+  DriverCounters before;
+  EXPECT_TRUE(diagnostics::readingWarnings(s, before).empty());
+  s.counters.implausible_angles = 2;
+  s.last_implausible = s.latched_reading;
+  EXPECT_EQ(diagnostics::readingWarnings(s, before),
+            std::vector<std::string>{"implausible readings (latest: motor current 32767 mA "
+                                     "(measured) is beyond +-3300 mA (max_motor_current))"});
+  EXPECT_TRUE(diagnostics::readingWarnings(s, s.counters).empty());
 }
 
 TEST(DriverDiagnostics, EnabledWarnsWithoutAFreshCommand) {

@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
 #include <random>
+#include <sstream>
 
+#include "walker_control/knee_stoppers.h"
 #include "walker_control/self_excitation_law.h"
 #include "walker_driver/device_logic.h"
 #include "walker_driver/driver_core.h"
@@ -39,6 +42,7 @@ struct ChainResult {
   std::uint64_t device_rejected = 0;
   DriverState final_state = DriverState::kDisconnected;
   std::uint64_t command_timeouts = 0;
+  std::uint64_t implausible_readings = 0;  // State frames the driver judged implausible
 };
 
 walker_sim::WalkerParameters chainWalker(const ChainOptions& o) {
@@ -57,9 +61,20 @@ EmulatedRobotOptions chainRobotOptions(const ChainOptions& o) {
   return ro;
 }
 
-DriverConfig chainDriverConfig(const walker_sim::WalkerParameters& p) {
+// The driver's plausibility limits: the URDF's joint limits, as the node reads them.
+walker_control::JointPlausibility urdfPlausibility(const std::string& urdf_file) {
+  std::ifstream in(std::string(WALKER_URDF_DIR) + "/" + urdf_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  walker_control::WalkerJointLimits limits;
+  EXPECT_EQ(walker_control::jointLimitsFromUrdf(text.str(), &limits), "") << urdf_file;
+  return walker_control::JointPlausibility(limits, walker_control::PlausibilityMargins{});
+}
+
+DriverConfig chainDriverConfig(const walker_sim::WalkerParameters& p, const ChainOptions& o) {
   DriverConfig dc;
   dc.auto_enable = true;
+  dc.plausibility = urdfPlausibility(o.urdf);
   dc.calibration.pose_rad = {{0.0, -p.leg(walker_sim::Leg::kInner).knee_offset_rad,
                               -p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
   return dc;
@@ -87,7 +102,7 @@ class Chain {
       : o_(o),
         p_(chainWalker(o)),
         robot_(p_, chainRobotOptions(o)),
-        dc_(chainDriverConfig(p_)),
+        dc_(chainDriverConfig(p_, o)),
         driver_(dc_),
         law_(chainLawConfig(o)),
         phase_(chainPhaseConfig(dc_)) {}
@@ -105,6 +120,9 @@ class Chain {
     r_.device_rejected = device_.rxStats().rejected();
     r_.final_state = driver_.state();
     r_.command_timeouts = driver_.counters().command_timeouts;
+    const DriverCounters& c = driver_.counters();
+    r_.implausible_readings = c.implausible_count_jumps + c.implausible_angles +
+                              c.implausible_rates + c.implausible_currents;
     return r_;
   }
 
@@ -143,7 +161,7 @@ class Chain {
   bool deviceToHost(double t, JointSample* js) {
     const std::uint32_t us = static_cast<std::uint32_t>(t * 1e6);
     const std::size_t n =
-        device_.makeState(us, robot_.sample(device_.appliedCurrentMa()), buf_, sizeof(buf_));
+        device_.makeState(us, robot_.sample(device_.appliedCurrentMa(), t), buf_, sizeof(buf_));
     corrupt(buf_, n);
     bool got = false;
     driver_.onBytes(buf_, n, t, [&](const JointSample& s) {
@@ -225,6 +243,46 @@ TEST(EmulatedRobot, TheModelGetsTheRotorThroughTheGear) {
                    0.5 * 144.0 * 2e-5);
 }
 
+// ~reset carries the walker back (reset_duration): its encoders move to the start's counts at
+// rates the driver accepts, where a reset at once makes a count jump (a broken encoder's fault).
+TEST(EmulatedRobot, AResetCarriesTheWalkerBackWithoutACountJump) {
+  const walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker_uniform.urdf");
+  const walker_control::JointPlausibility check = urdfPlausibility("walker_uniform.urdf");
+  EmulatedRobot robot(p, EmulatedRobotOptions());
+  const DeviceSample start = robot.sample(0, 0.0);
+  robot.advanceTo(2.0, 0);  // unpowered: it falls and lies there
+  ASSERT_TRUE(robot.fallen());
+  const double rad_per_count[3] = {2 * protocol::kPi / 1e5, 2 * protocol::kPi / 4000,
+                                   2 * protocol::kPi / 4000};
+  auto jump = [&](const DeviceSample& a, const DeviceSample& b, double dt_s) {
+    const std::int32_t d[3] = {b.motor_counts - a.motor_counts,
+                               b.inner_knee_counts - a.inner_knee_counts,
+                               b.outer_knee_counts - a.outer_knee_counts};
+    walker_control::PlausibilityFinding f;
+    for (int j = 0; j < 3 && !f.found(); ++j) f = check.step(j, d[j] * rad_per_count[j], dt_s);
+    return f;
+  };
+  DeviceSample previous = robot.sample(0, 2.0);
+  EXPECT_TRUE(jump(previous, start, 0.001).found()) << "a reset at once is a count jump";
+  robot.carryBack(2.0, 0.5);
+  for (int i = 1; i <= 600; ++i) {
+    const double t = 2.0 + i * 0.001;
+    robot.advanceTo(t, 0);  // nothing integrates while carried
+    const DeviceSample now = robot.sample(0, t);
+    const walker_control::PlausibilityFinding f = jump(previous, now, 0.001);
+    ASSERT_FALSE(f.found()) << "at " << t << " s: " << walker_control::describe(f);
+    previous = now;
+    if (i == 500) {  // the carry's end: the start's pose, from which it walks on
+      EXPECT_FALSE(robot.carrying(t));
+      EXPECT_EQ(now.motor_counts, start.motor_counts);
+      EXPECT_EQ(now.inner_knee_counts, start.inner_knee_counts);
+      EXPECT_EQ(now.outer_knee_counts, start.outer_knee_counts);
+    }
+  }
+  EXPECT_NE(previous.motor_counts, start.motor_counts);
+}
+
 TEST(EmulationChain, TheDriverReadsTheEmulatedJointsToACount) {
   const walker_sim::WalkerParameters p =
       walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker.urdf");
@@ -233,7 +291,7 @@ TEST(EmulationChain, TheDriverReadsTheEmulatedJointsToACount) {
   dc.calibration.pose_rad = {{0.0, -p.leg(walker_sim::Leg::kInner).knee_offset_rad,
                               -p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
   DriverCore driver(dc);
-  const DeviceSample s = robot.sample(0);
+  const DeviceSample s = robot.sample(0, 0.0);
   const walker_control::JointAngles q =
       walker_sim::jointAngles(robot.model(), robot.state().stance, robot.state().theta_rad);
   EXPECT_NEAR(driver.jointAngle(kHip, s.motor_counts), q.hip_rad, 2 * 3.1416 / 1e5);
@@ -251,6 +309,7 @@ TEST(EmulationChain, TheUniformModelWalksThroughTheDriver) {
   EXPECT_GE(r.heel_strikes, 20);
   EXPECT_EQ(r.host_rejected, 0u);
   EXPECT_EQ(r.final_state, DriverState::kEnabled);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
 }
 
 TEST(EmulationChain, OnePercentCorruptedBytesAreDroppedAndTheWalkGoesOn) {
@@ -261,6 +320,7 @@ TEST(EmulationChain, OnePercentCorruptedBytesAreDroppedAndTheWalkGoesOn) {
   EXPECT_GE(r.heel_strikes, 20);
   EXPECT_GT(r.host_rejected, 100u);
   EXPECT_GT(r.device_rejected, 10u);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
 }
 
 TEST(EmulationChain, Section5RobotWalksAtK3) {
@@ -276,6 +336,7 @@ TEST(EmulationChain, Section5RobotWalksAtK3) {
   const ChainResult r = runChain(o);
   EXPECT_FALSE(r.fell);
   EXPECT_GE(r.heel_strikes, 40);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
 }
 
 TEST(EmulationChain, Section5RobotFallsAtK7) {
@@ -287,6 +348,7 @@ TEST(EmulationChain, Section5RobotFallsAtK7) {
   const ChainResult r = runChain(o);
   EXPECT_TRUE(r.fell);
   EXPECT_LT(r.heel_strikes, 20);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
 }
 
 TEST(EmulationChain, ASilentControllerMeansZeroCurrentWithin20Ms) {

@@ -1,7 +1,10 @@
 // The host side of the walker's servo link without ROS: the safety state machine (its states,
 // events and transitions: driver_state.h), the torque path (validation, limit, rate limit,
 // timeout, conversion to motor current), the joint conversion (counts to radians with the gear,
-// the encoder resolutions and the calibration, velocities by a filtered difference),
+// the encoder resolutions and the calibration, velocities by a filtered difference), the
+// plausibility of every State frame before the torque path (an encoder count jump, an angle or a
+// rate the joint cannot have: walker_control/joint_plausibility.h with the URDF's limits; a motor
+// current beyond the amplifier's range: a fault, torque zero in that same sample),
 // Enable/Disable with re-sending, heartbeats, and the link statistics (decoder counters, late
 // frames, round-trip latency from last_command_seq). The diagnostics' texts and levels are pure
 // functions of a DriverSnapshot (driver_diagnostics.h).
@@ -21,6 +24,8 @@
 #include <cstdint>
 #include <string>
 #include <utility>
+
+#include <walker_control/joint_plausibility.h>
 
 #include "walker_driver/driver_state.h"
 #include "walker_driver/latency_window.h"
@@ -59,12 +64,16 @@ constexpr double kRateLimitMaxIntervalS = 0.001;
 constexpr double kDefaultRejectTorqueNm = 50.0;
 // Cut-off of the first-order filter on the velocity difference quotient.
 constexpr double kDefaultVelocityCutoffHz = 50.0;
+// A measured or applied motor current beyond this is no current the amplifier gives (its peak is
+// 3000 mA; + 10 % for the measurement's noise and overshoot): a fault.
+constexpr int kDefaultMaxMotorCurrentMa = 3300;
 // A State frame that arrives more than this many nominal periods after the previous one is
 // counted as late.
 constexpr double kLateFrameFactor = 2.0;
 
 // Joint order in arrays: hip, inner_knee, outer_knee (docs/conventions.md).
 enum JointIndex : int { kHip = 0, kInnerKnee = 1, kOuterKnee = 2, kJointCount = 3 };
+static_assert(kJointCount == walker_control::kWalkerJointCount, "the same joints, in order");
 const char* jointName(int joint);
 
 // The calibration: the counts read in the calibration pose and that pose's joint angles.
@@ -97,6 +106,14 @@ struct DriverConfig {
   // its release only an explicit enable brings torque back). It also clears a command_timeout
   // fault (the device's watchdog: a link hiccup whose cause is gone), never another fault.
   bool auto_enable = false;
+  // Every State frame is judged before the torque path: a count change beyond what a joint can
+  // move between two frames, an angle outside the URDF's range + margin, a rate beyond the URDF's
+  // velocity limit x factor (this check's limits and margins; the default has no limits: then
+  // only the currents are judged), a measured or applied current beyond max_motor_current_ma.
+  // Any of them latches a fault (Arming::kFaultLatched): torque zero at once, Disable sent,
+  // until an ~enable with plausible readings.
+  walker_control::JointPlausibility plausibility;
+  int max_motor_current_ma = kDefaultMaxMotorCurrentMa;  // [1, 32767]
 
   // Empty when valid, else one line naming the first bad field and its allowed range.
   std::string validate() const;
@@ -111,6 +128,24 @@ struct JointSample {
   double hip_effort_nm = 0.0;                        // from the measured motor current
   double applied_torque_nm = 0.0;                    // from the current the device applies now
 };
+
+// What made a State frame implausible: the first finding in the order count jumps, angles, rates
+// (each hip, inner_knee, outer_knee), then the measured and the applied current.
+enum class ReadingFault : std::uint8_t { kNone, kCountJump, kAngle, kRate, kCurrent };
+
+struct ReadingFinding {
+  ReadingFault kind = ReadingFault::kNone;
+  walker_control::PlausibilityFinding joint;  // kCountJump (its kStep), kAngle, kRate
+  std::int32_t count_change = 0;              // kCountJump: counts between the two frames
+  const char* current_name = "";              // kCurrent: "measured" or "applied"
+  std::int32_t current_ma = 0;
+  std::int32_t max_current_ma = 0;
+  bool found() const { return kind != ReadingFault::kNone; }
+};
+
+// One line naming the joint (or the current), the value and the bound: "hip encoder jumped
+// -2147483648 counts: hip moved -134947 rad in 1 ms, beyond +-0.115 rad (...)"; "" for none.
+std::string describeReading(const ReadingFinding& finding);
 
 struct DriverCounters {
   std::uint64_t state_frames = 0;
@@ -129,6 +164,12 @@ struct DriverCounters {
   std::uint64_t disable_attempts = 0;  // Disable frames sent
   std::uint64_t enables_rejected = 0;  // Ack result != accepted, or no Ack
   std::uint64_t device_faults = 0;     // episodes: a fault appeared
+  // State frames judged implausible, by the first finding's kind (each also latches the fault).
+  std::uint64_t implausible_count_jumps = 0;
+  std::uint64_t implausible_angles = 0;
+  std::uint64_t implausible_rates = 0;
+  std::uint64_t implausible_currents = 0;
+  std::uint64_t reading_faults = 0;  // episodes: an implausible reading latched the fault
   std::uint64_t torque_frames_sent = 0;
   std::uint64_t heartbeats_sent = 0;
   std::uint64_t bytes_sent = 0;
@@ -143,9 +184,13 @@ struct DriverSnapshot {
   bool device_alive = false;
   bool want_enabled = false;
   bool host_estop = false;
-  bool enable_required = false;  // after an e-stop (or ~disable): only an enable restores torque
-  bool have_command = false;     // a command arrived since the start
-  bool command_fresh = false;    // the newest command is younger than the timeout
+  bool enable_required = false;     // after an e-stop (or ~disable): only an enable restores torque
+  bool reading_fault = false;       // an implausible reading latched the fault (Arming)
+  bool readings_plausible = true;   // the latest State frame's
+  ReadingFinding latched_reading;   // the finding that latched the fault last
+  ReadingFinding last_implausible;  // the latest implausible finding
+  bool have_command = false;        // a command arrived since the start
+  bool command_fresh = false;       // the newest command is younger than the timeout
   bool request_pending = false;
   std::uint16_t device_status = 0;
   std::uint16_t device_faults = 0;
@@ -252,6 +297,12 @@ class DriverCore {
   void applyDeviceReport(const protocol::StateFrame& s, double now_s);
   void measureRoundTrip(const protocol::StateFrame& s, double now_s);
   void updateJoints(const protocol::StateFrame& s, double dt_s, double now_s);
+  // The latest sample and currents against the limits (the counts' change since `previous`,
+  // dt_s before, when there was one: with_previous); then the fault on a finding.
+  ReadingFinding judgeReadings(bool with_previous,
+                               const std::array<std::int32_t, kJointCount>& previous,
+                               double dt_s) const;
+  void onReadings(const ReadingFinding& finding);
   void handleAck(const protocol::Ack& a);
   // The one place safety_ changes: transition() of the state and the event (safety_reason_
   // keeps the reason of the last change). Returns whether the event was accepted.
@@ -300,6 +351,9 @@ class DriverCore {
   bool have_sample_ = false;
   JointSample sample_;
   std::array<std::int32_t, kJointCount> raw_counts_{{0, 0, 0}};
+  bool readings_plausible_ = true;  // the latest State frame's
+  ReadingFinding latched_reading_;
+  ReadingFinding last_implausible_;
   bool have_last_cmd_seq_ = false;
   std::uint16_t last_seen_cmd_seq_ = 0;
 

@@ -36,6 +36,10 @@ DiagnosticSummary safetySummary(const DriverSnapshot& s, const SafetySummaryCont
 std::vector<std::string> commandRejectionWarnings(const DriverCounters& now,
                                                   const DriverCounters& previous);
 
+// The WARN text for State frames judged implausible since the previous report (counts, angles,
+// rates, currents: each also latches the fault), with the latest; empty when none were.
+std::vector<std::string> readingWarnings(const DriverSnapshot& now, const DriverCounters& previous);
+
 // Accepted frames among those the device sent since the previous report, in percent (0 when it
 // sent none).
 double linkQualityPercent(const protocol::DecoderStats& now,

@@ -22,10 +22,17 @@
 //   on until enable  --EnableRefused, DeviceFault, link lost--> off until enable
 //   all but e-stop latched --DisableRequested--> off until enable (the operator's ~disable)
 //   off, on          --DeviceEstop-->    off / on until enable (the device's e-stop circuit)
+//   all but e-stop latched --ImplausibleReading--> fault latched (a State frame the joints or the
+//                                         amplifier cannot produce: DriverCore's plausibility
+//                                         checks; the e-stop latched stays)
+//   fault latched    --EnableRequested--> off             (the operator's ~enable clears it;
+//                                         DriverCore refuses it while the readings are still
+//                                         implausible)
 //   any              --Estop-->          e-stop latched   (the host's ~estop)
 //   e-stop latched   --EstopReset-->     off until enable (~reset_estop: torque needs ~enable)
 //   off/on until enable --EnableRequested--> off / on    (the operator's ~enable; refused while
 //                                         the e-stop is latched or the device does not answer)
+//   fault latched    --DisableRequested, link lost, device events--> fault latched
 //   off until enable --EnableAccepted--> ignored (an Enable sent before the e-stop or ~disable:
 //                                         torque needs a new ~enable; DriverCore also ends a
 //                                         pending Enable when the device's e-stop opens, and
@@ -33,8 +40,8 @@
 //   Every other (event, state) pair leaves the state as it is. transition() says why, with
 //   accepted = false for the refused and the ignored ones (an enable while the e-stop is
 //   latched or without a device, a reset without an e-stop, an EnableAccepted while the e-stop
-//   is latched or while off until enable, AmplifierOff while an enable is required, a device
-//   timeout or a State frame the link does not expect).
+//   or the fault is latched or while off until enable, AmplifierOff while an enable is required,
+//   a device timeout or a State frame the link does not expect).
 #pragma once
 
 #include <cstdint>
@@ -48,7 +55,8 @@ enum class DriverState : std::uint8_t {
   kDisconnected,       // port closed, or no valid State frame within the device timeout
   kConnectedDisabled,  // device answers; amplifier off (torque zero)
   kEnabled,            // device enabled on the host's request; commands applied
-  kFault,              // the device reports a latched fault (torque zero until an Enable)
+  kFault,              // the device reports a latched fault, or the host latched one on an
+                       // implausible reading (torque zero until an Enable)
   kEstop,              // host e-stop latched (reset_estop) or the device's e-stop circuit open
 };
 const char* stateName(DriverState state);
@@ -65,6 +73,7 @@ enum class Arming : std::uint8_t {
   kOffUntilEnable,  // after ~disable or an e-stop: torque only after the operator's ~enable
   kOnUntilEnable,   // on, and still marked "enable required" (see the table above)
   kEstopLatched,    // the host's ~estop: Enable refused until ~reset_estop
+  kFaultLatched,    // an implausible reading (a broken encoder or amplifier): off until ~enable
 };
 
 struct SafetyState {
@@ -88,8 +97,10 @@ enum class SafetyEvent : std::uint8_t {
   kDeviceFault,       // the State reports a fault or the e-stop, and no request is pending
   kDeviceEstop,       // the State reports the device's e-stop circuit open
   kAmplifierOff,      // the State shows the amplifier off after one showing it on
+  // A State frame's counts or currents the robot cannot produce (DriverCore's plausibility).
+  kImplausibleReading,
 };
-constexpr int kSafetyEventCount = static_cast<int>(SafetyEvent::kAmplifierOff) + 1;
+constexpr int kSafetyEventCount = static_cast<int>(SafetyEvent::kImplausibleReading) + 1;
 
 struct SafetyTransition {
   SafetyState next;
@@ -108,7 +119,7 @@ inline bool torqueWanted(Arming arming) {
 // required").
 inline bool enableRequired(Arming arming) {
   return arming == Arming::kOffUntilEnable || arming == Arming::kOnUntilEnable ||
-         arming == Arming::kEstopLatched;
+         arming == Arming::kEstopLatched || arming == Arming::kFaultLatched;
 }
 // The state the user sees: the host's state and the device's latest report (protocol.h's
 // status and fault bits). Inline: poll() asks it every cycle.
@@ -121,7 +132,8 @@ inline DriverState driverStateOf(const SafetyState& state, std::uint16_t device_
   if (state.arming == Arming::kEstopLatched || (device_status & status::kEstop)) {
     return DriverState::kEstop;
   }
-  if (device_faults != 0 || (device_status & status::kFault)) {
+  if (state.arming == Arming::kFaultLatched || device_faults != 0 ||
+      (device_status & status::kFault)) {
     return DriverState::kFault;
   }
   if ((device_status & status::kEnabled) && torqueWanted(state.arming)) {

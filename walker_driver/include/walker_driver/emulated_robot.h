@@ -54,12 +54,19 @@ class EmulatedRobot {
   EmulatedRobot(const walker_sim::WalkerParameters& parameters,
                 const EmulatedRobotOptions& options);
 
-  // Back to the initial state, at simulated time t_s.
+  // Back to the initial state, at simulated time t_s (the encoders jump there).
   void reset(double t_s);
+  // Back to the initial state, carried there over carry_s from t_s as a person puts the robot
+  // back: until t_s + carry_s the encoders read the joints moving linearly from where they are to
+  // the start's angles, and advanceTo() integrates nothing (the start is the state at
+  // t_s + carry_s). carry_s <= 0: reset(t_s).
+  void carryBack(double t_s, double carry_s);
+  bool carrying(double t_s) const { return t_s < carry_end_s_; }
   // Integrates to t_s (simulated time, from the start) with the torque of this current held.
   void advanceTo(double t_s, std::int16_t applied_current_ma);
-  // The encoder counts and the measured current the device reads now.
-  DeviceSample sample(std::int16_t applied_current_ma);
+  // The encoder counts and the measured current the device reads at t_s (during a carry, the
+  // carried pose; else the state's).
+  DeviceSample sample(std::int16_t applied_current_ma, double t_s);
 
   // The hip torque (N m, URDF `hip` sense) a current produces: Kt, the motor's peak, the gear.
   double hipTorqueForCurrent(std::int16_t current_ma) const;
@@ -76,7 +83,14 @@ class EmulatedRobot {
   EmulatedRobotOptions options_;
   std::unique_ptr<walker_sim::WalkerModel> model_;
   std::unique_ptr<walker_sim::Simulator> sim_;
+  // The joint angles from the calibration pose (hip, inner_knee, outer_knee) of the state.
+  std::array<double, 3> anglesFromPose() const;
+
   walker_sim::HeldTorque held_;
+  // carryBack(): from these angles at carry_start_s_ to the start's at carry_end_s_.
+  std::array<double, 3> carry_from_{};
+  double carry_start_s_ = 0.0;
+  double carry_end_s_ = -1.0;
   std::mt19937 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

@@ -48,7 +48,7 @@ void DriverNode::diagnoseSafety(diagnostic_updater::DiagnosticStatusWrapper& st)
   }
   const SourceReport source = sourceReport();
   summarizeSafety(d.snap, st);
-  warnOfRejections(d.snap.counters, source, st);
+  warnOfRejections(d.snap, source, st);
   addSafetyValues(d.snap, source, st);
 }
 
@@ -65,10 +65,14 @@ void DriverNode::summarizeSafety(const DriverSnapshot& s,
 }
 
 // WARN for what was rejected in the period, and for a second publisher.
-void DriverNode::warnOfRejections(const DriverCounters& c, const SourceReport& r,
+void DriverNode::warnOfRejections(const DriverSnapshot& s, const SourceReport& r,
                                   diagnostic_updater::DiagnosticStatusWrapper& st) {
   using diagnostic_msgs::DiagnosticStatus;
+  const DriverCounters& c = s.counters;
   for (const std::string& warning : diagnostics::commandRejectionWarnings(c, last_counters_)) {
+    st.mergeSummary(DiagnosticStatus::WARN, warning);
+  }
+  for (const std::string& warning : diagnostics::readingWarnings(s, last_counters_)) {
     st.mergeSummary(DiagnosticStatus::WARN, warning);
   }
   last_counters_ = c;
@@ -116,6 +120,19 @@ void DriverNode::addSafetyValues(const DriverSnapshot& s, const SourceReport& r,
   st.add("current applied by the device (mA)", s.applied_current_ma);
   st.add("current measured (mA)", s.measured_current_ma);
   st.add("device faults seen", c.device_faults);
+  st.add("fault latched: implausible reading", s.reading_fault);
+  st.add("latched reading",
+         s.reading_fault ? describeReading(s.latched_reading) : std::string("none"));
+  st.add("readings plausible now", s.readings_plausible);
+  st.add("implausible readings: count jump", c.implausible_count_jumps);
+  st.add("implausible readings: angle out of range", c.implausible_angles);
+  st.add("implausible readings: rate beyond limit", c.implausible_rates);
+  st.add("implausible readings: current beyond range", c.implausible_currents);
+  st.add("reading faults latched", c.reading_faults);
+  st.add("last implausible reading",
+         s.last_implausible.found() ? describeReading(s.last_implausible) : std::string("none"));
+  st.add("joint limits", options_.core.plausibility.describeLimits());
+  st.add("max motor current (mA)", options_.core.max_motor_current_ma);
   st.add("enable frames sent", c.enable_attempts);
   st.add("disable frames sent", c.disable_attempts);
   st.add("enables refused", c.enables_rejected);

@@ -92,7 +92,7 @@ void DriverNode::publishJoints(const JointSample& s, const ros::Time& stamp) {
 
 void DriverNode::ioLoop() {
   std::vector<std::uint8_t> tx(DriverCore::kPollBufferSize);
-  Reported last{core_.state(), 0};
+  Reported last{core_.state(), 0, 0};
   while (running_) {
     double now = steadyNow();
     openPortIfDue(now);
@@ -179,6 +179,17 @@ void DriverNode::reportChanges(Reported* last) {
     force_diagnostics_ = true;
   }
   const DriverState state = core_.state();
+  if (core_.counters().reading_faults != last->reading_faults) {
+    // One line for the fault and the transition it made.
+    last->reading_faults = core_.counters().reading_faults;
+    const DriverSnapshot s = core_.snapshot(steadyNow());
+    ROS_ERROR(
+        "walker_driver: %s -> fault: implausible reading: %s; torque zero, Disable sent; "
+        "~enable clears it once the readings are plausible",
+        stateName(last->state), describeReading(s.latched_reading).c_str());
+    last->state = state;
+    force_diagnostics_ = true;
+  }
   if (state != last->state) {
     logTransition(last->state, state);
     last->state = state;

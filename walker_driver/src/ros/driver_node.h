@@ -55,6 +55,8 @@ struct NodeOptions {
   // The caller ids obeyed on walker/hip_torque; empty: every publisher (unsafe).
   std::vector<std::string> command_sources;
   walker_ros_utils::StampWindow command_stamp_window;
+  // joint_angle_margin, joint_velocity_factor: with the URDF's limits, core.plausibility.
+  walker_control::PlausibilityMargins joint_margins;
   DriverConfig core;
 };
 
@@ -84,6 +86,7 @@ class DriverNode {
   struct Reported {
     DriverState state;
     std::uint64_t command_timeouts;
+    std::uint64_t reading_faults;
   };
   struct DiagData {
     DriverSnapshot snap;
@@ -148,7 +151,7 @@ class DriverNode {
   void diagnoseSafety(diagnostic_updater::DiagnosticStatusWrapper& st);
   SourceReport sourceReport();
   void summarizeSafety(const DriverSnapshot& s, diagnostic_updater::DiagnosticStatusWrapper& st);
-  void warnOfRejections(const DriverCounters& c, const SourceReport& r,
+  void warnOfRejections(const DriverSnapshot& s, const SourceReport& r,
                         diagnostic_updater::DiagnosticStatusWrapper& st);
   void addSafetyValues(const DriverSnapshot& s, const SourceReport& r,
                        diagnostic_updater::DiagnosticStatusWrapper& st);

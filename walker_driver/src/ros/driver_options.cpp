@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <map>
+#include <sstream>
 #include <variant>
 
 #include "driver_node.h"
@@ -53,6 +54,9 @@ std::map<std::string, Binding> bindings(NodeOptions* o, std::string* description
       {"outer_knee_sign", {&c.signs[kOuterKnee]}},
       {"current_sign", {&c.current_sign}},
       {"velocity_cutoff", {&c.velocity_cutoff_hz}},
+      {"joint_angle_margin", {&o->joint_margins.angle_margin_rad}},
+      {"joint_velocity_factor", {&o->joint_margins.velocity_factor}},
+      {"max_motor_current", {&c.max_motor_current_ma}},
       {"auto_enable", {&c.auto_enable}},
       {"robot_description_param", {description_param}},
       {"calibration/hip_counts", {&cal.counts_at_pose[kHip]}},
@@ -125,24 +129,32 @@ std::vector<std::string> loadCommandSources(const ros::NodeHandle& nh, const ros
   return resolved;
 }
 
-// The calibration pose: hip 0 and the knees on their stoppers, whose angles (-phi_off) are the
-// URDF's lower limits of inner_knee and outer_knee (walker_control::kneeStoppersFromUrdf, the
-// controller's reading of them).
-void readKneeStoppers(const ros::NodeHandle& nh, const std::string& description_param,
-                      ParamChecker* p, double* pose_defaults) {
+// The URDF: the calibration pose (hip 0 and the knees on their stoppers, whose angles (-phi_off)
+// are the URDF's lower limits of inner_knee and outer_knee: walker_control::kneeStoppersFromUrdf,
+// the controller's reading of them) and the joints' ranges and velocity limits that bound the
+// readings (walker_control::jointLimitsFromUrdf, the controller's too). Without a URDF the knee
+// stoppers are 0 rad and only the currents are judged.
+void readUrdf(const ros::NodeHandle& nh, const std::string& description_param, ParamChecker* p,
+              double* pose_defaults, walker_control::WalkerJointLimits* limits, bool* have_limits) {
   double inner_stopper = 0.0;
   double outer_stopper = 0.0;
   std::string urdf;
+  *have_limits = false;
   if (nh.getParam(description_param, urdf)) {
-    const std::string why =
-        walker_control::kneeStoppersFromUrdf(urdf, &inner_stopper, &outer_stopper);
+    std::string why = walker_control::kneeStoppersFromUrdf(urdf, &inner_stopper, &outer_stopper);
+    if (why.empty()) {
+      why = walker_control::jointLimitsFromUrdf(urdf, limits);
+    }
     if (!why.empty()) {
       inner_stopper = outer_stopper = 0.0;
       p->fail(description_param, "is not a usable walker URDF: " + why);
     }
+    *have_limits = why.empty();
   } else {
-    ROS_WARN("walker_driver: %s is not set: the calibration pose takes the knee stoppers at 0 rad",
-             nh.resolveName(description_param).c_str());
+    ROS_WARN(
+        "walker_driver: %s is not set: the calibration pose takes the knee stoppers at 0 rad, "
+        "and the joints' angles, rates and count jumps go unchecked (only the motor current is)",
+        nh.resolveName(description_param).c_str());
   }
   pose_defaults[kHip] = 0.0;
   pose_defaults[kInnerKnee] = inner_stopper;
@@ -157,11 +169,16 @@ void requireSign(ParamChecker* p, const char* name, int* sign) {
 }
 
 // What is checked right after an entry is read (so the errors come in the table's order).
+struct UrdfLimits {
+  walker_control::WalkerJointLimits limits{};
+  bool valid = false;
+};
+
 std::map<std::string, std::function<void()>> checks(const ros::NodeHandle& nh,
                                                     const ros::NodeHandle& pnh, ParamChecker* p,
                                                     NodeOptions* o,
                                                     const std::string* description_param,
-                                                    double* pose_defaults) {
+                                                    double* pose_defaults, UrdfLimits* urdf) {
   DriverConfig& c = o->core;
   return {
       {"port",
@@ -190,9 +207,21 @@ std::map<std::string, std::function<void()>> checks(const ros::NodeHandle& nh,
       {"inner_knee_sign", [=, &c] { requireSign(p, "inner_knee_sign", &c.signs[kInnerKnee]); }},
       {"outer_knee_sign", [=, &c] { requireSign(p, "outer_knee_sign", &c.signs[kOuterKnee]); }},
       {"current_sign", [=, &c] { requireSign(p, "current_sign", &c.current_sign); }},
+      {"max_motor_current",
+       [=, &c] {
+         const double max_command_ma =
+             c.max_torque_nm / (c.units.torque_constant_nm_per_a * c.units.gear_ratio) * 1e3;
+         if (p->ok() && !(max_command_ma <= c.max_motor_current_ma)) {
+           std::ostringstream why;
+           why << "= " << c.max_motor_current_ma << " mA is below the " << max_command_ma
+               << " mA that " << p->resolved("max_torque") << " = " << c.max_torque_nm
+               << " N m needs (a current beyond it is a fault): raise it or lower max_torque";
+           p->fail("max_motor_current", why.str());
+         }
+       }},
       {"robot_description_param",
-       [&nh, p, description_param, pose_defaults] {
-         readKneeStoppers(nh, *description_param, p, pose_defaults);
+       [&nh, p, description_param, pose_defaults, urdf] {
+         readUrdf(nh, *description_param, p, pose_defaults, &urdf->limits, &urdf->valid);
        }},
   };
 }
@@ -203,14 +232,18 @@ bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std:
   ParamChecker p(pnh);
   std::string description_param;
   double pose_defaults[kJointCount] = {0.0, 0.0, 0.0};  // set with robot_description_param
+  UrdfLimits urdf;                                      // set with robot_description_param
   const auto targets = bindings(o, &description_param, pose_defaults);
-  const auto after_read = checks(nh, pnh, &p, o, &description_param, pose_defaults);
+  const auto after_read = checks(nh, pnh, &p, o, &description_param, pose_defaults, &urdf);
   for (const ParamSpec& spec : driverParams()) {
     readEntry(p, spec, targets.at(spec.name));
     const auto check = after_read.find(spec.name);
     if (check != after_read.end()) {
       check->second();
     }
+  }
+  if (urdf.valid) {
+    o->core.plausibility = walker_control::JointPlausibility(urdf.limits, o->joint_margins);
   }
   if (p.ok()) {
     const std::string why = o->core.validate();
@@ -223,6 +256,10 @@ bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std:
       continue;  // read by loadCommandSources (a string or a list)
     }
     ROS_WARN("walker_driver: unknown parameter %s (ignored; a typo?)", name.c_str());
+  }
+  if (p.ok()) {
+    ROS_INFO("walker_driver: joint limits %s; motor current at most %d mA",
+             o->core.plausibility.describeLimits().c_str(), o->core.max_motor_current_ma);
   }
   *error = p.errorText();
   return p.ok();

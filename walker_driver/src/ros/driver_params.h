@@ -70,11 +70,22 @@ inline const walker_ros_utils::ParamTable& driverParams() {
       integerParam("current_sign", 1, -1, 1, "1 or -1: the sense of the motor current"),
       numberParam("velocity_cutoff", kDefaultVelocityCutoffHz, 0.0, 1e4, "Hz",
                   "first-order filter on the velocity difference quotient", kOpen),
+      numberParam("joint_angle_margin", walker_control::kDefaultJointAngleMarginRad, 0.0, 0.5,
+                  "rad",
+                  "an angle this far outside the URDF's joint range, or a change between two "
+                  "State frames this much beyond the velocity limit's, is a fault"),
+      numberParam("joint_velocity_factor", walker_control::kDefaultJointVelocityFactor, 1.0, 10.0,
+                  "x the URDF's velocity limit",
+                  "a joint rate beyond the URDF's limit times this is a fault"),
+      integerParam("max_motor_current", kDefaultMaxMotorCurrentMa, 1, 32767,
+                   "mA: a measured or applied motor current beyond it is a fault (the amplifier's "
+                   "3000 mA + 10 %)"),
       booleanParam("auto_enable", false,
                    "enable by itself when a controller publishes (never after a fault other than "
                    "the watchdog's, an e-stop or ~disable)"),
       textParam("robot_description_param", "robot_description",
-                "the URDF whose knee lower limits are the calibration pose's knee angles"),
+                "the URDF: its joints' ranges and velocity limits bound the readings; its knee "
+                "lower limits are the calibration pose's knee angles"),
       integerParam("calibration/hip_counts", 0, kIntMin, kIntMax,
                    "the count read in the calibration pose (the calibrate service measures it)"),
       numberParam("calibration/hip_rad", 0.0, -3.2, 3.2, "rad", "the calibration pose's hip angle"),

@@ -5,11 +5,13 @@
 // URDF's robot in real time at a fixed step, with the hip torque held from the applied current
 // (torque constant, the motor's peak torque, the gear), quantised encoders, configurable latency
 // and noise, and fault injection (corrupt or drop bytes at a rate, stall, disconnect and come
-// back). Its ground truth goes to ~ground_truth (walker_msgs/WalkerState), ~gait_event and TF
-// (world -> base_link), filled by walker_sim's message library (walker_sim_ros_messages: the
-// simulator's own messages); the driver never uses them. The pseudo-terminal is waited on, read
-// and reopened by SerialLink (serial_link.h), the driver's own link; the parameters are read by
-// emulator_options.cpp.
+// back). ~reset and auto_reset carry the walker back
+// to its start over reset_duration (EmulatedRobot::carryBack: its encoders move, they do not
+// jump, which the driver would take for a broken encoder). Its ground truth goes to ~ground_truth
+// (walker_msgs/WalkerState), ~gait_event and TF (world -> base_link), filled by walker_sim's
+// message library (walker_sim_ros_messages: the simulator's own messages); the driver never uses
+// them. The pseudo-terminal is waited on, read and reopened by SerialLink (serial_link.h), the
+// driver's own link; the parameters are read by emulator_options.cpp.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/ros.h>
@@ -227,7 +229,8 @@ class EmulatorNode {
     // The physics up to the instant the bytes arrived, with the current applied until then.
     advancePhysics(now);
     device_.onBytes(data, n, deviceUs(now), [this, now](const protocol::Frame& f) {
-      if (held_ && device_.enabled() && f.type() == protocol::FrameType::kTorqueCommand) {
+      if (held_ && !robot_.carrying(now - t0_) && device_.enabled() &&
+          f.type() == protocol::FrameType::kTorqueCommand) {
         held_ = false;  // the operator lets go: the walk starts now
         robot_.reset(now - t0_);
         ROS_INFO("walker_emulator: enabled and commanded: the walker is released");
@@ -258,10 +261,9 @@ class EmulatorNode {
       ROS_WARN("walker_emulator: link stalled for %.2f s", options_.stall_duration_s);
     }
     if (request_reset_.exchange(false)) {
-      robot_.reset(now - t0_);
-      held_ = options_.hold_until_enabled;
-      fell_at_ = -1.0;
-      ROS_INFO("walker_emulator: reset to the initial state");
+      putBack(now, false);
+      ROS_INFO("walker_emulator: carried back to the initial state over %.2f s",
+               options_.reset_duration_s);
     }
     const int estop = request_estop_.exchange(-1);
     if (estop >= 0) {
@@ -357,6 +359,15 @@ class EmulatorNode {
     }
   }
 
+  // ~reset (after_fall: auto_reset): the walker carried back to its start over reset_duration
+  // (EmulatedRobot::carryBack: nothing integrates meanwhile); then held as hold_until_enabled
+  // says (released by a TorqueCommand after the carry), or walking from its start.
+  void putBack(double now, bool after_fall) {
+    robot_.carryBack(now - t0_, options_.reset_duration_s);
+    held_ = options_.hold_until_enabled && !(after_fall && device_.enabled());
+    fell_at_ = -1.0;
+  }
+
   // A state tick (the k-th): watchdog, physics to now, sample, send, ground truth.
   void stateTick(double now, std::uint64_t k) {
     const std::uint32_t now_us = deviceUs(now);
@@ -364,7 +375,7 @@ class EmulatorNode {
     device_.tick(now_us);
     if (link_.isOpen() && !stalled_) {
       std::uint8_t frame[2 * protocol::kMaxWireFrameSize];
-      const DeviceSample sample = robot_.sample(device_.appliedCurrentMa());
+      const DeviceSample sample = robot_.sample(device_.appliedCurrentMa(), now - t0_);
       const std::size_t n = device_.makeState(now_us, sample, frame, sizeof(frame));
       writeToHost(frame, n, now);
     }
@@ -392,9 +403,7 @@ class EmulatorNode {
                options_.auto_reset ? "; it starts again" : "; ~reset starts it again");
     }
     if (options_.auto_reset && now - fell_at_ >= options_.auto_reset_delay_s) {
-      robot_.reset(now - t0_);
-      held_ = options_.hold_until_enabled && !device_.enabled();
-      fell_at_ = -1.0;
+      putBack(now, true);
     }
   }
 

@@ -34,6 +34,7 @@ void readLinkAndWorld(ParamChecker& p, EmulatorOptions* o) {
   o->heel_strike_velocity_factor = p.number(spec("heel_strike_velocity_factor"));
   o->auto_reset = p.boolean(spec("auto_reset"));
   o->auto_reset_delay_s = p.number(spec("auto_reset_delay"));
+  o->reset_duration_s = p.number(spec("reset_duration"));
   o->hold_until_enabled = p.boolean(spec("hold_until_enabled"));
 }
 

@@ -25,6 +25,7 @@ struct EmulatorOptions {
   double heel_strike_velocity_factor = 0.0;
   bool auto_reset = false;
   double auto_reset_delay_s = 0.0;
+  double reset_duration_s = 0.0;  // ~reset and auto_reset: EmulatedRobot::carryBack over this
   // The operator holds the robot in its start pose until the amplifier is enabled and the
   // first TorqueCommand arrives, then lets go (as walker_sim's wait_for_command).
   bool hold_until_enabled = true;

@@ -37,6 +37,9 @@ inline const walker_ros_utils::ParamTable& emulatorParams() {
                   "Section 5.3's 0.94 for the robot on its floor", kOpen),
       booleanParam("auto_reset", false, "after a fall, start again by itself"),
       numberParam("auto_reset_delay", 2.0, 0.0, 60.0, "s", "auto_reset: after this long"),
+      numberParam("reset_duration", 0.5, 0.0, 10.0, "s",
+                  "~reset and auto_reset carry the walker back to its start this long (the "
+                  "encoders move, as when a person puts it back); 0: they jump (a count jump)"),
       booleanParam("hold_until_enabled", true,
                    "hold the start pose until enabled and commanded, then let go"),
       numberParam("integration_step", r.integration_step_s, 1e-5, 0.005, "s",
