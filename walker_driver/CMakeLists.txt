@@ -214,7 +214,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(tests ${PROJECT_NAME}_hil_test)
   foreach(t hil_walk hil_corrupt_bytes hil_disconnect hil_services
       hil_bad_parameters hil_controller_killed hil_section5 hil_section5_k7 hil_identified_k7
-      hil_hostile_stamp hil_second_publisher hil_estop_release)
+      hil_hostile_stamp hil_second_publisher hil_estop_release hil_encoder_fault)
     add_rostest(test/hil/${t}.test DEPENDENCIES ${PROJECT_NAME}_node walker_emulator ${PROJECT_NAME}_hil_test)
   endforeach()
 

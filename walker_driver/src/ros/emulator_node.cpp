@@ -5,7 +5,7 @@
 // URDF's robot in real time at a fixed step, with the hip torque held from the applied current
 // (torque constant, the motor's peak torque, the gear), quantised encoders, configurable latency
 // and noise, and fault injection (corrupt or drop bytes at a rate, stall, disconnect and come
-// back). ~reset and auto_reset carry the walker back
+// back, a broken motor encoder: ~set_encoder_fault). ~reset and auto_reset carry the walker back
 // to its start over reset_duration (EmulatedRobot::carryBack: its encoders move, they do not
 // jump, which the driver would take for a broken encoder). Its ground truth goes to ~ground_truth
 // (walker_msgs/WalkerState), ~gait_event and TF (world -> base_link), filled by walker_sim's
@@ -27,7 +27,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <deque>
+#include <limits>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -49,6 +51,8 @@ double steadyNow() {
 
 // A failed opening of the pseudo-terminal is tried again this much later.
 constexpr double kReopenRetryS = 0.5;
+// ~set_encoder_fault: what the broken motor encoder reads (-2^31).
+constexpr std::int32_t kBrokenEncoderCounts = std::numeric_limits<std::int32_t>::min();
 
 }  // namespace
 
@@ -138,6 +142,16 @@ class EmulatorNode {
               request_estop_ = req.data ? 1 : 0;
               res.success = true;
               res.message = req.data ? "e-stop circuit open" : "e-stop circuit closed";
+              return true;
+            }));
+    services_.push_back(
+        pnh_.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+            "set_encoder_fault",
+            [this](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+              request_encoder_fault_ = req.data ? 1 : 0;
+              res.success = true;
+              res.message = req.data ? "the motor encoder reads -2^31 counts from the next State"
+                                     : "the motor encoder reads the hip again";
               return true;
             }));
     services_.push_back(
@@ -236,6 +250,11 @@ class EmulatorNode {
         ROS_INFO("walker_emulator: enabled and commanded: the walker is released");
       }
     });
+    // The zero current the host sends on the broken encoder's first frame, timed at the device.
+    if (encoder_fault_sent_s_ >= 0.0 && encoder_fault_zero_after_s_ < 0.0 &&
+        device_.appliedCurrentMa() == 0) {
+      encoder_fault_zero_after_s_ = now - encoder_fault_sent_s_;
+    }
     std::uint8_t acks[DeviceLogic::kAckQueue * protocol::kMaxWireFrameSize + 1];
     const std::size_t k = device_.takeAcks(acks, sizeof(acks));
     if (k > 0) {
@@ -264,6 +283,18 @@ class EmulatorNode {
       putBack(now, false);
       ROS_INFO("walker_emulator: carried back to the initial state over %.2f s",
                options_.reset_duration_s);
+    }
+    const int encoder_fault = request_encoder_fault_.exchange(-1);
+    if (encoder_fault >= 0) {
+      encoder_fault_ = encoder_fault == 1;
+      encoder_fault_flag_ = encoder_fault_;
+      if (encoder_fault_) {
+        encoder_fault_sent_s_ = -1.0;  // timed from its first State frame
+        encoder_fault_zero_after_s_ = -1.0;
+        encoder_fault_frames_with_current_ = 0;
+      }
+      ROS_WARN("walker_emulator: the motor encoder %s",
+               encoder_fault_ ? "is broken: it reads -2^31 counts" : "reads the hip again");
     }
     const int estop = request_estop_.exchange(-1);
     if (estop >= 0) {
@@ -375,9 +406,13 @@ class EmulatorNode {
     device_.tick(now_us);
     if (link_.isOpen() && !stalled_) {
       std::uint8_t frame[2 * protocol::kMaxWireFrameSize];
-      const DeviceSample sample = robot_.sample(device_.appliedCurrentMa(), now - t0_);
+      DeviceSample sample = robot_.sample(device_.appliedCurrentMa(), now - t0_);
+      if (encoder_fault_) {
+        sample.motor_counts = kBrokenEncoderCounts;
+      }
       const std::size_t n = device_.makeState(now_us, sample, frame, sizeof(frame));
       writeToHost(frame, n, now);
+      trackEncoderFault(now);
     }
     if (k % static_cast<std::uint64_t>(options_.ground_truth_decimation) == 0) {
       publishTruth();
@@ -388,6 +423,20 @@ class EmulatorNode {
     }
     checkFall(now);
     held_flag_ = held_;
+  }
+
+  // The broken encoder's first frame (time, the current then) and the frames after it that
+  // still carry a current: the driver must zero it before the next one.
+  void trackEncoderFault(double now) {
+    if (!encoder_fault_) {
+      return;
+    }
+    if (encoder_fault_sent_s_ < 0.0) {
+      encoder_fault_sent_s_ = now;
+      encoder_fault_current_ma_ = device_.appliedCurrentMa();
+    } else if (encoder_fault_zero_after_s_ < 0.0 && device_.appliedCurrentMa() != 0) {
+      ++encoder_fault_frames_with_current_;
+    }
   }
 
   void checkFall(double now) {
@@ -448,6 +497,8 @@ class EmulatorNode {
       st.summary(DiagnosticStatus::WARN, "link stalled (fault injection)");
     } else if (!host_active) {
       st.summary(DiagnosticStatus::WARN, "no host frames");
+    } else if (encoder_fault_flag_) {
+      st.summary(DiagnosticStatus::WARN, "the motor encoder reads -2^31 (fault injection)");
     } else if (held_flag_) {
       st.summary(DiagnosticStatus::OK, "holding the walker until enabled and commanded");
     } else {
@@ -464,6 +515,13 @@ class EmulatorNode {
     st.add("bytes not sent (host not reading)", bytes_unsent_.load());
     st.add("disconnects (injected)", disconnects_.load());
     st.add("stalls (injected)", stalls_.load());
+    st.add("encoder fault (injected)", encoder_fault_flag_.load());
+    st.add("encoder fault: current at its first frame (mA)", encoder_fault_current_ma_.load());
+    st.add(
+        "encoder fault: zero current received after (ms)",
+        encoder_fault_zero_after_s_.load() < 0.0 ? -1.0 : encoder_fault_zero_after_s_.load() * 1e3);
+    st.add("encoder fault: frames after it with a current",
+           encoder_fault_frames_with_current_.load());
   }
 
   ros::NodeHandle nh_;
@@ -485,11 +543,20 @@ class EmulatorNode {
   std::thread loop_;
   std::atomic<bool> running_{false};
   std::atomic<bool> request_disconnect_{false}, request_stall_{false}, request_reset_{false};
-  std::atomic<int> request_estop_{-1}, request_alarm_{-1};
+  std::atomic<int> request_estop_{-1}, request_alarm_{-1}, request_encoder_fault_{-1};
   std::atomic<bool> stalled_{false};
   std::atomic<bool> link_up_{false};
   bool held_ = true;  // loop thread
   std::atomic<bool> held_flag_{true};
+  bool encoder_fault_ = false;  // loop thread: the motor encoder reads -2^31
+  std::atomic<bool> encoder_fault_flag_{false};
+  // The broken encoder's first State frame (steady time; -1: none yet), the current the device
+  // applied then, how long after it the device's current was zero (-1: not yet), and the frames
+  // sent meanwhile with a current (loop thread; read by the diagnostics).
+  std::atomic<double> encoder_fault_sent_s_{-1.0};
+  std::atomic<int> encoder_fault_current_ma_{0};
+  std::atomic<double> encoder_fault_zero_after_s_{-1.0};
+  std::atomic<std::uint64_t> encoder_fault_frames_with_current_{0};
   double stall_until_ = 0.0;
   double t0_ = 0.0;
   double last_tf_s_ = 0.0;

@@ -378,6 +378,109 @@ TEST_F(Hil, EstopRelease) {
   walk(2, 30.0);
 }
 
+// The motor encoder breaks mid-swing (the emulator's ~set_encoder_fault: from its next State
+// frame it reads -2^31 counts, a jump of ~135000 rad at the hip): measured at the device, the
+// driver's zero current arrives before the device's next sample (one device period: no State
+// frame after the broken one carries a current), the torque
+// stays zero, the driver reports "fault" naming the hip, the count and the bound, the controller
+// rejects the implausible joint states, and ~enable is refused until the encoder reads again.
+// Before, the driver forwarded the saturated command (the amplifier's 3000 mA), state "enabled".
+TEST_F(Hil, EncoderFault) {
+  waitEnabled();
+  walk(1, 30.0);
+  ASSERT_TRUE(obs_.waitFor(20.0, [this] { return std::fabs(obs_.last_truth.hip_torque_nm) > 0.5; }))
+      << "no torque at the device";
+  ASSERT_TRUE(setBool("/walker_emulator/set_encoder_fault", true));
+  const char* kZeroAfter = "encoder fault: zero current received after (ms)";
+  ASSERT_TRUE(
+      obs_.waitFor(5.0, [&] { return obs_.number(kEmulator, "device", kZeroAfter) >= 0.0; }))
+      << "the device never received a zero current: " << obs_.describe(kEmulator, "device");
+  ASSERT_TRUE(obs_.waitFor(3.0, [this] {
+    return obs_.value(kDriver, "safety", "state") == "fault";
+  })) << obs_.describe(kDriver, "safety");
+  const double period_ms = 1e3 / obs_.number(kEmulator, "device", "state rate (Hz)");
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    const double current_ma =
+        obs_.number(kEmulator, "device", "encoder fault: current at its first frame (mA)");
+    const double zero_after_ms = obs_.number(kEmulator, "device", kZeroAfter);
+    ROS_INFO(
+        "hil: encoder broken at %.0f mA; the device had zero current %.3f ms after the "
+        "broken frame (its period %.3f ms)",
+        current_ma, zero_after_ms, period_ms);
+    RecordProperty("zero_current_after_broken_frame_us",
+                   static_cast<int>(std::lround(zero_after_ms * 1e3)));
+    ASSERT_NE(current_ma, 0.0) << "no current when the encoder broke: nothing to show";
+    // Within one device period: the device's next sample already has zero current. (The time
+    // itself, 0.3-1.0 ms here, includes the emulator's own wake-ups on a loaded machine.)
+    EXPECT_EQ(obs_.number(kEmulator, "device", "encoder fault: frames after it with a current"),
+              0.0)
+        << "zero current " << zero_after_ms << " ms after the broken frame";
+    EXPECT_GE(obs_.number(kDriver, "safety", "implausible readings: count jump"), 1.0);
+    EXPECT_EQ(obs_.number(kDriver, "safety", "reading faults latched"), 1.0);
+    // From the hip's count to -2^31, taken modulo 2^32 (protocol.md 8): about +-2^31 counts.
+    EXPECT_TRUE(
+        obs_.messageHas(kDriver, "safety", "fault: implausible reading: hip encoder jumped "))
+        << obs_.describe(kDriver, "safety");
+    EXPECT_TRUE(obs_.messageHas(kDriver, "safety", " counts: hip moved "))
+        << obs_.describe(kDriver, "safety");
+    EXPECT_EQ(obs_.status(kDriver, "safety")->level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  }
+  // The torque stays zero while the controller is there and auto_enable is on.
+  int truths = 0, with_torque = 0;
+  const ScopeExit cleanup([this] {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = nullptr;
+  });
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = [&](const walker_msgs::WalkerState& t) {
+      ++truths;
+      with_torque += t.hip_torque_nm != 0.0 ? 1 : 0;
+    };
+  }
+  EXPECT_FALSE(obs_.waitFor(0.5, [&] { return with_torque > 0; }));
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = nullptr;
+    EXPECT_GT(truths, 100);
+    EXPECT_EQ(with_torque, 0);
+  }
+  // The controller rejects the implausible joint states itself.
+  ASSERT_TRUE(obs_.waitFor(3.0, [this] {
+    for (const auto& d : obs_.diag) {
+      if (d.first.find("self-excitation controller") == std::string::npos) continue;
+      for (const auto& kv : d.second.values) {
+        if (kv.key == "rejected: implausible angle or rate" && std::stod(kv.value) > 0) return true;
+      }
+    }
+    return false;
+  })) << "the controller did not count implausible joint states";
+  std::string message;
+  EXPECT_FALSE(call("/walker_driver/enable", &message));
+  EXPECT_NE(message.find("the readings are still implausible (hip angle -134930 rad"),
+            std::string::npos)
+      << message;
+  // The encoder reads again: once the readings are plausible, the operator's enable clears the
+  // fault, and the walker, carried back by ~reset (no count jump), walks.
+  ASSERT_TRUE(setBool("/walker_emulator/set_encoder_fault", false));
+  ASSERT_TRUE(obs_.waitFor(5.0, [this] {
+    return obs_.value(kDriver, "safety", "readings plausible now") == "True";
+  })) << obs_.describe(kDriver, "safety");
+  EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "fault");  // not by itself
+  ASSERT_TRUE(call("/walker_driver/enable", &message)) << message;
+  waitEnabled(5.0);
+  ASSERT_TRUE(call("/walker_emulator/reset", &message)) << message;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.failures = 0;
+  }
+  walk(2, 30.0);
+  std::lock_guard<std::mutex> lock(obs_.m);
+  EXPECT_EQ(obs_.number(kDriver, "safety", "reading faults latched"), 1.0);
+  EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
+}
+
 }  // namespace walker_driver_hil
 
 int main(int argc, char** argv) {
