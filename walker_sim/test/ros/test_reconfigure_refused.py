@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""rostest node: non-finite reconfigure values are refused and the old ones stay."""
+"""rostest node: non-finite reconfigure values are refused and the old ones stay; k = -0.0 reads 0."""
 import math
 import sys
 import unittest
@@ -36,8 +36,12 @@ class ReconfigureRefused(unittest.TestCase):
         self.assertEqual(config['k'], 5.9)
         probe.wait('k = 5.9 in the diagnostics',
                    lambda: math.isclose(float(probe.value('walker_control', 'k (N m/rad)')), 5.9), 10.0)
+        # k = -0.0 is in [0, 15]: applied, and read (and reported back) as 0, not -0.
+        config = client.update_configuration({'k': -0.0})
+        self.assertEqual(math.copysign(1.0, config['k']), 1.0, config['k'])
+        probe.wait('k = 0 in the diagnostics', lambda: probe.value('walker_control', 'k (N m/rad)') == '0', 10.0)
         print('[ MEASURED ] %d reconfigure requests refused (%s); k stayed 6, max_torque 20; k = 5.9 applied; '
-              'walking on' % (len(changes), changes))
+              'walking on; k = -0.0 read as 0' % (len(changes), changes))
 
 
 if __name__ == '__main__':
