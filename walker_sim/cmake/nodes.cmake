@@ -45,7 +45,8 @@ endforeach()
 # A recorder with deep subscriber queues (record.launch), on rosbag_storage and topic_tools.
 # (rosbag brings rosbag_storage and topic_tools; walker_bag_report uses rosbag's Python API.)
 find_package(rosbag REQUIRED)
-add_executable(walker_record src/nodes/record_node.cpp)
+# src/nodes/bag_path.cpp: where it may write a bag (also record.launch's check of bag:=).
+add_executable(walker_record src/nodes/bag_path.cpp src/nodes/record_node.cpp)
 target_include_directories(walker_record PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
 target_link_libraries(walker_record ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
 target_compile_options(walker_record PRIVATE -Wall -Wextra
@@ -86,6 +87,9 @@ if(CATKIN_ENABLE_TESTING)
     WALKER_URDF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../walker_description/urdf")
   target_include_directories(test_sim_node_parts PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_sim_node_parts walker_sim_nodelet)
+  # walker_record's check of a bag path (no master).
+  catkin_add_gtest(test_bag_path test/ros/test_bag_path.cpp src/nodes/bag_path.cpp test/gtest_main.cpp)
+  target_include_directories(test_bag_path PRIVATE ${catkin_INCLUDE_DIRS})
 
   # rostest nodes written in C++ (they use the core for their reference).
   add_executable(test_lockstep_walk test/ros/test_lockstep_walk.cpp)
@@ -116,6 +120,13 @@ if(CATKIN_ENABLE_TESTING)
   # The network exposure of walker_demo (it runs walker_ros_utils' walker_bound).
   add_rostest(test/ros/demo_loopback.test)
   add_rostest(test/ros/demo_netns.test)
+
+  # record_paths: bag:= with a space, an apostrophe, a newline, a bad directory (Python unittest,
+  # each launch with a master of its own on a free port; ~2 min).
+  set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-record_paths.xml")
+  catkin_run_tests_target(rosunit record_paths rosunit-record_paths.xml
+    COMMAND "timeout --signal=TERM --kill-after=30 480 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_record_paths.py --gtest_output=xml:${_xml}"
+    DEPENDENCIES walker_record walker_sim_node)
 
   # bad_model and master_restart, which start the hardware launch too, are walker_launch's tests.
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):

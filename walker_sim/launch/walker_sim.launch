@@ -12,7 +12,7 @@
        doc="realtime: paced to the wall clock, commands held for command_timeout; lockstep: /clock, one command per state, as fast as the loop allows"/>
   <arg name="rviz" default="$(eval optenv('DISPLAY', '') != '')" doc="start rviz (default: when $DISPLAY is set)"/>
   <arg name="record" default="false" doc="record every suite topic (record.launch)"/>
-  <arg name="bag" default="" doc="the bag file for record:=true; empty: walker_DATE.bag in ROS_HOME"/>
+  <arg name="bag" default="" doc="the bag file for record:=true, relative to ROS_HOME, .bag appended when missing (record.launch checks it before anything starts); empty: walker_DATE.bag in ROS_HOME"/>
   <arg name="duration" default="0" doc="shut down after this many seconds of simulated time (0: run until stopped)"/>
   <arg name="theta3_source" default="ground_truth"
        doc="ground_truth (walker/state; the default: at k = 6 the uniform model walks with it) or estimate (eq. 10 from the joint angles, as the robot must: at k = 6 it scuffs after two steps, at k = 5.5 it walks)"/>

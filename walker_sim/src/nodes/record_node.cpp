@@ -2,23 +2,43 @@
 // subscriber queues: rosbag record's are 100 messages per topic, and on a loaded machine its
 // callbacks fall that far behind the suite's 1 kHz topics and lose messages. Here each topic
 // holds up to ~queue messages (default 200000, minutes at 1 kHz) while the writer catches up.
-//   walker_record -O BAG [--queue N] TOPIC...     BAG is written as BAG.active, renamed when done
-//   walker_record -o PREFIX [--queue N] TOPIC...  PREFIX_YYYY-MM-DD-HH-MM-SS.bag
+//   walker_record [_bag:=BAG] [--queue N] TOPIC...
+//     BAG: the private parameter ~bag (record.launch's bag:=), relative to the working directory
+//     (ROS_HOME under roslaunch); ".bag" is appended when missing; empty or unset:
+//     walker_YYYY-MM-DD-HH-MM-SS.bag. It is written as BAG.active and renamed to BAG when done.
+//   walker_record --check-bag-hex xHEX
+//     record.launch's check of bag:= while roslaunch reads it, before any node starts (no ROS):
+//     HEX is the path's bytes in hex (a command parameter's string is split like a shell's),
+//     relative to ROS_HOME. Prints the bag's absolute path (the ~bag it sets), or one line on
+//     stderr and exits 1.
+// A bag path, topic or option it cannot use is one line and exit status 2 before the bag is
+// opened; a failure after (opening, writing, closing, renaming) is one line and exit status 1
+// that says where what was recorded is.
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
+#include <sys/stat.h>
 #include <topic_tools/shape_shifter.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
+#include <fstream>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "walker_sim/ros/bag_path.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -39,36 +59,139 @@ struct Recorder {
 };
 
 struct RecordArguments {
-  std::string path;
   int queue = 200000;
   std::vector<std::string> topics;
 };
 
-// The command line; false (with the usage printed) when it is not one.
+// The command line (ros::init has taken the remappings and _param:= out of it); false, with one
+// line, when it is not one.
 bool parseArguments(int argc, char** argv, RecordArguments* args) {
-  std::string& path = args->path;
-  int& queue = args->queue;
-  std::vector<std::string>& topics = args->topics;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "-O" && i + 1 < argc)
-      path = argv[++i];
-    else if (a == "-o" && i + 1 < argc) {
-      char stamp[32];
-      const std::time_t now = std::time(nullptr);
-      std::strftime(stamp, sizeof stamp, "_%Y-%m-%d-%H-%M-%S", std::localtime(&now));
-      path = std::string(argv[++i]) + stamp;
-    } else if (a == "--queue" && i + 1 < argc)
-      queue = std::atoi(argv[++i]);
-    else
-      topics.push_back(a);
+    if (a == "--queue" && i + 1 < argc) {
+      const std::string value = argv[++i];
+      char* end = nullptr;
+      errno = 0;
+      const long queue = std::strtol(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0' || errno != 0 || queue < 1 || queue > 10000000) {
+        std::fprintf(
+            stderr,
+            "walker_record: --queue %s: not a whole number of messages from 1 to 10000000\n",
+            walker_sim::printablePath(value).c_str());
+        return false;
+      }
+      args->queue = static_cast<int>(queue);
+    } else if (a == "-O" || a == "-o") {
+      std::fprintf(
+          stderr, "walker_record: %s: the bag is the parameter ~bag (_bag:=BAG), not an argument\n",
+          a.c_str());
+      return false;
+    } else
+      args->topics.push_back(a);
   }
-  if (path.empty() || topics.empty() || queue < 1) {
-    std::fprintf(stderr, "usage: walker_record -O BAG | -o PREFIX [--queue N] TOPIC...\n");
+  if (args->topics.empty()) {
+    std::fprintf(stderr, "usage: walker_record [_bag:=BAG] [--queue N] TOPIC...\n");
     return false;
   }
-  if (path.size() < 4 || path.compare(path.size() - 4, 4, ".bag") != 0) path += ".bag";
   return true;
+}
+
+// False, with one line, when a topic is not a ROS name (resolving it would throw once the bag is
+// open).
+bool checkTopics(const ros::NodeHandle& nh, const RecordArguments& args) {
+  for (const std::string& topic : args.topics) {
+    try {
+      nh.resolveName(topic);
+    } catch (const ros::InvalidNameException& e) {
+      ROS_FATAL("walker_record: topic %s: not a ROS name: %s",
+                walker_sim::printablePath(topic).c_str(), e.what());
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string workingDirectory() {
+  std::vector<char> buffer(PATH_MAX);
+  return getcwd(buffer.data(), buffer.size()) != nullptr ? std::string(buffer.data()) : ".";
+}
+
+// The bag's path from ~bag, checked (walker_sim::checkBagPath); false, with one line, when ~bag
+// cannot be one.
+bool bagPathParameter(std::string* path) {
+  ros::NodeHandle private_nh("~");
+  XmlRpc::XmlRpcValue value;
+  std::string requested;
+  if (private_nh.getParam("bag", value)) {
+    if (value.getType() != XmlRpc::XmlRpcValue::TypeString) {
+      std::ostringstream shown;
+      value.write(shown);
+      ROS_FATAL("walker_record: ~bag %s: not a path (a string parameter)", shown.str().c_str());
+      return false;
+    }
+    requested = static_cast<std::string>(value);
+  }
+  if (requested.empty()) {
+    char stamp[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(stamp, sizeof stamp, "walker_%Y-%m-%d-%H-%M-%S.bag", std::localtime(&now));
+    requested = stamp;
+  }
+  const walker_sim::BagPathCheck check = walker_sim::checkBagPath(requested, workingDirectory());
+  if (!check.error.empty()) {
+    ROS_FATAL("walker_record: ~bag \"%s\": %s", walker_sim::printablePath(requested).c_str(),
+              check.error.c_str());
+    return false;
+  }
+  *path = check.path;
+  return true;
+}
+
+// roslaunch ignores a NAME:=VALUE argument whose value has a newline (rosgraph's REMAP_PATTERN
+// ends in ".*"), so such a bag:= reaches the check as no bag:= at all, which would record to the
+// default name. It is still on the command line of the roslaunch running the check (the parent).
+std::string bagArgumentRoslaunchIgnored() {
+  std::ifstream cmdline("/proc/" + std::to_string(getppid()) + "/cmdline", std::ios::binary);
+  std::string argument;
+  while (std::getline(cmdline, argument, '\0'))
+    if (argument.rfind("bag:=", 0) == 0 && argument.find('\n') != std::string::npos)
+      return argument.substr(5);
+  return "";
+}
+
+// walker_record --check-bag-hex xHEX: record.launch's check of bag:= (see the top of this file).
+int checkBagArgument(int argc, char** argv) {
+  const std::string hex = argc == 3 ? argv[2] : "";
+  std::string requested;
+  bool ok = hex.size() % 2 == 1 && hex[0] == 'x';
+  for (size_t i = 1; ok && i < hex.size(); i += 2) {
+    const std::string byte = hex.substr(i, 2);
+    char* end = nullptr;
+    const long b = std::strtol(byte.c_str(), &end, 16);
+    ok = *end == '\0' && std::isxdigit(static_cast<unsigned char>(byte[0]));
+    requested += static_cast<char>(b);
+  }
+  if (!ok) {
+    std::fprintf(stderr, "usage: walker_record --check-bag-hex xHEX (HEX: the bag path's bytes)\n");
+    return 2;
+  }
+  const std::string base = walker_sim::rosHomeDirectory();
+  const std::string ignored = requested.empty() ? bagArgumentRoslaunchIgnored() : "";
+  if (!ignored.empty()) {
+    std::fprintf(stderr, "walker_record: bag:=%s: %s (roslaunch ignores such an argument)\n",
+                 walker_sim::printablePath(ignored).c_str(),
+                 walker_sim::checkBagPath(ignored, base).error.c_str());
+    return 1;
+  }
+  if (requested.empty() || requested[0] != '/') mkdir(base.c_str(), 0777);  // as roslaunch would
+  const walker_sim::BagPathCheck check = walker_sim::checkBagPath(requested, base);
+  if (!check.error.empty()) {
+    std::fprintf(stderr, "walker_record: bag:=%s: %s\n",
+                 walker_sim::printablePath(requested).c_str(), check.error.c_str());
+    return 1;
+  }
+  std::fputs(check.path.c_str(), stdout);
+  return 0;
 }
 
 // One deep-queued, any-type subscriber per topic, each writing into the recorder's bag.
@@ -95,48 +218,119 @@ std::vector<ros::Subscriber> subscribeAll(ros::NodeHandle& nh, const RecordArgum
 }
 }  // namespace
 
+namespace {
+// Subscribes and writes until SIGINT (or the master shuts the node down), then writes what the
+// queues still hold. Returns why recording stopped early, or "".
+std::string record(ros::NodeHandle& nh, const RecordArguments& args, Recorder& recorder,
+                   const std::string& path) {
+  // On sim time, the receipt times need the clock: wait for it (as rosbag record does).
+  while (!g_stop && ros::ok() && !ros::Time::isValid())
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::vector<ros::Subscriber> subscribers;
+  try {
+    subscribers = subscribeAll(nh, args, recorder);
+  } catch (const std::exception& e) {
+    return std::string("cannot subscribe: ") + e.what();
+  }
+  ROS_INFO("walker_record: recording %zu topics into %s", args.topics.size(), path.c_str());
+  // The callbacks run here, not in an AsyncSpinner, whose thread would end the process on a
+  // write that throws (a full disk) with the bag still BAG.active.
+  std::atomic<bool> spinning{true}, failed{false};
+  std::string failure;
+  std::thread spinner([&] {
+    while (spinning && !failed) {
+      try {
+        ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.02));
+      } catch (const std::exception& e) {
+        failure = std::string("cannot write message ") +
+                  std::to_string(recorder.messages.load() + 1) + ": " + e.what();
+        failed = true;
+      }
+    }
+  });
+  while (!g_stop && ros::ok() && !failed)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (ros::ok() && !failed) {
+    // Write what the queues hold (unsubscribing would drop it); publishers may still send.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!failed && !ros::getGlobalCallbackQueue()->isEmpty() &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  spinning = false;
+  spinner.join();
+  ros::shutdown();
+  subscribers.clear();
+  return failure;
+}
+
+// Closes the bag and renames BAG.active to BAG; every way this can fail says where the recording
+// is. The exit status: 0 when all went well.
+int finish(Recorder& recorder, const std::string& path, const std::string& failure) {
+  const std::string active = path + ".active";
+  const unsigned long long messages = recorder.messages.load();
+  try {
+    std::lock_guard<std::mutex> lock(recorder.mutex);
+    recorder.bag.close();
+  } catch (const std::exception& e) {
+    ROS_ERROR(
+        "walker_record: cannot close %s: %s%s; its %llu messages are left there unindexed "
+        "(`rosbag reindex` can repair it)",
+        active.c_str(), e.what(), failure.empty() ? "" : (" (after: " + failure + ")").c_str(),
+        messages);
+    return 1;
+  }
+  if (messages == 0 && !failure.empty()) {
+    const bool removed = std::remove(active.c_str()) == 0;
+    ROS_ERROR("walker_record: %s; nothing was recorded%s", failure.c_str(),
+              removed ? (", " + active + " removed").c_str()
+                      : (": " + active + " is left behind (empty)").c_str());
+    return 1;
+  }
+  if (std::rename(active.c_str(), path.c_str()) != 0) {
+    ROS_ERROR("walker_record: cannot rename %s to %s: %s; its %llu messages are left in %s",
+              active.c_str(), path.c_str(), std::strerror(errno), messages, active.c_str());
+    return 1;
+  }
+  if (!failure.empty()) {
+    ROS_ERROR("walker_record: %s; the %llu messages before it are in %s", failure.c_str(), messages,
+              path.c_str());
+    return 1;
+  }
+  ROS_INFO("walker_record: %llu messages in %s", messages, path.c_str());
+  return 0;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "--check-bag-hex") == 0)
+    return checkBagArgument(argc, argv);
   ros::init(argc, argv, "walker_record", ros::init_options::NoSigintHandler);
   RecordArguments args;
   if (!parseArguments(argc, argv, &args)) return 2;
-  const std::string& path = args.path;
+  ros::NodeHandle nh;
+  std::string path;
+  if (!checkTopics(nh, args) || !bagPathParameter(&path)) return 2;
+  const std::string active = path + ".active";
   Recorder recorder;
   try {
-    recorder.bag.open(path + ".active", rosbag::bagmode::Write);
-  } catch (const rosbag::BagException& e) {
-    ROS_FATAL("walker_record: cannot open %s.active: %s", path.c_str(), e.what());
+    recorder.bag.open(active, rosbag::bagmode::Write);
+  } catch (const std::exception& e) {
+    // checkBagPath saw no BAG.active: whatever is there now, the failed open made.
+    const bool left = std::remove(active.c_str()) != 0 && errno != ENOENT;
+    ROS_FATAL("walker_record: cannot open %s: %s%s", active.c_str(), e.what(),
+              left ? "; it is left behind" : "");
     return 1;
   }
   // Our own SIGINT handler (roslaunch's way to stop a node): stop, write what the queues still
   // hold, close and rename the bag. (A shutdown over XML-RPC, rosnode kill, ends at once.)
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });
-  ros::NodeHandle nh;
-  // On sim time, the receipt times need the clock: wait for it (as rosbag record does).
-  while (!g_stop && ros::ok() && !ros::Time::isValid())
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  std::vector<ros::Subscriber> subscribers = subscribeAll(nh, args, recorder);
-  ROS_INFO("walker_record: recording %zu topics into %s", args.topics.size(), path.c_str());
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  while (!g_stop && ros::ok()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  if (ros::ok()) {
-    // Write what the queues hold (unsubscribing would drop it); publishers may still send.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!ros::getGlobalCallbackQueue()->isEmpty() && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::string failure;
+  try {
+    failure = record(nh, args, recorder, path);
+  } catch (const std::exception& e) {
+    failure = e.what();
   }
-  spinner.stop();
-  ros::shutdown();
-  subscribers.clear();
-  {
-    std::lock_guard<std::mutex> lock(recorder.mutex);
-    recorder.bag.close();
-  }
-  if (std::rename((path + ".active").c_str(), path.c_str()) != 0) {
-    ROS_ERROR("walker_record: cannot rename %s.active to %s", path.c_str(), path.c_str());
-    return 1;
-  }
-  ROS_INFO("walker_record: %llu messages in %s", recorder.messages.load(), path.c_str());
-  return 0;
+  return finish(recorder, path, failure);
 }
