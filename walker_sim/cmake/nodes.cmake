@@ -130,8 +130,8 @@ if(CATKIN_ENABLE_TESTING)
 
   # bad_model and master_restart, which start the hardware launch too, are walker_launch's tests.
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
-  # bag_report_errors (walker_bag_report on bad bags and outputs; ~20 s).
+  # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s).
   set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-bag_report_errors.xml")
   catkin_run_tests_target(rosunit bag_report_errors rosunit-bag_report_errors.xml
-    COMMAND "timeout --signal=TERM --kill-after=30 180 ${CMAKE_CURRENT_SOURCE_DIR}/test/scripts/test_bag_report_errors.py --gtest_output=xml:${_xml}")
+    COMMAND "timeout --signal=TERM --kill-after=30 360 ${CMAKE_CURRENT_SOURCE_DIR}/test/scripts/test_bag_report_errors.py --gtest_output=xml:${_xml}")
 endif()

@@ -4,8 +4,11 @@ what is wrong (an unindexed bag: that `rosbag reindex` can repair it), a non-zer
 nothing on stdout but, with --json, one JSON object {"error", "file"}, and no plot, temporary file
 or directory left behind. The bags are made here with the rosbag API: a good one (2 s of
 /joint_states and /walker/hip_torque at 1 kHz), the same cut short, an empty file, a text file, a
-directory, a std_msgs/String on /joint_states, a JointState with fewer positions than names, and
-damaged copies of the good bag. No master, no node: rosunit runs it (catkin's run_tests)."""
+directory, a std_msgs/String on /joint_states, a JointState with fewer positions than names, with
+a non-finite value, stamped before the one before it, whose counts claim more than its bytes (the
+report's peak memory measured), and damaged copies of the good bag; an --urdf that is a FIFO, a
+directory, no file or too large; --skip-steps below 0. No master, no node: rosunit runs it
+(catkin's run_tests)."""
 
 import contextlib
 import errno
@@ -14,6 +17,7 @@ import io
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -31,6 +35,18 @@ PKG = 'walker_sim'
 HERE = os.path.dirname(os.path.abspath(__file__))
 # WALKER_BAG_REPORT: another copy of the script to test (e.g. an older one, to see these fail).
 REPORT = os.environ.get('WALKER_BAG_REPORT', os.path.join(HERE, '..', '..', 'scripts', 'walker_bag_report'))
+PYTHON = '/usr/bin/python3'
+# Runs argv[1:] with its output discarded and prints its peak resident memory (KiB).
+PEAK_RSS = r'''
+import os, sys
+pid = os.fork()
+if pid == 0:
+    null = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(null, 1)
+    os.dup2(null, 2)
+    os.execv(sys.argv[1], sys.argv[1:])
+print(os.wait4(pid, 0)[2].ru_maxrss)
+'''
 PNGS = ('joint_angles.png', 'theta3_phase_plane.png', 'hip_torque.png', 'stick_figure.png')
 
 
@@ -77,9 +93,9 @@ class BagReportErrors(unittest.TestCase):
     def path(self, name):
         return os.path.join(self.dir, name)
 
-    def run_report(self, *args):
+    def run_report(self, *args, timeout=120):
         p = subprocess.run([REPORT] + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           universal_newlines=True, timeout=120)
+                           universal_newlines=True, timeout=timeout)
         print('$ walker_bag_report %s -> %d\n%s%s' % (' '.join(args), p.returncode, p.stderr, p.stdout[:400]))
         return p
 
@@ -172,6 +188,110 @@ class BagReportErrors(unittest.TestCase):
         write_bag(bag, messages)
         # The 41st /joint_states message, written at 1 s + 80 ms.
         self.assert_fails(bag, '/joint_states', 'message #41', 'bag time 1.080000 s', '2 positions for 3 names')
+
+    def test_non_finite_values(self):
+        # Message #41 (1 s + 80 ms) with a NaN position, an infinite velocity or effort: as one
+        # array (every message of one layout) and message by message (one frame_id differs).
+        for field, joint, value in (('position', 0, float('nan')), ('velocity', 2, float('inf')),
+                                    ('effort', 1, -float('inf'))):
+            for frame_id in (lambda i: '', lambda i: 'odd' if i == 7 else ''):
+                with self.subTest(field=field, layout='one' if frame_id(7) == '' else 'several'):
+                    bag = self.path('non_finite_%s.bag' % field)
+                    messages = good_messages(n=100, frame_id=frame_id)
+                    m = messages[2 * 40][1]
+                    values = list(getattr(m, field))
+                    values[joint] = value
+                    setattr(m, field, values)
+                    write_bag(bag, messages)
+                    self.assert_fails(bag, '/joint_states message #41 (bag time 1.080000 s) has a non-finite %s of %s (%r)'
+                                      % (field, ('hip', 'inner_knee', 'outer_knee')[joint], value))
+
+    def test_time_running_backwards(self):
+        # Message #41 stamped 13 ms before message #40 (the bag's own times still go forward).
+        bag = self.path('backwards.bag')
+        messages = good_messages(n=100)
+        messages[2 * 40][1].header.stamp = rospy.Time(1, 26 * 1000000)
+        write_bag(bag, messages)
+        self.assert_fails(bag, '/joint_states message #41 (bag time 1.080000 s) is stamped 1.026000 s, '
+                          '0.013000 s before message #40: its time runs backwards')
+
+    def test_declared_counts_beyond_the_message(self):
+        # JointStates whose counts claim far more than their bytes: 125,000,000 positions in 59
+        # bytes (1 GB as float64), 2^25 names in 20 bytes, 536,870,913 positions in 75 bytes
+        # (8 x n is 8 in 32 bits). Each alone (one array decode) and as message #3 of good ones
+        # (message by message): one line naming the message and the count, and the report's
+        # peak memory stays within 16 MiB of its peak on a good bag of 2000 messages.
+        names = b''.join(struct.pack('<I', len(n)) + n for n in (b'hip', b'inner_knee', b'outer_knee'))
+        header = struct.pack('<IIII', 7, 1, 2000000, 0)
+        crafted = {
+            'positions_1e9_bytes': (header + struct.pack('<I', 3) + names + struct.pack('<I', 125000000),
+                                    'declares 125000000 positions, which need 1000000000 bytes, where 0 of its 59 bytes are left'),
+            'names_2_25': (header + struct.pack('<I', 2 ** 25),
+                           'declares 33554432 names, which need at least 134217728 bytes, where 0 of its 20 bytes are left'),
+            'positions_wrapping': (header + struct.pack('<I', 3) + names + struct.pack('<Idd', 536870913, 0.1, 0.2),
+                                   'declares 536870913 positions, which need 4294967304 bytes, where 16 of its 75 bytes are left'),
+        }
+        sizes = {'positions_1e9_bytes': 59, 'names_2_25': 20, 'positions_wrapping': 75}
+        good_rss = self.peak_rss_kib(self.good)
+        for name, (data, what) in crafted.items():
+            self.assertEqual(len(data), sizes[name])
+            for alone in (True, False):
+                with self.subTest(message=name, alone=alone):
+                    bag = self.path('%s_%s.bag' % (name, 'alone' if alone else 'third'))
+                    good = [] if alone else good_messages(n=5)
+                    with rosbag.Bag(bag, 'w') as b:
+                        for k, (topic, msg) in enumerate(good[:4]):
+                            b.write(topic, msg, rospy.Time(1, k * 1000000))
+                        b.write('/joint_states', ('sensor_msgs/JointState', data, JointState._md5sum, JointState),
+                                rospy.Time(1, 4 * 1000000), raw=True)
+                        for k, (topic, msg) in enumerate(good[4:]):
+                            b.write(topic, msg, rospy.Time(1, (5 + k) * 1000000))
+                    number = 1 if alone else 3
+                    self.assert_fails(bag, '/joint_states message #%d (bag time 1.004000 s) %s' % (number, what))
+                    rss = self.peak_rss_kib(bag)
+                    print('[ MEASURED ] %s: peak RSS %d KiB (a good 2000-message bag: %d KiB)' % (bag, rss, good_rss))
+                    self.assertLess(rss, good_rss + 16 * 1024)
+
+    def peak_rss_kib(self, bag):
+        """The report's peak resident memory (KiB) on bag (--no-plots): its ru_maxrss (wait4),
+        started by a small process of its own (a child's maxrss starts at its parent's resident
+        size at the fork, which this test's process would exceed)."""
+        p = subprocess.run([PYTHON, '-c', PEAK_RSS, REPORT, bag, '--no-plots'], stdout=subprocess.PIPE,
+                           universal_newlines=True, timeout=120, check=True)
+        return int(p.stdout)
+
+    def test_bad_urdf(self):
+        # --urdf that is a FIFO (reading it would wait for a writer for ever), a directory, no
+        # file, or larger than 1 MiB: refused before the bag is read (exit 2 for no such file).
+        fifo = self.path('urdf_fifo')
+        os.mkfifo(fifo)
+        big = self.path('big.urdf')
+        with open(big, 'w') as f:
+            f.write('<robot name="big">' + ' ' * (1 << 20) + '</robot>')
+        for urdf, what, status in ((fifo, 'is a FIFO, not a URDF file (--urdf)', 1),
+                                   (self.dir, 'is a directory, not a URDF file (--urdf)', 1),
+                                   (self.path('none.urdf'), 'no such file (--urdf)', 2),
+                                   (big, 'is larger than 1 MiB: not a URDF (--urdf)', 1)):
+            with self.subTest(urdf=urdf):
+                out = self.path('urdf_out')
+                p = self.run_report(self.good, '--urdf', urdf, '--out', out, timeout=30)
+                self.assertEqual(p.returncode, status)
+                self.assertEqual(p.stderr, 'walker_bag_report: %s: %s\n' % (urdf, what))
+                self.assertEqual(p.stdout, '')
+                self.assertFalse(os.path.exists(out))
+
+    def test_negative_skip_steps(self):
+        for value, what in (('-5', '-5: the steps to skip are 0 or more'), ('x', "'x' is not a whole number of steps")):
+            for as_json in (False, True):
+                with self.subTest(value=value, json=as_json):
+                    p = self.run_report(self.good, '--no-plots', '--skip-steps', value, *(['--json'] if as_json else []))
+                    self.assertEqual(p.returncode, 2)
+                    self.assertEqual(p.stderr, 'walker_bag_report: error: argument --skip-steps: %s (--help: the usage)\n'
+                                     % what)
+                    if as_json:
+                        self.assertEqual(json.loads(p.stdout), {'error': 'argument --skip-steps: ' + what, 'file': None})
+                    else:
+                        self.assertEqual(p.stdout, '')
 
     def test_unwritable_out(self):
         # Tests run as root, whom file modes do not stop: /proc refuses a directory, and a path
