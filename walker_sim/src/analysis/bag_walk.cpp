@@ -6,6 +6,8 @@
 #include <sensor_msgs/JointState.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -43,6 +45,23 @@ JointSample sampleOf(const sensor_msgs::JointState& m, double t, const std::stri
   }
   return {t, angle[0], angle[1], angle[2]};
 }
+
+// A NaN or infinite angle would pass as a walk of nonsense heel strikes: refused, naming the
+// message and its time.
+void checkFinite(const JointSample& s, const std::string& where) {
+  const double angle[3] = {s.hip_rad, s.inner_knee_rad, s.outer_knee_rad};
+  for (size_t j = 0; j < 3; ++j) {
+    if (std::isfinite(angle[j])) continue;
+    char time[64];
+    std::snprintf(time, sizeof time, "%.6f", s.t_s);
+    throw std::invalid_argument(where + " (t = " + time + " s): the position of " +
+                                walkerJointNames()[j] + " is " +
+                                (std::isnan(angle[j]) ? "nan"
+                                 : angle[j] > 0       ? "inf"
+                                                      : "-inf") +
+                                ", not a finite angle");
+  }
+}
 }  // namespace
 
 const std::vector<std::string>& walkerJointNames() {
@@ -68,13 +87,16 @@ std::vector<JointSample> readJointStatesBag(const std::string& path, const std::
       throw std::invalid_argument(what + ": no messages on " + topic + " (the bag has: " +
                                   bagTopics(bag) + "; --joint-states-topic names another)");
     const std::string where = what + ": " + topic;
+    size_t number = 0;
     for (const rosbag::MessageInstance& mi : view) {
+      ++number;
       const sensor_msgs::JointState::ConstPtr m = mi.instantiate<sensor_msgs::JointState>();
       if (!m)
         throw std::invalid_argument(where + " is of type " + mi.getDataType() +
                                     ", not sensor_msgs/JointState");
       const double t = m->header.stamp.isZero() ? mi.getTime().toSec() : m->header.stamp.toSec();
       out.push_back(sampleOf(*m, t, where));
+      checkFinite(out.back(), where + " message #" + std::to_string(number));
     }
   } catch (const ros::Exception& e) {
     throw std::invalid_argument(what + ": cannot read the bag (" + e.what() + ")");

@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "walker_sim/analysis/bag_walk.h"
 #include "walker_sim/analysis/cli.h"
@@ -224,6 +226,18 @@ TEST(RecordedWalk, BadBagsAreRefusedNamingTheOptionOrTopic) {
   writeBag(dir.file("short.bag"),
            std::vector<JointSample>(walk.samples.begin(), walk.samples.begin() + 2500));
   std::ofstream(dir.file("text.bag")) << "not a bag\n";
+  // Non-finite angles: the first one is named (message #1001, then -inf in #2001; +inf in #3).
+  std::vector<JointSample> nan_samples = walk.samples, inf_samples = walk.samples;
+  nan_samples[1000].inner_knee_rad = std::numeric_limits<double>::quiet_NaN();
+  nan_samples[2000].hip_rad = -std::numeric_limits<double>::infinity();
+  inf_samples[2].outer_knee_rad = std::numeric_limits<double>::infinity();
+  writeBag(dir.file("nan.bag"), nan_samples);
+  writeBag(dir.file("inf.bag"), inf_samples);
+  auto stamp = [&](size_t i) {
+    char t[64];
+    std::snprintf(t, sizeof t, "%.6f", ros::Time(1000.0 + walk.samples[i].t_s).toSec());
+    return std::string(t);
+  };
   const std::string free = "--free=hip-damping=0:0.2";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--bag", dir.file("none.bag")}, "--bag " + dir.file("none.bag") + ": no such file"},
@@ -244,6 +258,12 @@ TEST(RecordedWalk, BadBagsAreRefusedNamingTheOptionOrTopic) {
       {{"--bag", dir.file("positions.bag")},
        "--bag " + dir.file("positions.bag") +
            ": /joint_states: a message has 4 joint names but 3 positions"},
+      {{"--bag", dir.file("nan.bag")},
+       "--bag " + dir.file("nan.bag") + ": /joint_states message #1001 (t = " + stamp(1000) +
+           " s): the position of inner_knee is nan, not a finite angle"},
+      {{"--bag", dir.file("inf.bag")},
+       "--bag " + dir.file("inf.bag") + ": /joint_states message #3 (t = " + stamp(2) +
+           " s): the position of outer_knee is inf, not a finite angle"},
       {{"--bag", dir.file("short.bag"), "--target", "period=1.3"},
        "give either --bag or --target, not both"},
       {{}, "--target or --bag is required"},

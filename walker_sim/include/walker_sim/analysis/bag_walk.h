@@ -16,7 +16,8 @@ const std::vector<std::string>& walkerJointNames();
 // the header stamp (the bag's receive time when the stamp is 0). Other joints are ignored.
 // Throws std::invalid_argument naming --bag and the file, or the topic: no such file or not a
 // bag, no such topic (with the bag's topics), a message without one of the walker's joints (the
-// names found and the ones needed), fewer positions than names.
+// names found and the ones needed), fewer positions than names, a non-finite angle (the
+// message's number and time).
 std::vector<JointSample> readJointStatesBag(const std::string& path, const std::string& topic);
 
 }  // namespace analysis
