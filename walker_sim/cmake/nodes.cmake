@@ -130,8 +130,14 @@ if(CATKIN_ENABLE_TESTING)
 
   # bad_model and master_restart, which start the hardware launch too, are walker_launch's tests.
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
-  # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s).
-  set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-bag_report_errors.xml")
-  catkin_run_tests_target(rosunit bag_report_errors rosunit-bag_report_errors.xml
-    COMMAND "timeout --signal=TERM --kill-after=30 360 ${CMAKE_CURRENT_SOURCE_DIR}/test/scripts/test_bag_report_errors.py --gtest_output=xml:${_xml}")
+  # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s),
+  # demo_environment (walker_demo refusing IPv6 addresses; ~1 s).
+  foreach(_test bag_report_errors:360 demo_environment:120)
+    string(REPLACE ":" ";" _test "${_test}")
+    list(GET _test 0 _name)
+    list(GET _test 1 _limit)
+    set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-${_name}.xml")
+    catkin_run_tests_target(rosunit ${_name} rosunit-${_name}.xml
+      COMMAND "timeout --signal=TERM --kill-after=30 ${_limit} ${CMAKE_CURRENT_SOURCE_DIR}/test/scripts/test_${_name}.py --gtest_output=xml:${_xml}")
+  endforeach()
 endif()
