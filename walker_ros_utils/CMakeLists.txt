@@ -54,8 +54,9 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_callback_queues PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_callback_queues ${catkin_LIBRARIES})
 
-  # libwalker_bind.so and walker_bound; walker_firewall in network namespaces of its own (root;
-  # skipped otherwise). rosunit writes the JUnit results.
+  # libwalker_bind.so and walker_bound; walker_firewall in network namespaces of its own (root and
+  # namespaces that can be made, test/network_namespaces.py: skipped with one line otherwise,
+  # failed under CI=true). rosunit writes the JUnit results.
   foreach(_test walker_bind walker_firewall)
     set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-${_test}.xml")
     catkin_run_tests_target(rosunit ${_test} rosunit-${_test}.xml

@@ -1,6 +1,8 @@
 #!/usr/bin/python3
-"""walker_firewall on a robot made of network namespaces of the test's own (root and nft needed;
-skipped with a message otherwise). Nothing is added to the machine's own network.
+"""walker_firewall on a robot made of network namespaces of the test's own (root, ip and nft
+needed, and namespaces that can be made: skipped with one line "needs network namespaces: ..."
+otherwise, failed under CI=true; network_namespaces.py). Nothing is added to the machine's own
+network.
 
   robot (ns)  wkl 198.18.0.1/29 -- veth -- link (ns) 198.18.0.2 (the listed peer), 198.18.0.3 (not)
               wko 198.18.0.9/30 -- veth -- other (ns) 198.18.0.10, routed to 198.18.0.0/29 via .9
@@ -12,13 +14,13 @@ address, as every ROS socket does) and a control listens on 0.0.0.0 without it.
   walker_firewall_test.py --library=PATH/libwalker_bind.so [--gtest_output=xml:FILE]"""
 import json
 import os
-import shutil
 import subprocess
 import sys
 import unittest
 
 import rosunit
 from library_argument import library_argument
+from network_namespaces import NetworkNamespaces
 
 PKG = 'walker_ros_utils'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -27,6 +29,7 @@ PYTHON = '/usr/bin/python3'
 ROBOT, PEER, STRANGER = '198.18.0.1', '198.18.0.2', '198.18.0.3'
 ROBOT_OTHER, OTHER = '198.18.0.9', '198.18.0.10'
 LIBRARY = None
+NAMESPACES = NetworkNamespaces(tools=('ip', 'nft'))
 
 # Listens on argv[1] (TCP and UDP, port 0); prints [tcp port, udp port]; answers UDP datagrams;
 # serves until stdin closes.
@@ -86,13 +89,10 @@ def run(*cmd, check=True):
 class WalkerFirewall(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        if os.geteuid() != 0:
-            raise unittest.SkipTest('needs root to create network namespaces (ip netns); not run')
-        for tool in ('ip', 'nft'):
-            if not shutil.which(tool):
-                raise unittest.SkipTest('no %s; not run' % tool)
+        NAMESPACES.check()
 
     def setUp(self):
+        NAMESPACES.skip_unless_available(self)
         tag = os.getpid() % 100000
         self.robot, self.link, self.other = ('walker_fw_%s_%d' % (n, tag) for n in ('robot', 'link', 'other'))
         self.listeners = []
@@ -204,4 +204,7 @@ class WalkerFirewall(unittest.TestCase):
 
 if __name__ == '__main__':
     LIBRARY = library_argument('walker_firewall_test.py')
-    rosunit.unitrun(PKG, 'walker_firewall', WalkerFirewall)
+    try:
+        rosunit.unitrun(PKG, 'walker_firewall', WalkerFirewall)
+    finally:
+        NAMESPACES.mark_skips_in_junit(sys.argv)

@@ -4,8 +4,9 @@
 Two network namespaces made for the test, joined by a veth pair: "robot" (198.18.0.1/30, the
 RFC 2544 benchmarking range, which exists only inside these namespaces) runs walker_demo with a
 master of its own; "peer" (198.18.0.2/30) is the other host on the link. No address is added to
-the machine's own network; both namespaces are deleted at the end. Needs root (ip netns);
-skipped with a message otherwise.
+the machine's own network; both namespaces are deleted at the end. Needs root and namespaces
+that can be made (walker_ros_utils' test/network_namespaces.py): skipped with one line "needs
+network namespaces: ..." otherwise, failed under CI=true.
 
 - Defaults (loopback): from the peer, a connection to the robot's address on any port the demo
   listens on is refused (without the bind library the roscpp nodes' XML-RPC ports took it,
@@ -17,20 +18,23 @@ skipped with a message otherwise.
   robot's loopback are refused."""
 import json
 import os
-import shutil
 import subprocess
 import sys
 import unittest
 
+import rospkg
 import rostest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(rospkg.RosPack().get_path('walker_ros_utils'), 'test'))
 import demo_sockets  # noqa: E402
+from network_namespaces import NetworkNamespaces  # noqa: E402
 
 ROBOT, PEER, ROBOT_OTHER = '198.18.0.1', '198.18.0.2', '198.18.1.1'
 PYTHON = '/usr/bin/python3'
 HERE = os.path.dirname(os.path.abspath(__file__))
 SERVE_TIMEOUT_S = 150.0
+NAMESPACES = NetworkNamespaces(tools=('ip',))
 
 # Connects to each (address, port) of argv[1] (JSON) from where it runs; prints {"addr:port": errno
 # name or "connected"}.
@@ -106,10 +110,10 @@ class Namespaces:
 class DemoFromTheLink(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        if os.geteuid() != 0:
-            raise unittest.SkipTest('needs root to create network namespaces (ip netns); not run')
-        if not shutil.which('ip'):
-            raise unittest.SkipTest('no ip (iproute2); not run')
+        NAMESPACES.check()
+
+    def setUp(self):
+        NAMESPACES.skip_unless_available(self)
 
     def serve(self, ns, env_extra):
         """walker_demo in the robot's namespace (demo_sockets.py serve); returns (process, report)."""
@@ -197,4 +201,7 @@ class DemoFromTheLink(unittest.TestCase):
 
 
 if __name__ == '__main__':
-    rostest.rosrun('walker_sim', 'demo_netns', DemoFromTheLink, sys.argv)
+    try:
+        rostest.rosrun('walker_sim', 'demo_netns', DemoFromTheLink, sys.argv)
+    finally:
+        NAMESPACES.mark_skips_in_junit(sys.argv)
