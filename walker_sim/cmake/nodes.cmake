@@ -122,7 +122,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/demo_netns.test)
 
   # record_paths: bag:= with a space, an apostrophe, a newline, a bad directory (Python unittest,
-  # each launch with a master of its own on a free port; ~2 min).
+  # each launch with a master of its own on a free port; a full disk; ~1.5-3 min).
   set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-record_paths.xml")
   catkin_run_tests_target(rosunit record_paths rosunit-record_paths.xml
     COMMAND "timeout --signal=TERM --kill-after=30 480 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_record_paths.py --gtest_output=xml:${_xml}"

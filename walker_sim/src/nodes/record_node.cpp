@@ -27,6 +27,7 @@
 #include <chrono>
 #include <climits>
 #include <csignal>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -264,6 +265,16 @@ std::string record(ros::NodeHandle& nh, const RecordArguments& args, Recorder& r
   return failure;
 }
 
+// One line on stderr. Not ROS_ERROR: after ros::shutdown() rosconsole prints nothing more, and
+// these lines say where the recording is.
+__attribute__((format(printf, 1, 2))) void sayAfterShutdown(const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  std::vfprintf(stderr, format, args);
+  va_end(args);
+  std::fputc('\n', stderr);
+}
+
 // Closes the bag and renames BAG.active to BAG; every way this can fail says where the recording
 // is. The exit status: 0 when all went well.
 int finish(Recorder& recorder, const std::string& path, const std::string& failure) {
@@ -273,31 +284,31 @@ int finish(Recorder& recorder, const std::string& path, const std::string& failu
     std::lock_guard<std::mutex> lock(recorder.mutex);
     recorder.bag.close();
   } catch (const std::exception& e) {
-    ROS_ERROR(
+    sayAfterShutdown(
         "walker_record: cannot close %s: %s%s; its %llu messages are left there unindexed "
-        "(`rosbag reindex` can repair it)",
+        "(`rosbag reindex` recovers those of its finished chunks)",
         active.c_str(), e.what(), failure.empty() ? "" : (" (after: " + failure + ")").c_str(),
         messages);
     return 1;
   }
   if (messages == 0 && !failure.empty()) {
     const bool removed = std::remove(active.c_str()) == 0;
-    ROS_ERROR("walker_record: %s; nothing was recorded%s", failure.c_str(),
-              removed ? (", " + active + " removed").c_str()
-                      : (": " + active + " is left behind (empty)").c_str());
+    sayAfterShutdown("walker_record: %s; nothing was recorded%s", failure.c_str(),
+                     removed ? (", " + active + " removed").c_str()
+                             : (": " + active + " is left behind (empty)").c_str());
     return 1;
   }
   if (std::rename(active.c_str(), path.c_str()) != 0) {
-    ROS_ERROR("walker_record: cannot rename %s to %s: %s; its %llu messages are left in %s",
-              active.c_str(), path.c_str(), std::strerror(errno), messages, active.c_str());
+    sayAfterShutdown("walker_record: cannot rename %s to %s: %s; its %llu messages are left in %s",
+                     active.c_str(), path.c_str(), std::strerror(errno), messages, active.c_str());
     return 1;
   }
   if (!failure.empty()) {
-    ROS_ERROR("walker_record: %s; the %llu messages before it are in %s", failure.c_str(), messages,
-              path.c_str());
+    sayAfterShutdown("walker_record: %s; the %llu messages before it are in %s", failure.c_str(),
+                     messages, path.c_str());
     return 1;
   }
-  ROS_INFO("walker_record: %llu messages in %s", messages, path.c_str());
+  sayAfterShutdown("walker_record: %llu messages in %s", messages, path.c_str());
   return 0;
 }
 }  // namespace
@@ -312,7 +323,9 @@ int main(int argc, char** argv) {
   std::string path;
   if (!checkTopics(nh, args) || !bagPathParameter(&path)) return 2;
   const std::string active = path + ".active";
-  Recorder recorder;
+  // Never destroyed: the destructor of a bag whose opening or closing failed half-way closes it
+  // again and throws (std::terminate, the bag left as BAG.active without a word).
+  Recorder& recorder = *new Recorder;
   try {
     recorder.bag.open(active, rosbag::bagmode::Write);
   } catch (const std::exception& e) {

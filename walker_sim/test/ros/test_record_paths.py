@@ -9,9 +9,15 @@ that a shell or roslaunch would split, drop or mangle.
 - A newline (which roslaunch drops with its argument), a directory that does not exist, one that
   takes no file (/proc), a directory where the bag would be, an unfinished BAG.active, a topic
   that is not a ROS name: roslaunch stops before it starts a master or a node, exit status 1,
-  one line "walker_record: bag:=VALUE: why" (or "topics:=..."), nothing written."""
+  one line "walker_record: bag:=VALUE: why" (or "topics:=..."), nothing written.
+- walker_record started by hand: a topic that is no ROS name or a ~bag in no directory is one
+  line, exit status 2, before a bag is opened; a bag that cannot grow (a full disk) is one line
+  saying where the recording is, exit status 1."""
+import contextlib
 import os
+import resource
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -134,41 +140,91 @@ class RecordPaths(unittest.TestCase):
         with open(unfinished + '.active') as f:
             self.assertEqual(f.read(), 'half a recording')
 
-    def test_walker_record_refuses_before_it_opens_the_bag(self):
-        # walker_record started by hand: a topic that is no ROS name, a ~bag that is no path.
+    @contextlib.contextmanager
+    def own_master(self):
+        """A master of its own on a free port; yields the environment that reaches it."""
         port = free_port()
-        env = dict(self.env, ROS_MASTER_URI='http://127.0.0.1:%d' % port)
+        env = dict(self.env, ROS_MASTER_URI='http://127.0.0.1:%d' % port, ROSCONSOLE_STDOUT_LINE_BUFFERED='1')
         master = subprocess.Popen(['rosmaster', '--core', '-p', str(port)], stdout=subprocess.DEVNULL,
                                   stderr=subprocess.DEVNULL, env=env, start_new_session=True)
         try:
-            proxy = xmlrpc.client.ServerProxy(env['ROS_MASTER_URI'])
             deadline = time.monotonic() + 60
             while True:
                 try:
-                    proxy.getPid('/test_record_paths')
+                    with xmlrpc.client.ServerProxy(env['ROS_MASTER_URI']) as proxy:
+                        proxy.getPid('/test_record_paths')
                     break
                 except OSError:
                     self.assertLess(time.monotonic(), deadline, 'the master did not start')
                     time.sleep(0.1)  # polling the master's port until it answers
-            d = os.path.join(self.home, 'by_hand')
-            os.mkdir(d)
-            for args, words in (([os.path.join(d, "x y"), '/joint_states', "/it's"], ["topic /it's: not a ROS name"]),
-                                ([os.path.join(d, 'no dir', 'x'), '/joint_states'],
-                                 ['~bag "%s": no such directory %s' % (os.path.join(d, 'no dir', 'x'),
-                                                                      os.path.join(d, 'no dir'))])):
-                with self.subTest(args=args):
-                    p = subprocess.run([os.path.join(DEVEL_BIN, 'walker_record'), '_bag:=' + args[0]] + args[1:],
-                                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, timeout=60,
-                                       universal_newlines=True)
-                    print('== walker_record %s: exit %d\n%s' % (args, p.returncode, p.stdout))
+            yield env
+        finally:
+            master.terminate()
+            master.wait(timeout=30)
+
+    def walker_record(self, env, bag, topics, preexec_fn=None):
+        p = subprocess.run([os.path.join(DEVEL_BIN, 'walker_record'), '_bag:=' + bag] + topics,
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env, timeout=120,
+                           universal_newlines=True, preexec_fn=preexec_fn)
+        print('== walker_record _bag:=%s %s: exit %d\n%s' % (bag, topics, p.returncode, p.stdout))
+        return p
+
+    def test_walker_record_refuses_before_it_opens_the_bag(self):
+        # walker_record started by hand: a topic that is no ROS name, a ~bag that is no path.
+        d = os.path.join(self.home, 'by_hand')
+        os.mkdir(d)
+        with self.own_master() as env:
+            for bag, topics, words in ((os.path.join(d, "x y"), ['/joint_states', "/it's"], ["topic /it's: not a ROS name"]),
+                                       (os.path.join(d, 'no dir', 'x'), ['/joint_states'],
+                                        ['~bag "%s": no such directory %s' % (os.path.join(d, 'no dir', 'x'),
+                                                                             os.path.join(d, 'no dir'))])):
+                with self.subTest(bag=bag, topics=topics):
+                    p = self.walker_record(env, bag, topics)
                     self.assertEqual(p.returncode, 2)
                     self.assertEqual(len(p.stdout.splitlines()), 1, p.stdout)
                     for w in words:
                         self.assertIn(w, p.stdout)
                     self.assertEqual(os.listdir(d), [])
-        finally:
-            master.terminate()
-            master.wait(timeout=30)
+
+    def test_a_full_disk_says_where_the_recording_is(self):
+        # The bag's file may not grow beyond 2 MB (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail
+        # with EFBIG, as on a full disk) while 5 kB messages come at 200 Hz: writing and then
+        # closing fail; one line says so and where the messages are, and `rosbag reindex` does
+        # recover those of the finished chunks (768 kB each) of the BAG.active it names.
+        d = os.path.join(self.home, 'full')
+        os.mkdir(d)
+        bag = os.path.join(d, 'x.bag')
+
+        def small_files():
+            resource.setrlimit(resource.RLIMIT_FSIZE, (2000000, 2000000))
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        with self.own_master() as env:
+            publisher = subprocess.Popen(['rostopic', 'pub', '-r', '200', '/big', 'std_msgs/String',
+                                          "data: '%s'" % ('x' * 5000)], stdout=subprocess.DEVNULL,
+                                         stderr=subprocess.DEVNULL, env=env, start_new_session=True)
+            try:
+                p = self.walker_record(env, bag, ['/big'], preexec_fn=small_files)
+            finally:
+                publisher.terminate()
+                publisher.wait(timeout=30)
+        self.assertEqual(p.returncode, 1)
+        lines = [line for line in p.stdout.splitlines() if 'recording 1 topics into' not in line]
+        self.assertEqual(len(lines), 1, p.stdout)
+        self.assertTrue(lines[0].startswith('walker_record: cannot close %s.active: ' % bag), lines[0])
+        self.assertIn('(after: cannot write message ', lines[0])
+        self.assertTrue(lines[0].endswith(' messages are left there unindexed (`rosbag reindex` recovers those of '
+                                          'its finished chunks)'), lines[0])
+        self.assertEqual(os.listdir(d), ['x.bag.active'])
+        left = int(lines[0].split('; its ')[1].split(' messages')[0])
+        self.assertGreater(left, 0)
+        subprocess.run(['rosbag', 'reindex', bag + '.active'], stdout=subprocess.DEVNULL, check=True, env=env,
+                       timeout=60)
+        with rosbag.Bag(bag + '.active') as b:
+            recovered = b.get_message_count(topic_filters=['/big'])
+        print('[ MEASURED ] %d messages written before the file could not grow, %d recovered by rosbag reindex'
+              % (left, recovered))
+        self.assertGreater(recovered, 100)  # at least one chunk of 768 kB
+        self.assertLessEqual(recovered, left)
 
     def test_a_topic_that_is_no_name_is_refused(self):
         bad = "/walker/it's"
