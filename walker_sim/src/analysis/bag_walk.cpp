@@ -7,6 +7,8 @@
 #include <walker_ros_utils/message_bounds.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -69,6 +71,23 @@ std::string checkRecordedBytes(const rosbag::MessageInstance& mi,
   mi.write(out);
   return jointStateSchema().check(bytes->data(), bytes->size(), kRecordedJointStateLimits);
 }
+
+// A NaN or infinite angle would pass as a walk of nonsense heel strikes: refused, naming the
+// message and its time.
+void checkFinite(const JointSample& s, const std::string& where) {
+  const double angle[3] = {s.hip_rad, s.inner_knee_rad, s.outer_knee_rad};
+  for (size_t j = 0; j < 3; ++j) {
+    if (std::isfinite(angle[j])) continue;
+    char time[64];
+    std::snprintf(time, sizeof time, "%.6f", s.t_s);
+    throw std::invalid_argument(where + " (t = " + time + " s): the position of " +
+                                walkerJointNames()[j] + " is " +
+                                (std::isnan(angle[j]) ? "nan"
+                                 : angle[j] > 0       ? "inf"
+                                                      : "-inf") +
+                                ", not a finite angle");
+  }
+}
 }  // namespace
 
 const std::vector<std::string>& walkerJointNames() {
@@ -95,14 +114,14 @@ std::vector<JointSample> readJointStatesBag(const std::string& path, const std::
                                   bagTopics(bag) + "; --joint-states-topic names another)");
     const std::string where = what + ": " + topic;
     std::vector<std::uint8_t> bytes;
-    std::size_t index = 0;
+    size_t number = 0;
     for (const rosbag::MessageInstance& mi : view) {
-      ++index;
+      ++number;
       if (mi.getDataType() == ros::message_traits::datatype<sensor_msgs::JointState>()) {
         const std::string refused = checkRecordedBytes(mi, &bytes);
         if (!refused.empty())
-          throw std::invalid_argument(where + ": message " + std::to_string(index) + " (bag time " +
-                                      std::to_string(mi.getTime().toSec()) +
+          throw std::invalid_argument(where + ": message " + std::to_string(number) +
+                                      " (bag time " + std::to_string(mi.getTime().toSec()) +
                                       " s) is not a whole JointState: " + refused);
       }
       const sensor_msgs::JointState::ConstPtr m = mi.instantiate<sensor_msgs::JointState>();
@@ -111,6 +130,7 @@ std::vector<JointSample> readJointStatesBag(const std::string& path, const std::
                                     ", not sensor_msgs/JointState");
       const double t = m->header.stamp.isZero() ? mi.getTime().toSec() : m->header.stamp.toSec();
       out.push_back(sampleOf(*m, t, where));
+      checkFinite(out.back(), where + " message #" + std::to_string(number));
     }
   } catch (const ros::Exception& e) {
     throw std::invalid_argument(what + ": cannot read the bag (" + e.what() + ")");
