@@ -9,8 +9,9 @@
 namespace walker_control {
 std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
                                  double* outer_rad) {
-  // Size, depth and text first: urdfdom's XML parser overflows the stack on deep nesting.
-  const std::string refused = checkXmlText(urdf_xml);
+  // Size, depth, text and numbers first: urdfdom's XML parser overflows the stack on deep
+  // nesting, and urdfdom reads "nan" in a <limit lower> as 0.
+  const std::string refused = checkUrdfText(urdf_xml);
   if (!refused.empty()) return refused;
   urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
   if (!model) return "the URDF does not parse";
@@ -24,10 +25,11 @@ std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
     if (!joint->limits)
       return std::string("joint '") + names[i] +
              "' has no <limit> (its lower limit is the knee stopper)";
-    if (!(joint->limits->lower <= 0.0 && joint->limits->lower > -0.5)) {
+    if (!(joint->limits->lower <= 0.0 && joint->limits->lower >= -kMaxKneeStopperOffset_rad)) {
       std::ostringstream s;
       s << "joint '" << names[i] << "' has lower limit " << joint->limits->lower
-        << " rad; the knee stopper must be in (-0.5, 0] rad";
+        << " rad; the knee stopper must be in [" << -kMaxKneeStopperOffset_rad
+        << ", 0] rad (at most 20 deg bent)";
       return s.str();
     }
     *out[i] = joint->limits->lower;

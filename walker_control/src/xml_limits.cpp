@@ -5,8 +5,12 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <sstream>
+#include <utility>
 #include <vector>
 
 namespace walker_control {
@@ -75,13 +79,31 @@ std::string checkText(const std::string& s) {
   return "";
 }
 
+// An attribute of a start tag as the scan reads it: the raw value (entities not decoded) and where
+// the value starts in the text.
+struct XmlAttribute {
+  std::string name, value;
+  size_t at = 0;
+};
+
+// Told of every element the scan enters and leaves (depth 1: the root). start() returns "" to go
+// on, or why the text is refused and the offset to report it at.
+class ElementVisitor {
+ public:
+  virtual ~ElementVisitor() = default;
+  virtual std::string start(int depth, const std::string& name,
+                            const std::vector<XmlAttribute>& attributes, size_t* at) = 0;
+  virtual void end(int depth) = 0;
+};
+
 // The second pass: the structure, as TinyXML 2.6 will read it (tinyxmlparser.cpp: Identify,
 // TiXmlElement::Parse and ReadValue, TiXmlAttribute::Parse, TiXmlComment, TiXmlText for CDATA,
 // TiXmlUnknown, TiXmlDeclaration, GetEntity). Whatever TinyXML would read differently from this
 // scan, or read past the end of the text, is refused here as not well-formed.
 class Scanner {
  public:
-  Scanner(const std::string& s, const XmlLimits& limits) : s_(s), n_(s.size()), limits_(limits) {}
+  Scanner(const std::string& s, const XmlLimits& limits, ElementVisitor* visitor = nullptr)
+      : s_(s), n_(s.size()), limits_(limits), visitor_(visitor) {}
 
   std::string run() {
     size_t i = (n_ >= 3 && s_.compare(0, 3, "\xEF\xBB\xBF") == 0) ? 3 : 0;
@@ -214,6 +236,7 @@ class Scanner {
     const size_t name_begin = i + 1;
     const size_t name_end = name(name_begin);
     size_t j = name_end;
+    attributes_.clear();
     while (true) {
       j = skipSpace(j);
       if (j >= n_) {
@@ -233,6 +256,7 @@ class Scanner {
         enter(i, name_begin, name_end);
         return j + 1;
       }
+      const size_t attribute_begin = j;
       // An attribute: name = "value" or 'value'.
       const size_t attribute_end = name(j);
       if (attribute_end == j) {
@@ -251,6 +275,7 @@ class Scanner {
       }
       const char quote = s_[j];
       ++j;
+      const size_t value_begin = j;
       while (j < n_ && s_[j] != quote) {
         if (s_[j] == '<') {
           fail(j, "'<' inside an attribute value");
@@ -271,6 +296,9 @@ class Scanner {
         fail(n_, "attribute value not closed");
         return n_;
       }
+      if (visitor_)
+        attributes_.push_back({s_.substr(attribute_begin, attribute_end - attribute_begin),
+                               s_.substr(value_begin, j - value_begin), value_begin});
       ++j;
     }
   }
@@ -306,9 +334,17 @@ class Scanner {
       max_depth_ = depth_;
       if (depth_ == limits_.max_depth + 1) deepest_at_ = at;
     }
+    if (visitor_ && refused_.empty()) {
+      size_t where = at;
+      refused_ = visitor_->start(depth_, s_.substr(name_begin, name_end - name_begin), attributes_,
+                                 &where);
+      if (!refused_.empty())
+        refused_ += " (line " + std::to_string(lineAndColumn(where).first) + ")";
+    }
   }
 
   void leave() {
+    if (visitor_) visitor_->end(depth_);
     if (depth_ <= limits_.max_depth) open_.pop_back();
     --depth_;
   }
@@ -335,14 +371,15 @@ class Scanner {
     return finish();
   }
 
-  // The depth limit broken anywhere wins over a syntax error: it is what the caller must fix.
+  // The depth limit broken anywhere wins over a syntax error, and a syntax error over what the
+  // visitor refuses: each is what the caller must fix first.
   std::string finish() const {
     if (max_depth_ > limits_.max_depth)
       return "XML nested " + std::to_string(max_depth_) + " deep (at most " +
              std::to_string(limits_.max_depth) + " allowed; level " +
              std::to_string(limits_.max_depth + 1) + " at line " +
              std::to_string(lineAndColumn(deepest_at_).first) + ")";
-    return error_;
+    return error_.empty() ? refused_ : error_;
   }
 
   const std::string& s_;
@@ -353,16 +390,136 @@ class Scanner {
   size_t deepest_at_ = 0;
   std::vector<std::string> open_;  // the names of the open elements, at most max_depth
   std::string error_;
+  ElementVisitor* visitor_;
+  std::vector<XmlAttribute> attributes_;  // of the start tag being read (with a visitor)
+  std::string refused_;                   // the visitor's first refusal
 };
-}  // namespace
 
-std::string checkXmlText(const std::string& text, const XmlLimits& limits) {
+// The attributes urdfdom reads as numbers (urdf_parser's link.cpp, joint.cpp, pose.cpp).
+bool isNumericAttribute(const std::string& element, const std::string& attribute) {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> numeric = {
+      {"origin", {"xyz", "rpy"}},
+      {"mass", {"value"}},
+      {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+      {"axis", {"xyz"}},
+      {"limit", {"lower", "upper", "effort", "velocity"}},
+      {"dynamics", {"damping", "friction"}},
+      {"safety_controller", {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"}},
+      {"calibration", {"rising", "falling", "reference_position"}},
+      {"mimic", {"multiplier", "offset"}},
+      {"box", {"size"}},
+      {"cylinder", {"radius", "length"}},
+      {"capsule", {"radius", "length"}},
+      {"sphere", {"radius"}},
+      {"mesh", {"scale"}},
+      {"color", {"rgba"}},
+  };
+  for (const auto& [name, attributes] : numeric)
+    if (name == element)
+      for (const std::string& a : attributes)
+        if (a == attribute) return true;
+  return false;
+}
+
+// [+-]digits[.digits][e[+-]digits] (".5" and "5." too): what a URDF's numbers are written as.
+bool isDecimal(const std::string& t) {
+  size_t i = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
+  size_t digits = 0;
+  while (i < t.size() && isDigit(t[i])) ++i, ++digits;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    while (i < t.size() && isDigit(t[i])) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    const size_t exponent = i;
+    while (i < t.size() && isDigit(t[i])) ++i;
+    if (i == exponent) return false;
+  }
+  return i == t.size();
+}
+
+// A value as a message shows it: at most 40 characters.
+std::string clipped(const std::string& value) {
+  return value.size() > 40 ? value.substr(0, 40) + "..." : value;
+}
+
+// "" when `token` is a decimal number a double holds (*value), else why not.
+std::string numberProblem(const std::string& token, double* value) {
+  if (!isDecimal(token)) return "'" + clipped(token) + "' is not a decimal number";
+  errno = 0;
+  *value = std::strtod(token.c_str(), nullptr);
+  if (std::isinf(*value))
+    return clipped(token) + " is beyond the range of a double (at most 1.8e308 in magnitude)";
+  if (errno == ERANGE)
+    return clipped(token) + " is too small for a double (at least 2.2e-308 in magnitude, or 0)";
+  return "";
+}
+
+// The numbers of a URDF's links, joints and materials (the root's children of those names).
+class UrdfNumbers : public ElementVisitor {
+ public:
+  std::string start(int depth, const std::string& name, const std::vector<XmlAttribute>& attributes,
+                    size_t* at) override {
+    if (depth == 2 && (name == "link" || name == "joint" || name == "material")) {
+      std::string label = name + " ''";
+      for (const XmlAttribute& a : attributes)
+        if (a.name == "name") label = name + " '" + clipped(a.value) + "'";
+      owners_.emplace_back(depth, label);
+    }
+    if (owners_.empty()) return "";
+    for (const XmlAttribute& a : attributes) {
+      if (!isNumericAttribute(name, a.name)) continue;
+      const std::string where =
+          owners_.back().second + ": <" + name + " " + a.name + "=\"" + clipped(a.value) + "\">: ";
+      *at = a.at;
+      std::istringstream tokens(a.value);
+      std::string token;
+      bool any = false;
+      while (tokens >> token) {
+        any = true;
+        double v = 0.0;
+        const std::string problem = numberProblem(token, &v);
+        if (!problem.empty()) return where + problem;
+        if (a.name == "rpy" && !(std::abs(v) <= kUrdfMaxAngle_rad)) {
+          std::ostringstream out;
+          out << where << clipped(token) << " rad is out of range: allowed [" << -kUrdfMaxAngle_rad
+              << ", " << kUrdfMaxAngle_rad << "] rad (one turn either way)";
+          return out.str();
+        }
+      }
+      if (!any) return where + "no number";
+    }
+    return "";
+  }
+
+  void end(int depth) override {
+    if (!owners_.empty() && owners_.back().first == depth) owners_.pop_back();
+  }
+
+ private:
+  std::vector<std::pair<int, std::string>> owners_;  // (depth, "link 'name'")
+};
+
+std::string checkXml(const std::string& text, const XmlLimits& limits, ElementVisitor* visitor) {
   if (text.size() > limits.max_bytes)
     return std::to_string(text.size()) + " bytes (at most " + std::to_string(limits.max_bytes) +
            " allowed)";
   const std::string not_text = checkText(text);
   if (!not_text.empty()) return not_text;
-  return Scanner(text, limits).run();
+  return Scanner(text, limits, visitor).run();
+}
+}  // namespace
+
+std::string checkXmlText(const std::string& text, const XmlLimits& limits) {
+  return checkXml(text, limits, nullptr);
+}
+
+std::string checkUrdfText(const std::string& text, const XmlLimits& limits) {
+  UrdfNumbers numbers;
+  return checkXml(text, limits, &numbers);
 }
 
 std::string readTextFile(const std::string& path, std::size_t max_bytes, std::string* text) {

@@ -189,6 +189,31 @@ TEST(KneeStoppers, FromTheUrdfLowerLimits) {
             std::string::npos);
 }
 
+// The old reader took any stopper in (-0.5, 0] rad (-0.49: the knee locked 28 deg bent) and a
+// lower limit of "nan" as 0; the model allows at most 20 deg, and numbers are checked as text.
+TEST(KneeStoppers, RefusesImplausibleStoppersNamingTheJoint) {
+  const std::string urdf =
+      R"(<robot name="w"><link name="base_link"/><link name="a"/><link name="c"/>
+    <joint name="inner_knee" type="revolute"><parent link="base_link"/><child link="a"/><axis xyz="0 1 0"/>
+      <limit lower="-0.349" upper="1.6" effort="10" velocity="10"/></joint>
+    <joint name="outer_knee" type="revolute"><parent link="base_link"/><child link="c"/><axis xyz="0 1 0"/>
+      <limit lower="LOWER" upper="1.6" effort="10" velocity="10"/></joint></robot>)";
+  const auto stoppers = [&urdf](const std::string& lower) {
+    std::string text = urdf;
+    text.replace(text.find("LOWER"), 5, lower);
+    double inner = 1, outer = 1;
+    return walker_control::kneeStoppersFromUrdf(text, &inner, &outer);
+  };
+  EXPECT_EQ(stoppers("-0.034906585"), "");
+  EXPECT_EQ(stoppers("-0.49"),
+            "joint 'outer_knee' has lower limit -0.49 rad; the knee stopper must be in "
+            "[-0.349066, 0] rad (at most 20 deg bent)");
+  EXPECT_NE(stoppers("0.1").find("joint 'outer_knee' has lower limit 0.1 rad"), std::string::npos);
+  EXPECT_EQ(stoppers("nan"),
+            "joint 'outer_knee': <limit lower=\"nan\">: 'nan' is not a decimal number (line 5)");
+  EXPECT_NE(stoppers("-1e999").find("-1e999 is beyond the range of a double"), std::string::npos);
+}
+
 // A robot_description nested 100000 deep overflowed the stack in urdfdom's parser (the
 // controller node crashed with SIGSEGV at start); now it is an error string, which the node
 // reports as a bad /robot_description and refuses to start.

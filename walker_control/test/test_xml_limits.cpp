@@ -12,6 +12,7 @@
 
 #include "walker_control/xml_limits.h"
 
+using walker_control::checkUrdfText;
 using walker_control::checkXmlText;
 using walker_control::kXmlMaxBytes;
 using walker_control::readTextFile;
@@ -109,6 +110,68 @@ TEST(XmlLimits, RefusesWhatTinyXmlReadsDifferently) {
   // Malformed text is named with its line and column.
   EXPECT_EQ(checkXmlText("<robot>\n  <link></joint>\n</robot>"),
             "not well-formed XML at line 2, column 9: </joint> closes <link>");
+}
+
+// urdfdom read <mass value="nan"> and "1e999" as a mass of 0 (the loader then said "got 0"):
+// the numbers of the links, joints and materials are checked as text first, each refusal naming
+// the link or joint, the element, the value, why, and the line.
+TEST(XmlLimits, UrdfNumbersAreCheckedBeforeUrdfdomReadsThem) {
+  for (const char* name : {"walker.urdf", "walker_uniform.urdf", "walker_identified.urdf"}) {
+    std::string text;
+    ASSERT_EQ(readTextFile(descriptionFile(name), kXmlMaxBytes, &text), "") << name;
+    EXPECT_EQ(checkUrdfText(text), "") << name;
+  }
+  const auto link = [](const std::string& inside) {
+    return "<robot name=\"w\">\n<link name=\"thigh\">\n<inertial>" + inside +
+           "</inertial>\n</link>\n</robot>";
+  };
+  EXPECT_EQ(
+      checkUrdfText(link("<mass value=\"2.0\"/><origin xyz=\"0 0 -.2\" rpy=\"+1e0 0 -6.28\"/>")),
+      "");
+  const struct {
+    std::string inside, expected;
+  } refused[] = {
+      {"<mass value=\"nan\"/>",
+       "link 'thigh': <mass value=\"nan\">: 'nan' is not a decimal number"},
+      {"<mass value=\"1e999\"/>",
+       "link 'thigh': <mass value=\"1e999\">: 1e999 is beyond the range of a double (at most "
+       "1.8e308 in magnitude)"},
+      {"<mass value=\"-1e999\"/>", "-1e999 is beyond the range of a double"},
+      {"<mass value=\"1e-999\"/>",
+       "link 'thigh': <mass value=\"1e-999\">: 1e-999 is too small for a double (at least "
+       "2.2e-308 in magnitude, or 0)"},
+      {"<mass value=\"inf\"/>", "'inf' is not a decimal number"},
+      {"<mass value=\"0x10\"/>", "'0x10' is not a decimal number"},
+      {"<mass value=\"2 kg\"/>", "'kg' is not a decimal number"},
+      {"<mass value=\"&#50;\"/>", "'&#50;' is not a decimal number"},
+      {"<mass value=\"\"/>", "link 'thigh': <mass value=\"\">: no number"},
+      {"<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"NaN\" iyz=\"0\" izz=\"1\"/>",
+       "link 'thigh': <inertia iyy=\"NaN\">: 'NaN' is not a decimal number"},
+      {"<origin xyz=\"0 0 -0.2\" rpy=\"0 1e300 0\"/>",
+       "link 'thigh': <origin rpy=\"0 1e300 0\">: 1e300 rad is out of range: allowed [-6.28319, "
+       "6.28319] rad (one turn either way)"},
+      {"<origin xyz=\"0 nan 0\"/>", "link 'thigh': <origin xyz=\"0 nan 0\">: 'nan' is not"},
+  };
+  for (const auto& r : refused) {
+    const std::string why = checkUrdfText(link(r.inside));
+    EXPECT_NE(why.find(r.expected), std::string::npos) << r.inside << ": '" << why << "'";
+    EXPECT_EQ(why.substr(why.size() - 8), "(line 3)") << why;
+  }
+  // Joints and materials the same; a huge value is shown clipped.
+  EXPECT_EQ(checkUrdfText("<robot name=\"w\"><joint name=\"inner_knee\" type=\"revolute\">"
+                          "<limit lower=\"-nan\" upper=\"1\"/></joint></robot>"),
+            "joint 'inner_knee': <limit lower=\"-nan\">: '-nan' is not a decimal number (line 1)");
+  EXPECT_EQ(checkUrdfText("<robot name=\"w\"><material name=\"m\"><color rgba=\"1 1 1 " +
+                          std::string(100, '9') + "x\"/></material></robot>"),
+            "material 'm': <color rgba=\"1 1 1 " + std::string(34, '9') + "...\">: '" +
+                std::string(40, '9') + "...' is not a decimal number (line 1)");
+  // Outside links, joints and materials (gazebo extensions, plugins) nothing is read as a number.
+  EXPECT_EQ(checkUrdfText("<robot name=\"w\"><gazebo><limit lower=\"any\"/></gazebo></robot>"), "");
+  // checkXmlText is about the XML only; the text limits come first.
+  EXPECT_EQ(checkXmlText(link("<mass value=\"nan\"/>")), "");
+  EXPECT_EQ(checkUrdfText(nested(65)), checkXmlText(nested(65)));
+  EXPECT_EQ(checkUrdfText("<robot><link name=\"a\"><mass value=\"nan\"/></robot>"),
+            checkXmlText("<robot><link name=\"a\"><mass value=\"nan\"/></robot>"));
 }
 
 TEST(XmlLimits, ReadsOnlyRegularFilesUpToTheLimit) {

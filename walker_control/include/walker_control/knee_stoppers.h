@@ -6,9 +6,14 @@
 #include <string>
 
 namespace walker_control {
+// How far a knee stopper may hold the knee bent past straight (phi_off, 20 deg; the robot's is
+// 2 deg): a lower limit of inner_knee or outer_knee must be in [-kMaxKneeStopperOffset_rad, 0].
+// The model allows the same offsets (walker_sim's kKneeOffsetRange_rad, docs/model.md).
+constexpr double kMaxKneeStopperOffset_rad = 0.3490658503988659;
+
 // Reads the knee stoppers from a URDF string. Returns an empty string, or why not (naming the
-// joint, or the limit of walker_control/xml_limits.h the text breaks: it is checked before
-// urdfdom parses it).
+// joint and its lower limit, or the limit of walker_control/xml_limits.h the text breaks: its
+// size, nesting and numbers are checked by checkUrdfText before urdfdom parses it).
 std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad, double* outer_rad);
 
 }  // namespace walker_control

@@ -30,6 +30,18 @@ struct XmlLimits {
 // "1500000 bytes (at most 1048576 allowed)", "not well-formed XML at line 3, column 7: ...".
 std::string checkXmlText(const std::string& text, const XmlLimits& limits = XmlLimits());
 
+// The orientations of a URDF (every <origin rpy> angle): at most one turn either way.
+constexpr double kUrdfMaxAngle_rad = 6.283185307179586;
+
+// checkXmlText, then the numbers of a URDF before urdfdom reads them (it takes <mass value="nan">
+// and "1e999" as 0): every numeric attribute inside a link, a joint or a material (origin xyz and
+// rpy, mass, inertia, axis, limit, dynamics, safety_controller, calibration, mimic, the
+// geometries' sizes, color) must be decimal numbers a double holds (no "nan", "inf", "0x10",
+// "1e999" or "1e-999"), and every rpy angle within kUrdfMaxAngle_rad. "" or one line naming the
+// link or joint, the element and its value, why, and the line, e.g.
+// "link 'inner_thigh': <mass value="nan">: 'nan' is not a decimal number (line 52)".
+std::string checkUrdfText(const std::string& text, const XmlLimits& limits = XmlLimits());
+
 // Reads the regular file `path` (at most max_bytes) into *text: "" on success, otherwise why, e.g.
 // "not a regular file (a directory)", "larger than 1048576 bytes (at most 1048576 allowed)",
 // "No such file or directory". Directories, devices (/dev/zero), FIFOs and sockets are refused
