@@ -41,19 +41,27 @@ WalkerParameters WalkerParameters::paperUniform() {
   return p;
 }
 
+std::string outOfRange(double value, const Range& range, const std::string& unit) {
+  std::ostringstream text;
+  text << value << " " << unit << " is out of range: allowed [" << range.min << ", " << range.max
+       << "] " << unit;
+  return text.str();
+}
+
 namespace {
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
 void checkSegment(const SegmentParameters& s, const std::string& name, std::ostringstream& error) {
   if (!error.str().empty()) return;
-  if (!positive(s.mass_kg))
-    error << name << ".mass_kg must be > 0, got " << s.mass_kg;
-  else if (!positive(s.length_m))
-    error << name << ".length_m must be > 0, got " << s.length_m;
+  if (!kLinkMassRange_kg.contains(s.mass_kg))
+    error << name << ".mass_kg = " << outOfRange(s.mass_kg, kLinkMassRange_kg, "kg");
+  else if (!kLinkLengthRange_m.contains(s.length_m))
+    error << name << ".length_m = " << outOfRange(s.length_m, kLinkLengthRange_m, "m");
   else if (!std::isfinite(s.com_m) || s.com_m < 0.0 || s.com_m > s.length_m)
     error << name << ".com_m must be in [0, " << s.length_m << "], got " << s.com_m;
-  else if (!positive(s.inertia_kgm2))
-    error << name << ".inertia_kgm2 must be > 0, got " << s.inertia_kgm2;
+  else if (!kLinkInertiaRange_kgm2.contains(s.inertia_kgm2))
+    error << name
+          << ".inertia_kgm2 = " << outOfRange(s.inertia_kgm2, kLinkInertiaRange_kgm2, "kg m^2");
 }
 }  // namespace
 
@@ -65,8 +73,9 @@ std::string validate(const WalkerParameters& p) {
     checkSegment(l.thigh, name + ".thigh", error);
     checkSegment(l.shank, name + ".shank", error);
     if (!error.str().empty()) break;
-    if (!std::isfinite(l.knee_offset_rad) || std::abs(l.knee_offset_rad) > 0.5)
-      error << name << ".knee_offset_rad must be in [-0.5, 0.5], got " << l.knee_offset_rad;
+    if (!kKneeOffsetRange_rad.contains(l.knee_offset_rad))
+      error << name
+            << ".knee_offset_rad = " << outOfRange(l.knee_offset_rad, kKneeOffsetRange_rad, "rad");
     else if (!std::isfinite(l.knee_damping_nms) || l.knee_damping_nms < 0.0)
       error << name << ".knee_damping_nms must be >= 0, got " << l.knee_damping_nms;
     if (!error.str().empty()) break;

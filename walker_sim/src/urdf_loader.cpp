@@ -10,11 +10,15 @@
 #include <sstream>
 #include <utility>
 
+#include "walker_control/knee_stoppers.h"
 #include "walker_control/xml_limits.h"
 
 namespace walker_sim {
 namespace {
 constexpr double kOffAxisTolerance_m = 1e-6;
+// The controller's and the driver's stopper reader allows the stoppers the model allows.
+static_assert(kKneeOffsetRange_rad.max == walker_control::kMaxKneeStopperOffset_rad &&
+              kKneeOffsetRange_rad.min == -kKneeOffsetRange_rad.max);
 
 Eigen::Vector3d toEigen(const urdf::Vector3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
 
@@ -81,38 +85,47 @@ struct Segment {
   Eigen::Vector3d axis;
 };
 
+// The link's inertial as the model takes it, each number within its plausible range
+// (parameters.h), or UrdfError naming the link, the quantity, its value and the allowed range.
 Segment readSegment(const urdf::ModelInterface& model, const std::string& link_name,
                     const std::string& child_joint) {
   urdf::LinkConstSharedPtr link = requireLink(model, link_name);
+  const auto refuse = [&link_name](const std::string& why) {
+    throw UrdfError("link '" + link_name + "': " + why);
+  };
   const auto& inertial = link->inertial;
   if (!inertial) throw UrdfError("link '" + link_name + "' has no <inertial>");
-  std::ostringstream bad;
-  if (!(inertial->mass > 0.0) || !std::isfinite(inertial->mass))
-    bad << "mass must be > 0, got " << inertial->mass;
+  if (!kLinkMassRange_kg.contains(inertial->mass))
+    refuse("mass " + outOfRange(inertial->mass, kLinkMassRange_kg, "kg"));
+  const Range entry_range{-kLinkInertiaRange_kgm2.max, kLinkInertiaRange_kgm2.max};
+  for (const auto& [name, value] :
+       {std::make_pair("ixx", inertial->ixx), std::make_pair("ixy", inertial->ixy),
+        std::make_pair("ixz", inertial->ixz), std::make_pair("iyy", inertial->iyy),
+        std::make_pair("iyz", inertial->iyz), std::make_pair("izz", inertial->izz)})
+    if (!entry_range.contains(value))
+      refuse(std::string("inertia ") + name + " " + outOfRange(value, entry_range, "kg m^2"));
   Eigen::Matrix3d inertia;
   inertia << inertial->ixx, inertial->ixy, inertial->ixz, inertial->ixy, inertial->iyy,
       inertial->iyz, inertial->ixz, inertial->iyz, inertial->izz;
-  if (bad.str().empty()) {
-    if (!inertia.allFinite())
-      bad << "inertia has non-finite entries";
-    else {
-      const Eigen::Vector3d principal =
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
-      if (!(principal.minCoeff() > 0.0))
-        bad << "inertia is not positive definite (smallest principal moment "
-            << principal.minCoeff() << ")";
-      else if (principal[0] + principal[1] < principal[2] * (1.0 - 1e-12))
-        bad << "inertia violates the triangle inequality (" << principal[0] << " + " << principal[1]
-            << " < " << principal[2] << ")";
-    }
-  }
-  if (!bad.str().empty()) throw UrdfError("link '" + link_name + "': " + bad.str());
+  const Eigen::Vector3d principal =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(inertia).eigenvalues();
+  std::ostringstream bad;
+  if (!(principal.minCoeff() > 0.0))
+    bad << "inertia is not positive definite (smallest principal moment " << principal.minCoeff()
+        << ")";
+  else if (principal[0] + principal[1] < principal[2] * (1.0 - 1e-12))
+    bad << "inertia violates the triangle inequality (" << principal[0] << " + " << principal[1]
+        << " < " << principal[2] << ")";
+  if (!bad.str().empty()) refuse(bad.str());
 
   const Eigen::Vector3d distal = distalPoint(model, link_name, child_joint);
   Segment s;
   s.parameters.length_m = std::hypot(distal.x(), distal.z());
   if (!(s.parameters.length_m > 0.0))
     throw UrdfError("link '" + link_name + "' has zero length (its distal joint is at its origin)");
+  if (!kLinkLengthRange_m.contains(s.parameters.length_m))
+    refuse("length " + outOfRange(s.parameters.length_m, kLinkLengthRange_m, "m") +
+           " (from its origin to its distal joint)");
   s.axis = Eigen::Vector3d(distal.x(), 0.0, distal.z()) / s.parameters.length_m;
   const urdf::Rotation& q = inertial->origin.rotation;
   const Eigen::Matrix3d rotation = Eigen::Quaterniond(q.w, q.x, q.y, q.z).toRotationMatrix();
@@ -120,11 +133,21 @@ Segment readSegment(const urdf::ModelInterface& model, const std::string& link_n
   const Eigen::Vector3d com = toEigen(inertial->origin.position);
   const Eigen::Vector3d com_planar(com.x(), 0.0, com.z());
   s.parameters.com_m = com_planar.dot(s.axis);
-  if ((com_planar - s.parameters.com_m * s.axis).norm() > kOffAxisTolerance_m)
-    throw UrdfError("link '" + link_name +
-                    "': centre of mass is off the leg axis in the sagittal plane");
+  const double off_axis_m = (com_planar - s.parameters.com_m * s.axis).norm();
+  if (!(off_axis_m <= kOffAxisTolerance_m)) {
+    bad << "centre of mass is off the leg axis in the sagittal plane (by " << off_axis_m
+        << " m, at most " << kOffAxisTolerance_m << " m)";
+    refuse(bad.str());
+  }
+  const Range on_link{0.0, s.parameters.length_m};
+  if (!on_link.contains(s.parameters.com_m))
+    refuse("centre of mass " + outOfRange(s.parameters.com_m, on_link, "m") +
+           " (from its proximal joint along the link)");
   s.parameters.mass_kg = inertial->mass;
   s.parameters.inertia_kgm2 = inertia_link(1, 1);
+  if (!kLinkInertiaRange_kgm2.contains(s.parameters.inertia_kgm2))
+    refuse("pitch inertia (about y) " +
+           outOfRange(s.parameters.inertia_kgm2, kLinkInertiaRange_kgm2, "kg m^2"));
   return s;
 }
 
@@ -171,6 +194,9 @@ void readKnee(const urdf::JointConstSharedPtr& knee, LegParameters* leg) {
   if (!knee->limits)
     throw UrdfError("joint '" + knee->name +
                     "' has no <limit>: its lower limit is the knee stopper");
+  if (!kKneeOffsetRange_rad.contains(-knee->limits->lower))
+    throw UrdfError("joint '" + knee->name + "': <limit lower> (the knee stopper, -phi_off) " +
+                    outOfRange(knee->limits->lower, kKneeOffsetRange_rad, "rad"));
   leg->knee_offset_rad = -knee->limits->lower;
   const JointDissipation d = readDynamics(*knee);
   leg->knee_damping_nms = d.damping_nms;
@@ -184,10 +210,10 @@ void readKnee(const urdf::JointConstSharedPtr& knee, LegParameters* leg) {
 }  // namespace
 
 WalkerParameters loadWalkerFromUrdfString(const std::string& urdf_xml) {
-  // Size, depth and text before urdfdom sees it: its XML parser recurses once per element level
-  // (a robot_description nested ~40,000 deep overflows the stack) and reads past the end of
-  // truncated text.
-  const std::string refused = walker_control::checkXmlText(urdf_xml);
+  // Size, depth, text and numbers before urdfdom sees it: its XML parser recurses once per
+  // element level (a robot_description nested ~40,000 deep overflows the stack) and reads past
+  // the end of truncated text, and it reads <mass value="nan"> (or "1e999") as 0.
+  const std::string refused = walker_control::checkUrdfText(urdf_xml);
   if (!refused.empty()) throw UrdfError(refused);
   urdf::ModelInterfaceSharedPtr model;
   std::string parser_errors;

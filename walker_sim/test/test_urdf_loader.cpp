@@ -201,13 +201,121 @@ TEST(UrdfLoader, ReadsTheJointsDynamicsAndRefusesBadValuesNamingTheJoint) {
       {"hip", "<dynamics friction=\"-1e-3\"/>", "joint 'hip': <dynamics friction> must be >= 0"},
       {"inner_knee", "<dynamics damping=\"-2\"/>", "joint 'inner_knee': <dynamics damping>"},
       {"outer_knee", "<dynamics friction=\"0.2\"/>", "joint 'outer_knee': <dynamics friction>"},
-      // urdfdom refuses a non-numeric value itself; its reason is in the message.
-      {"hip", "<dynamics friction=\"nan\"/>", "for joint [hip]"},
-      {"inner_knee", "<dynamics damping=\"inf\"/>", "for joint [inner_knee]"},
+      // A non-numeric value is refused before urdfdom reads it, naming the joint and the value.
+      {"hip", "<dynamics friction=\"nan\"/>",
+       "joint 'hip': <dynamics friction=\"nan\">: 'nan' is not a decimal number"},
+      {"inner_knee", "<dynamics damping=\"inf\"/>",
+       "joint 'inner_knee': <dynamics damping=\"inf\">: 'inf' is not a decimal number"},
   };
   for (const auto& r : refused) {
     const std::string why = refusal(withDynamics(urdf, r.joint, r.dynamics));
     EXPECT_NE(why.find(r.expected), std::string::npos) << r.dynamics << ": '" << why << "'";
+  }
+}
+
+}  // namespace walker_sim::test
+
+namespace walker_sim::test {
+namespace {
+// The uniform URDF with one attribute of one link or joint (the first `from` after `anchor`)
+// replaced.
+std::string hostile(const std::string& anchor, const std::string& from, const std::string& to) {
+  return edit(readFile(urdfPath("walker_uniform.urdf")), anchor, from, to);
+}
+const std::string kInnerThigh = "<link name=\"inner_thigh\">";
+const std::string kThighInertia = "ixx=\"0.0266666667\" ixy=\"0\" ixz=\"0\" iyy=\"0.0266666667\"";
+}  // namespace
+
+// Hostile numbers (issue 16): the old loader took a mass of 1e300 or 1e-300, an inertia of 1e300,
+// a thigh of 1e200 m, an inertial rpy of 1e300 and a stopper at -0.49 rad, so that the nodes
+// failed later with "state has non-finite entries" or walked a nonsense robot; it read
+// "nan" and "1e999" as a mass of 0 ("got 0"). Each is refused by name, with its value.
+TEST(UrdfLoader, RefusesImplausibleNumbersNamingTheLinkAndTheValue) {
+  const struct {
+    std::string urdf, expected;
+  } refused[] = {
+      {hostile(kInnerThigh, kThighInertia, "ixx=\"1e300\" ixy=\"0\" ixz=\"0\" iyy=\"1e300\""),
+       "link 'inner_thigh': inertia ixx 1e+300 kg m^2 is out of range: allowed [-100000, 100000] "
+       "kg m^2"},
+      {hostile("<joint name=\"inner_knee\"", "xyz=\"0 0 -0.40\"", "xyz=\"0 0 -1e200\""),
+       "link 'inner_thigh': length 1e+200 m is out of range: allowed [0.0001, 10] m"},
+      {hostile(kInnerThigh, "<mass value=\"2.0\"/>", "<mass value=\"1e300\"/>"),
+       "link 'inner_thigh': mass 1e+300 kg is out of range: allowed [0.001, 1000] kg"},
+      {hostile(kInnerThigh, "<mass value=\"2.0\"/>", "<mass value=\"1e-300\"/>"),
+       "link 'inner_thigh': mass 1e-300 kg is out of range: allowed [0.001, 1000] kg"},
+      {hostile(kInnerThigh, "<mass value=\"2.0\"/>", "<mass value=\"nan\"/>"),
+       "link 'inner_thigh': <mass value=\"nan\">: 'nan' is not a decimal number (line 171)"},
+      {hostile(kInnerThigh, "<mass value=\"2.0\"/>", "<mass value=\"1e999\"/>"),
+       "link 'inner_thigh': <mass value=\"1e999\">: 1e999 is beyond the range of a double"},
+      {hostile(kInnerThigh, "rpy=\"0 0 0\"", "rpy=\"0 1e300 0\""),
+       "link 'inner_thigh': <origin rpy=\"0 1e300 0\">: 1e300 rad is out of range: allowed "
+       "[-6.28319, 6.28319] rad (one turn either way) (line 170)"},
+      {hostile("<joint name=\"inner_knee\"", "lower=\"0\"", "lower=\"-0.49\""),
+       "joint 'inner_knee': <limit lower> (the knee stopper, -phi_off) -0.49 rad is out of range: "
+       "allowed [-0.349066, 0.349066] rad"},
+      {hostile(kInnerThigh, "<origin xyz=\"0 0 -0.2\"", "<origin xyz=\"0 0 -0.5\""),
+       "link 'inner_thigh': centre of mass 0.5 m is out of range: allowed [0, 0.4] m"},
+      {hostile(kInnerThigh, "izz=\"0.00133333333\"", "izz=\"1e-320\""),
+       "link 'inner_thigh': <inertia izz=\"1e-320\">: 1e-320 is too small for a double"},
+  };
+  for (const auto& r : refused) {
+    const std::string why = refusal(r.urdf);
+    EXPECT_NE(why.find(r.expected), std::string::npos)
+        << "expected '" << r.expected << "' in '" << why << "'";
+  }
+}
+
+// The ranges leave every walker of the suite a wide margin.
+TEST(UrdfLoader, EveryWalkerOfTheSuiteIsWithinTheRanges) {
+  for (const std::string& path :
+       {urdfPath("walker.urdf"), urdfPath("walker_uniform.urdf"),
+        urdfPath("walker_identified.urdf"),
+        std::string(WALKER_URDF_DIR) + "/../../launch/test/data/walker_uniform_hidden.urdf"}) {
+    const WalkerParameters p = loadWalkerFromUrdfFile(path);
+    for (const LegParameters& leg : p.legs) {
+      EXPECT_LT(std::abs(leg.knee_offset_rad), 0.25 * kKneeOffsetRange_rad.max) << path;
+      for (const SegmentParameters* s : {&leg.thigh, &leg.shank}) {
+        EXPECT_GT(s->mass_kg, 100 * kLinkMassRange_kg.min) << path;
+        EXPECT_LT(s->mass_kg, 0.01 * kLinkMassRange_kg.max) << path;
+        EXPECT_GT(s->length_m, 100 * kLinkLengthRange_m.min) << path;
+        EXPECT_LT(s->length_m, 0.1 * kLinkLengthRange_m.max) << path;
+        EXPECT_GT(s->inertia_kgm2, 1e6 * kLinkInertiaRange_kgm2.min) << path;
+        EXPECT_LT(s->inertia_kgm2, 1e-3 * kLinkInertiaRange_kgm2.max) << path;
+      }
+    }
+  }
+}
+
+// validate() holds every model to the same ranges, whoever built it (the analysis's link changes,
+// a fit's candidates), naming the field, the value and the range.
+TEST(ModelRanges, ValidateRefusesImplausibleNumbersNamingTheField) {
+  const struct {
+    void (*set)(WalkerParameters*);
+    const char* expected;
+  } refused[] = {
+      {[](WalkerParameters* p) { p->leg(Leg::kInner).thigh.mass_kg = 1e300; },
+       "inner_leg.thigh.mass_kg = 1e+300 kg is out of range: allowed [0.001, 1000] kg"},
+      {[](WalkerParameters* p) { p->leg(Leg::kOuter).shank.mass_kg = 1e-300; },
+       "outer_leg.shank.mass_kg = 1e-300 kg is out of range: allowed [0.001, 1000] kg"},
+      {[](WalkerParameters* p) { p->leg(Leg::kInner).shank.mass_kg = std::nan(""); },
+       "inner_leg.shank.mass_kg = nan kg is out of range: allowed [0.001, 1000] kg"},
+      {[](WalkerParameters* p) {
+         p->leg(Leg::kInner).thigh.length_m = 1e200;
+         p->leg(Leg::kInner).thigh.com_m = 0.2;
+       },
+       "inner_leg.thigh.length_m = 1e+200 m is out of range: allowed [0.0001, 10] m"},
+      {[](WalkerParameters* p) { p->leg(Leg::kOuter).thigh.inertia_kgm2 = 1e300; },
+       "outer_leg.thigh.inertia_kgm2 = 1e+300 kg m^2 is out of range: allowed [1e-13, 100000] "
+       "kg m^2"},
+      {[](WalkerParameters* p) { p->leg(Leg::kOuter).knee_offset_rad = 0.49; },
+       "outer_leg.knee_offset_rad = 0.49 rad is out of range: allowed [-0.349066, 0.349066] rad"},
+  };
+  for (const auto& r : refused) {
+    WalkerParameters p = WalkerParameters::paperUniform();
+    EXPECT_EQ(validate(p), "");
+    r.set(&p);
+    EXPECT_EQ(validate(p), r.expected);
+    EXPECT_THROW(WalkerModel{p}, std::invalid_argument) << r.expected;
   }
 }
 

@@ -60,6 +60,31 @@ struct WalkerParameters {
   static WalkerParameters paperUniform();
 };
 
+// A closed interval [min, max], in the unit its name carries.
+struct Range {
+  double min, max;
+  bool contains(double x) const { return x >= min && x <= max; }  // false for NaN
+};
+
+// The plausible physical ranges of the walker's numbers (docs/model.md, "Parameter ranges"), in
+// one place: validate() checks them, and the URDF loader checks them link by link and joint by
+// joint. They are wide on purpose: they refuse typos and hostile values (a mass of 1e300 or
+// 1e-300, a thigh of 1e200 m), not unusual walkers (the paper's legs are 0.8 m and 4-5.6 kg; the
+// analysis's sweeps and fits stay well inside). A link's centre of mass must lie on the link,
+// [0, its length] from its proximal joint.
+inline constexpr Range kLinkMassRange_kg{1e-3, 1e3};
+// Down to 0.1 mm: walker_analysis's --shank-length-ratio 0.001 of a 0.8 m leg is 0.8 mm.
+inline constexpr Range kLinkLengthRange_m{1e-4, 10.0};
+// The pitch inertia about the centre of mass (1 g on 0.1 mm: 8e-13 as a uniform bar; 1000 kg on
+// 10 m: 8e3, 1e5 as m l^2); a URDF's inertia entries are bounded by the maximum in magnitude.
+inline constexpr Range kLinkInertiaRange_kgm2{1e-13, 1e5};
+// The knee stopper phi_off either way: +-20 deg (the robot's is 2 deg). walker_control's stopper
+// reader allows the same (kMaxKneeStopperOffset_rad, tied to this in urdf_loader.cpp).
+inline constexpr Range kKneeOffsetRange_rad{-0.3490658503988659, 0.3490658503988659};
+
+// "<value> <unit> is out of range: allowed [min, max] <unit>" (the caller names the quantity).
+std::string outOfRange(double value, const Range& range, const std::string& unit);
+
 // Empty when valid, else a message naming the first bad field and its allowed range.
 std::string validate(const WalkerParameters& parameters);
 

@@ -14,6 +14,7 @@
 
 #include "walker_sim/analysis/cli.h"
 #include "walker_sim/analysis/commands.h"
+#include "walker_sim/analysis/model_options.h"
 #include "walker_sim/analysis/parallel.h"
 #include "walker_sim/analysis/report.h"
 
@@ -331,6 +332,71 @@ TEST(Executable, RefusesDeepEndlessAndLargeUrdfFiles) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "walker_analysis limit-cycle: --urdf " + big +
                        ": larger than 1048576 bytes (at most 1048576 allowed)\n");
+}
+
+// Hostile numbers in a URDF: exit 2 and one line naming the file, the link (or joint), the value
+// and the allowed range. The old tool said "reset: state has non-finite entries" (exit 1) of a
+// thigh of 1e200 m, found no gait (exit 0) with an inertia of 1e300 or a stopper at -0.49 rad, and
+// said "mass must be > 0, got 0" of a mass of nan or 1e999.
+TEST(Executable, RefusesAUrdfWithHostileNumbersNamingTheLinkAndTheValue) {
+  std::string uniform;
+  {
+    std::ifstream f(findDescriptionUrdf("walker_uniform.urdf"));
+    std::stringstream text;
+    text << f.rdbuf();
+    uniform = text.str();
+  }
+  ASSERT_GT(uniform.size(), 1000u);
+  // The uniform URDF with the first `from` after `anchor` replaced by `to`.
+  const auto edited = [&uniform](const std::string& anchor, const std::string& from,
+                                 const std::string& to) {
+    std::string xml = uniform;
+    const size_t at = xml.find(from, xml.find(anchor));
+    EXPECT_NE(at, std::string::npos) << from;
+    return xml.replace(at, from.size(), to);
+  };
+  const std::string thigh = "<link name=\"inner_thigh\">", knee = "<joint name=\"inner_knee\"";
+  const std::string mass = "<mass value=\"2.0\"/>";
+  const struct {
+    std::string name, urdf, expected;
+  } cases[] = {
+      {"inertia", edited(thigh, "ixx=\"0.0266666667\"", "ixx=\"1e300\""),
+       "link 'inner_thigh': inertia ixx 1e+300 kg m^2 is out of range: allowed [-100000, 100000] "
+       "kg m^2"},
+      {"thigh", edited(knee, "xyz=\"0 0 -0.40\"", "xyz=\"0 0 -1e200\""),
+       "link 'inner_thigh': length 1e+200 m is out of range: allowed [0.0001, 10] m (from its "
+       "origin to its distal joint)"},
+      {"mass_huge", edited(thigh, mass, "<mass value=\"1e300\"/>"),
+       "link 'inner_thigh': mass 1e+300 kg is out of range: allowed [0.001, 1000] kg"},
+      {"mass_tiny", edited(thigh, mass, "<mass value=\"1e-300\"/>"),
+       "link 'inner_thigh': mass 1e-300 kg is out of range: allowed [0.001, 1000] kg"},
+      {"mass_nan", edited(thigh, mass, "<mass value=\"nan\"/>"),
+       "link 'inner_thigh': <mass value=\"nan\">: 'nan' is not a decimal number (line 171)"},
+      {"mass_1e999", edited(thigh, mass, "<mass value=\"1e999\"/>"),
+       "link 'inner_thigh': <mass value=\"1e999\">: 1e999 is beyond the range of a double (at most "
+       "1.8e308 in magnitude) (line 171)"},
+      {"rpy", edited(thigh, "rpy=\"0 0 0\"", "rpy=\"0 1e300 0\""),
+       "link 'inner_thigh': <origin rpy=\"0 1e300 0\">: 1e300 rad is out of range: allowed "
+       "[-6.28319, 6.28319] rad (one turn either way) (line 170)"},
+      {"stopper", edited(knee, "lower=\"0\"", "lower=\"-0.49\""),
+       "joint 'inner_knee': <limit lower> (the knee stopper, -phi_off) -0.49 rad is out of range: "
+       "allowed [-0.349066, 0.349066] rad"},
+  };
+  TempDir dir;
+  for (const auto& c : cases) {
+    const std::string path = dir.file(c.name + ".urdf");
+    {
+      std::ofstream f(path);
+      f << c.urdf;
+    }
+    for (const char* command : {"limit-cycle", "simulate"}) {
+      const ToolRun r = runTool(std::string(command) + " --urdf " + path);
+      EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
+      EXPECT_EQ(r.out, "") << c.name;
+      EXPECT_EQ(r.err, "walker_analysis " + std::string(command) + ": --urdf " + path + ": " +
+                           c.expected + "\n");
+    }
+  }
 }
 
 // 10^5 x 10^5 cells would need ~24 TB: refused before anything is computed (the old tool found
