@@ -1,5 +1,6 @@
 // walker_control_node: the ControllerNodelet in a process of its own (a nodelet::Loader), like
-// pointcloud_to_laserscan's node. Exits with 1 when the nodelet does not start (bad parameters).
+// pointcloud_to_laserscan's node. Exits with 1 when the nodelet does not start (bad parameters, a
+// bad robot_description), after the one FATAL line in which the nodelet says why.
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
@@ -12,11 +13,16 @@ int main(int argc, char** argv) {
   try {
     loaded = loader.load(ros::this_node::getName(), "walker_control/ControllerNodelet", remappings,
                          my_argv);
-  } catch (const std::exception& e) {
-    ROS_FATAL("%s", e.what());
+  } catch (const std::exception&) {
+    // The nodelet said why in one FATAL line (its onInit); roscpp has shut down with its
+    // NodeHandles, so nothing logged here would be printed.
+    return 1;
   }
   if (!loaded) {
-    ROS_FATAL("walker_control did not start (see the error above)");
+    ROS_FATAL(
+        "walker_control did not start: the nodelet walker_control/ControllerNodelet could not be "
+        "loaded "
+        "(see the error above)");
     return 1;
   }
   ros::spin();

@@ -44,16 +44,18 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
     p.fail("knee_locked_below", "must be below ~knee_free_above (" +
                                     std::to_string(options->phase.free_above_rad) + " rad)");
   const std::string description_param = p.text(spec("robot_description_param"));
+  // Named as the public handle resolves it: the URDF lives there.
+  const std::string description = getNodeHandle().resolveName(
+      description_param.empty() ? "robot_description" : description_param);
   std::string urdf;
   if (!getNodeHandle().getParam(description_param, urdf))
-    p.fail(description_param.empty() ? "robot_description" : description_param,
+    p.fail(description,
            "(the URDF, whose knee lower limits are the stoppers) is not set or not a string; "
            "walker_control common.launch loads it");
   else {
-    // resolveName through the public handle, as the URDF lives there.
     const std::string why = kneeStoppersFromUrdf(urdf, &options->phase.inner_stopper_rad,
                                                  &options->phase.outer_stopper_rad);
-    if (!why.empty()) p.fail(description_param, "is not a usable walker URDF: " + why);
+    if (!why.empty()) p.fail(description, "is not a usable walker URDF: " + why);
   }
   const std::string law_error = SelfExcitationLaw::validate(options->law);
   if (p.ok() && !law_error.empty()) p.fail("k", law_error);
@@ -64,12 +66,22 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
 }
 
 void ControllerNodelet::onInit() {
+  // Whatever stops the start is said here, in one FATAL line: once this throws, the nodelet's
+  // NodeHandles are gone, and with the last of them roscpp (walker_control_node has no other), so
+  // the loader's process can print nothing more.
+  try {
+    start();
+  } catch (const std::exception& e) {
+    NODELET_FATAL("%s", e.what());
+    throw;
+  }
+}
+
+void ControllerNodelet::start() {
   ControllerOptions options;
   std::string error;
-  if (!loadOptions(&options, &error)) {
-    NODELET_FATAL("walker_control: bad parameters, not starting:\n%s", error.c_str());
-    throw std::runtime_error("walker_control: " + error);
-  }
+  if (!loadOptions(&options, &error))
+    throw std::runtime_error(walker_ros_utils::notStartingBecause("walker_control", error));
   logic_ = std::make_unique<ControllerLogic>(options);
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();

@@ -3,6 +3,7 @@
 #include "driver_node.h"
 
 #include <walker_ros_utils/master_watch.h>
+#include <walker_ros_utils/param_checks.h>
 
 namespace walker_driver {
 
@@ -205,7 +206,7 @@ int main(int argc, char** argv) {
   walker_driver::NodeOptions options;
   std::string error;
   if (!walker_driver::loadOptions(nh, pnh, &options, &error)) {
-    ROS_FATAL("walker_driver: bad parameters, not starting:\n%s", error.c_str());
+    ROS_FATAL("%s", walker_ros_utils::notStartingBecause("walker_driver", error).c_str());
     return 1;
   }
   walker_driver::DriverNode node(nh, pnh, options);

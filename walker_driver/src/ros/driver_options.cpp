@@ -138,7 +138,7 @@ void readKneeStoppers(const ros::NodeHandle& nh, const std::string& description_
         walker_control::kneeStoppersFromUrdf(urdf, &inner_stopper, &outer_stopper);
     if (!why.empty()) {
       inner_stopper = outer_stopper = 0.0;
-      p->fail(description_param, "is not a usable walker URDF: " + why);
+      p->fail(nh.resolveName(description_param), "is not a usable walker URDF: " + why);
     }
   } else {
     ROS_WARN("walker_driver: %s is not set: the calibration pose takes the knee stoppers at 0 rad",

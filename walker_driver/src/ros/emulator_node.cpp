@@ -21,6 +21,7 @@
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/WalkerState.h>
 #include <walker_ros_utils/master_watch.h>
+#include <walker_ros_utils/param_checks.h>
 
 #include <atomic>
 #include <chrono>
@@ -501,7 +502,7 @@ int main(int argc, char** argv) {
   walker_sim::WalkerParameters parameters = walker_sim::WalkerParameters::paperUniform();
   std::string error;
   if (!walker_driver::loadEmulatorOptions(pnh, &options, &parameters, &error)) {
-    ROS_FATAL("walker_emulator: bad parameters, not starting:\n%s", error.c_str());
+    ROS_FATAL("%s", walker_ros_utils::notStartingBecause("walker_emulator", error).c_str());
     return 1;
   }
   try {

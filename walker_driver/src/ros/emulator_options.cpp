@@ -93,7 +93,7 @@ void loadWalker(ParamChecker& p, const EmulatorOptions& o, walker_sim::WalkerPar
     } else {
       std::string urdf;
       if (!nh.getParam(o.robot_description_param, urdf)) {
-        p.fail(o.robot_description_param,
+        p.fail(nh.resolveName(o.robot_description_param),
                "(the URDF of the robot to emulate) is not set and ~urdf_file is empty; "
                "walker_control common.launch loads it");
       } else {
@@ -101,7 +101,7 @@ void loadWalker(ParamChecker& p, const EmulatorOptions& o, walker_sim::WalkerPar
       }
     }
   } catch (const std::exception& e) {
-    p.fail(o.urdf_file.empty() ? o.robot_description_param : "urdf_file",
+    p.fail(o.urdf_file.empty() ? nh.resolveName(o.robot_description_param) : "urdf_file",
            std::string("is not a usable walker URDF: ") + e.what());
   }
   w->slope_rad = o.slope_deg * walker_sim::kPi / 180.0;

@@ -2,6 +2,8 @@
 // Section 5 runs, and the parameters each node refuses (the fixture: hil_fixture.h).
 #include <walker_ros_utils/param_table_checks.h>
 
+#include <sstream>
+
 #include "../../src/ros/driver_params.h"
 #include "../../src/ros/emulator_params.h"
 #include "hil_fixture.h"
@@ -247,6 +249,49 @@ TEST(HilParameters, BadParametersStopTheNodesWithTheirNames) {
   for (const char* name : {"/bad_emulator/corrupt_byte_rate", "/bad_emulator/state_rate",
                            "/bad_emulator/initial_stance"}) {
     EXPECT_NE(out.find(name), std::string::npos) << name << " not named in:\n" << out;
+  }
+}
+
+// A robot_description with a hostile number: the node exits with 1 after one FATAL line that names
+// the parameter, the link or joint and the value. The old emulator said only "state has non-finite
+// entries" of the inertia and the thigh, and took the mass; the old driver took the stopper.
+TEST(HilParameters, HostileUrdfNumbersStopTheNodesNamingTheLinkAndTheValue) {
+  const struct {
+    const char *exe, *description, *expected;
+  } cases[] = {
+      {"walker_emulator", "/hostile_inertia_description",
+       "link 'inner_thigh': inertia ixx 1e+300 kg m^2 is out of range: allowed [-100000, 100000] "
+       "kg m^2"},
+      {"walker_emulator", "/hostile_thigh_description",
+       "link 'inner_thigh': length 1e+200 m is out of range: allowed [0.0001, 10] m"},
+      {"walker_emulator", "/hostile_mass_description",
+       "link 'inner_thigh': mass 1e-300 kg is out of range: allowed [0.001, 1000] kg"},
+      {"walker_emulator", "/hostile_stopper_description",
+       "joint 'inner_knee': <limit lower> (the knee stopper, -phi_off) -0.49 rad is out of range"},
+      {"walker_driver_node", "/hostile_stopper_description",
+       "joint 'inner_knee' has lower limit -0.49 rad; the knee stopper must be in [-0.349066, 0] "
+       "rad"},
+  };
+  for (const auto& c : cases) {
+    std::string out;
+    const int code = runNode(
+        siblingExecutable(c.exe),
+        {"__name:=hostile_urdf", std::string("_robot_description_param:=") + c.description}, &out);
+    EXPECT_EQ(code, 1) << c.exe << " " << c.description << ":\n" << out;
+    size_t fatal_lines = 0;
+    std::string fatal;
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);)
+      if (line.find("FATAL") != std::string::npos) {
+        ++fatal_lines;
+        fatal = line;
+      }
+    EXPECT_EQ(fatal_lines, 1u) << c.exe << " " << c.description << ":\n" << out;
+    EXPECT_NE(fatal.find(std::string("parameter ") + c.description +
+                         " is not a usable walker URDF: " + c.expected),
+              std::string::npos)
+        << c.exe << " " << c.description << ":\n"
+        << out;
   }
 }
 

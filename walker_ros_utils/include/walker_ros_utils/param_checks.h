@@ -223,6 +223,13 @@ inline std::string ParamChecker::choice(const ParamSpec& spec) {
   return choice(spec.name, spec.default_text, choiceList(spec));
 }
 
+// What a node logs (FATAL) when its parameters are bad: "<node>: bad parameters, not starting: "
+// and the error in one line, or one line for each of several errors (ParamChecker::errorText).
+inline std::string notStartingBecause(const std::string& node, const std::string& error_text) {
+  const bool several = error_text.find('\n') != std::string::npos;
+  return node + ": bad parameters, not starting:" + (several ? "\n" : " ") + error_text;
+}
+
 inline std::string ParamChecker::errorText() const {
   std::string s;
   for (const auto& e : errors_) s += (s.empty() ? "" : "\n") + e;

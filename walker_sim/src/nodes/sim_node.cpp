@@ -1,6 +1,6 @@
 // walker_sim_node: the SimNodelet in a process of its own (a nodelet::Loader), like
 // pointcloud_to_laserscan's node. Exits with 1 when the nodelet does not start (bad parameters,
-// a bad robot_description).
+// a bad robot_description), after the one FATAL line in which the nodelet says why.
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
@@ -12,11 +12,15 @@ int main(int argc, char** argv) {
   bool loaded = false;
   try {
     loaded = loader.load(ros::this_node::getName(), "walker_sim/SimNodelet", remappings, my_argv);
-  } catch (const std::exception& e) {
-    ROS_FATAL("%s", e.what());
+  } catch (const std::exception&) {
+    // The nodelet said why in one FATAL line (its onInit); roscpp has shut down with its
+    // NodeHandles, so nothing logged here would be printed.
+    return 1;
   }
   if (!loaded) {
-    ROS_FATAL("walker_sim did not start (see the error above)");
+    ROS_FATAL(
+        "walker_sim did not start: the nodelet walker_sim/SimNodelet could not be loaded "
+        "(see the error above)");
     return 1;
   }
   ros::spin();

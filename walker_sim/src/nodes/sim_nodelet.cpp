@@ -4,6 +4,7 @@
 #include <ros/network.h>
 #include <rosgraph_msgs/Clock.h>
 #include <walker_ros_utils/master_watch.h>
+#include <walker_ros_utils/param_checks.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -32,23 +33,29 @@ ros::Time SimNodelet::stampOf(long long tick) const {
 }
 
 void SimNodelet::onInit() {
-  readOptions();
-  buildModel();
-  buildSession();
-  advertise();
-  logStart();
-  running_ = true;
-  init_done_ = SteadyClock::now();
-  thread_ = std::thread(&SimNodelet::loop, this);
+  // Whatever stops the start is said here, in one FATAL line: once this throws, the nodelet's
+  // NodeHandles are gone, and with the last of them roscpp (walker_sim_node has no other), so
+  // the loader's process can print nothing more.
+  try {
+    readOptions();
+    buildModel();
+    buildSession();
+    advertise();
+    logStart();
+    running_ = true;
+    init_done_ = SteadyClock::now();
+    thread_ = std::thread(&SimNodelet::loop, this);
+  } catch (const std::exception& e) {
+    NODELET_FATAL("%s", e.what());
+    throw;
+  }
 }
 
 void SimNodelet::readOptions() {
   ros::NodeHandle& nh = getNodeHandle();
   std::string error;
-  if (!loadSimNodeOptions(getPrivateNodeHandle(), &options_, &error)) {
-    NODELET_FATAL("walker_sim: bad parameters, not starting:\n%s", error.c_str());
-    throw std::runtime_error("walker_sim: " + error);
-  }
+  if (!loadSimNodeOptions(getPrivateNodeHandle(), &options_, &error))
+    throw std::runtime_error(walker_ros_utils::notStartingBecause("walker_sim", error));
   period_ns_ = options_.periodNs();
   std::vector<std::string> sources;
   for (const auto& name : options_.command_sources) sources.push_back(nh.resolveName(name));
@@ -68,13 +75,10 @@ void SimNodelet::buildModel() {
   ros::NodeHandle& nh = getNodeHandle();
   std::string urdf;
   const std::string description = nh.resolveName(options_.robot_description_param);
-  if (!nh.getParam(options_.robot_description_param, urdf)) {
-    const std::string why = "parameter " + description +
-                            " (the robot's URDF) is not set or not a string; walker_control "
-                            "common.launch loads it";
-    NODELET_FATAL("walker_sim: %s", why.c_str());
-    throw std::runtime_error("walker_sim: " + why);
-  }
+  if (!nh.getParam(options_.robot_description_param, urdf))
+    throw std::runtime_error("walker_sim: parameter " + description +
+                             " (the robot's URDF) is not set or not a string; walker_control "
+                             "common.launch loads it");
   try {
     WalkerParameters parameters = loadWalkerFromUrdfString(urdf);
     applyModelOptions(options_, &parameters);
@@ -87,8 +91,8 @@ void SimNodelet::buildModel() {
           std::to_string(options_.initial_step_length_m) +
           " m is out of range for this robot: allowed (0, " + std::to_string(1.5 * leg) + ") m");
   } catch (const std::exception& e) {
-    NODELET_FATAL("walker_sim: cannot build the walker from %s: %s", description.c_str(), e.what());
-    throw std::runtime_error(std::string("walker_sim: ") + e.what());
+    throw std::runtime_error("walker_sim: cannot build the walker from " + description + ": " +
+                             e.what());
   }
 }
 

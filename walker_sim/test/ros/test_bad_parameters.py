@@ -28,6 +28,16 @@ class BadParameters(unittest.TestCase):
         self.assertEqual(code, 1, '%s %s should have refused to start (exit %s):\n%s' % (node, params, code, out))
         for t in texts:
             self.assertIn(t, out, '%s %s: "%s" not in the error:\n%s' % (node, params, t, out))
+        return out
+
+    def expect_one_fatal_line(self, node, description, *texts):
+        """The node refuses robot_description `description` in exactly one FATAL line that holds
+        every one of `texts`."""
+        out = self.expect_refusal(node, description + '_' + node.split('_')[1], ['_robot_description_param:=' + description])
+        fatal = [line for line in out.splitlines() if 'FATAL' in line]
+        self.assertEqual(len(fatal), 1, '%s %s: not one FATAL line:\n%s' % (node, description, out))
+        for t in texts:
+            self.assertIn(t, fatal[0], '%s %s: "%s" not in the FATAL line:\n%s' % (node, description, t, out))
 
     def test_sim_publish_rate(self):
         self.expect_refusal('walker_sim_node', 'bad_rate', ['_publish_rate:=0'],
@@ -59,6 +69,39 @@ class BadParameters(unittest.TestCase):
         # Before the XML limits: killed by SIGSEGV (exit -11) in urdfdom's recursive parser.
         self.expect_refusal('walker_sim_node', 'deep_urdf', ['_robot_description_param:=deep_description'],
                             '/deep_description', 'XML nested 100001 deep (at most 64 allowed')
+
+    # Hostile numbers: the old walker_sim_node exited 1 and printed nothing at all on the inertia
+    # and the thigh (the reason was thrown after the start had failed, and roscpp had shut down
+    # with the nodelet's NodeHandles).
+    def test_sim_hostile_inertia(self):
+        self.expect_one_fatal_line('walker_sim_node', 'hostile_inertia_description',
+                                   '/hostile_inertia_description', "link 'inner_thigh'",
+                                   'inertia ixx 1e+300 kg m^2 is out of range: allowed [-100000, 100000] kg m^2')
+
+    def test_sim_hostile_thigh(self):
+        self.expect_one_fatal_line('walker_sim_node', 'hostile_thigh_description',
+                                   '/hostile_thigh_description', "link 'inner_thigh'",
+                                   'length 1e+200 m is out of range: allowed [0.0001, 10] m')
+
+    def test_sim_hostile_mass(self):
+        self.expect_one_fatal_line('walker_sim_node', 'hostile_mass_description',
+                                   '/hostile_mass_description',
+                                   "link 'inner_thigh': <mass value=\"nan\">: 'nan' is not a decimal number")
+
+    def test_sim_hostile_stopper(self):
+        self.expect_one_fatal_line('walker_sim_node', 'hostile_stopper_description',
+                                   '/hostile_stopper_description', "joint 'inner_knee'",
+                                   '-0.49 rad is out of range: allowed [-0.349066, 0.349066] rad')
+
+    def test_controller_hostile_stopper(self):
+        self.expect_one_fatal_line('walker_control_node', 'hostile_stopper_description',
+                                   '/hostile_stopper_description', "joint 'inner_knee' has lower limit -0.49 rad",
+                                   '[-0.349066, 0] rad')
+
+    def test_controller_hostile_mass(self):
+        self.expect_one_fatal_line('walker_control_node', 'hostile_mass_description',
+                                   '/hostile_mass_description',
+                                   "link 'inner_thigh': <mass value=\"nan\">: 'nan' is not a decimal number")
 
     def test_controller_gain(self):
         self.expect_refusal('walker_control_node', 'bad_k', ['_k:=50'],

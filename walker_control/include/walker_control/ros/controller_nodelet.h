@@ -37,6 +37,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
  private:
   void onInit() override;
+  void start();  // onInit's work; throws why the controller cannot start
   bool loadOptions(ControllerOptions* options, std::string* error);
   void jointStateCallback(const sensor_msgs::JointState::ConstPtr& msg);
   void walkerStateCallback(const walker_msgs::WalkerState::ConstPtr& msg);
