@@ -182,6 +182,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_emulation_test test/gtest_main.cpp test/test_emulation_chain.cpp)
   target_include_directories(${PROJECT_NAME}_emulation_test PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_emulation_test ${PROJECT_NAME}_emulation)
+  add_dependencies(${PROJECT_NAME}_emulation_test walker_section5_core)  # run by its test
   target_compile_definitions(${PROJECT_NAME}_emulation_test PRIVATE
     WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
 

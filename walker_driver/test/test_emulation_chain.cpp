@@ -3,6 +3,7 @@
 // law (walker_control's SelfExcitationLaw + GaitPhaseEstimator, eq. 10, as walker_control runs
 // it). Checks what the rostests check in real time, fast and deterministically.
 #include <gtest/gtest.h>
+#include <walker_ros_utils/param_table_checks.h>
 
 #include <cstdio>
 #include <random>
@@ -297,6 +298,31 @@ TEST(EmulationChain, ASilentControllerMeansZeroCurrentWithin20Ms) {
   ASSERT_GT(r.zero_after_stop_s, 0.0);
   EXPECT_LE(r.zero_after_stop_s, 0.020);
   EXPECT_EQ(r.command_timeouts, 1u);
+}
+
+// walker_section5_core's --steps: the old tool took any count (atoi: "--steps 100000000" would
+// have walked its 672 starts for years, "x" none at all); now a count whose run could pass the
+// RK4-step cap, or one that is not an integer >= 1, is one line naming it and exit 2.
+TEST(Section5Core, RefusesAStepCountPastItsCap) {
+  const struct {
+    const char *steps, *expected;
+  } cases[] = {
+      {"2000",
+       "walker_section5_core: --steps 2000 x 672 starts x 3 s (a step's time limit) / 0.00025 s "
+       "= 1.61e+10 RK4 steps: at most 1e+10 a run: use fewer --steps\n"},
+      {"100000000",
+       "walker_section5_core: --steps 100000000 x 672 starts x 3 s (a step's time limit) / "
+       "0.00025 s = 8.06e+14 RK4 steps: at most 1e+10 a run: use fewer --steps\n"},
+      {"x", "walker_section5_core: --steps: expected an integer >= 1, got 'x'\n"},
+      {"0", "walker_section5_core: --steps: expected an integer >= 1, got '0'\n"},
+  };
+  for (const auto& c : cases) {
+    std::string out;
+    const int code = walker_ros_utils::runCapturing(
+        walker_ros_utils::siblingExecutable("walker_section5_core"), {"--steps", c.steps}, &out);
+    EXPECT_EQ(code, 2) << c.steps << ": " << out;
+    EXPECT_EQ(out, c.expected);
+  }
 }
 
 }  // namespace

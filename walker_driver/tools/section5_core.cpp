@@ -17,12 +17,16 @@
 // and --hip-friction-rate-scale the tanh scale of the URDF's hip friction: the emulator's
 // rotor_inertia, gear_ratio and hip_friction_rate_scale (the URDF has no place for them);
 // --knee-free-above and --knee-locked-below are walker_control's knee_free_above and
-// knee_locked_below (the hardware controller's phase detection).
+// knee_locked_below (the hardware controller's phase detection). --steps N (default 60) is the
+// steps each start may walk: at most 1240, so that the 672 starts take at most 10^10 RK4 steps
+// (~1 h) even if every one walks on; a larger N, or one that is not an integer >= 1, is refused
+// in one line with exit status 2.
 //
 //   walker_section5_core [--urdf FILE] [--k 7] [--slope-deg 0.8] [--heel-factor 0.94]
 //                        [--rotor-inertia 0] [--gear-ratio 10] [--hip-friction-rate-scale 0.01]
 //                        [--knee-free-above 0.02] [--knee-locked-below 0.005]
 //                        [--controller hardware|ideal] [--steps 60] [--verbose]
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +48,14 @@ using walker_sim::Leg;
 
 using walker_sim::kPi;
 
+// The starts tried: both stance legs x 16 step lengths x 21 rate ratios (main's loops).
+constexpr int kStarts = 2 * 16 * 21;
+// The RK4 steps a run may take: walker_analysis's cap (its command_parts.h), ~1 h at the measured
+// 0.3-0.4 us a step. Each start may walk 3 s a step (run()'s max_time) at 0.25 ms: with --steps
+// N the run may take 672 x 3 s x N / 0.25 ms = 8.06e6 N steps (--steps 60: 4.8e8).
+constexpr double kMaxFixedSteps = 1e10;
+constexpr double kStepTime_s = 3.0, kIntegrationStep_s = 0.00025;
+
 struct Outcome {
   int steps = 0;
   bool fell = false;
@@ -59,7 +71,7 @@ Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware,
             Leg stance, int max_steps) {
   walker_sim::SimulatorOptions so;
   so.integrator.kind = walker_sim::IntegratorKind::kFixedStep;
-  so.integrator.fixed_step_s = 0.00025;
+  so.integrator.fixed_step_s = kIntegrationStep_s;
   walker_sim::Simulator sim(model, so);
   walker_control::SelfExcitationConfig lc;
   lc.gain_nm_per_rad = k;
@@ -71,7 +83,7 @@ Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware,
   sim.onStep([&steps](const walker_sim::StepRecord& s) { steps.push_back(s); });
   sim.reset(walker_sim::paperInitialState(model, step0, stance, omega_ratio));
 
-  const double max_time = 3.0 * max_steps;
+  const double max_time = kStepTime_s * max_steps;
   if (hardware) {
     walker_control::SelfExcitationLaw law(lc);
     walker_control::PhaseEstimatorConfig pc = knee;
@@ -137,7 +149,29 @@ struct Options {
   int max_steps = 60;
 };
 
-// False (after the usage line) on an unknown argument.
+// --steps: an integer >= 1 whose run fits kMaxFixedSteps; false (after one line saying why).
+bool parseSteps(const char* text, int* steps) {
+  char* end = nullptr;
+  errno = 0;
+  const long n = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || errno == ERANGE || n < 1) {
+    std::fprintf(stderr, "walker_section5_core: --steps: expected an integer >= 1, got '%s'\n",
+                 text);
+    return false;
+  }
+  const double rk4_steps = kStarts * kStepTime_s * static_cast<double>(n) / kIntegrationStep_s;
+  if (!(rk4_steps <= kMaxFixedSteps)) {
+    std::fprintf(stderr,
+                 "walker_section5_core: --steps %ld x %d starts x %g s (a step's time limit) / "
+                 "%g s = %.3g RK4 steps: at most %.3g a run: use fewer --steps\n",
+                 n, kStarts, kStepTime_s, kIntegrationStep_s, rk4_steps, kMaxFixedSteps);
+    return false;
+  }
+  *steps = static_cast<int>(n);
+  return true;
+}
+
+// False on an unknown argument (after the usage line) or a refused --steps (after its reason).
 bool parseOptions(int argc, char** argv, Options* o) {
   const std::map<std::string, double*> numbers = {
       {"--k", &o->k},
@@ -159,9 +193,9 @@ bool parseOptions(int argc, char** argv, Options* o) {
       o->urdf = next();
     else if (a == "--controller")
       o->hardware = std::strcmp(next(), "ideal") != 0;
-    else if (a == "--steps")
-      o->max_steps = std::atoi(next());
-    else if (a == "--verbose")
+    else if (a == "--steps") {
+      if (!parseSteps(next(), &o->max_steps)) return false;
+    } else if (a == "--verbose")
       o->verbose = true;
     else {
       std::printf(

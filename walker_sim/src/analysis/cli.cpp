@@ -194,7 +194,8 @@ long OptionParser::integer(const std::string& name, long fallback, long lo, long
 }
 
 std::vector<double> OptionParser::numbers(const std::string& name,
-                                          const std::vector<double>& fallback) const {
+                                          const std::vector<double>& fallback,
+                                          size_t max_count) const {
   if (!has(name)) return fallback;
   std::vector<double> out;
   const std::string t = text(name);
@@ -209,6 +210,9 @@ std::vector<double> OptionParser::numbers(const std::string& name,
   if (!t.empty() && t.back() == ',')
     throw UsageError("--" + name + ": expected comma-separated decimal numbers, got '" + t + "'");
   if (out.empty()) throw UsageError("--" + name + ": expected at least one number");
+  if (out.size() > max_count)
+    throw UsageError("--" + name + ": " + std::to_string(out.size()) + " values, at most " +
+                     std::to_string(max_count));
   return out;
 }
 

@@ -423,6 +423,67 @@ TEST(Executable, BasinRefusesAGridThatDoesNotFitInMemory) {
   EXPECT_THROW(t.add({1}), std::length_error);
 }
 
+// Work of unbounded length: each of these was accepted and would have run for hours to days (10^12
+// RK4 steps, 4 10^6 limit-cycle solves, 10^9 basin steps); now refused before anything is
+// computed, exit 2, one line naming the options whose product is too large and the cap.
+TEST(Executable, RefusesRunsWhoseWorkExceedsItsCap) {
+  std::string seeds = "7";  // 200 values
+  for (int i = 0; i < 199; ++i) seeds += ",7";
+  const std::string values = seeds + "," + seeds + "," + seeds + "," + seeds + "," + seeds + ",7";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"simulate --duration 1e6 --integrator rk4 --dt 1e-6 --sample-period 10",
+       "simulate: --duration 1e6 / --dt 1e-06 = 1e+12 RK4 steps: at most 1e+10 a run: use a "
+       "larger --dt or a shorter --duration"},
+      {"simulate --duration 1e6 --integrator rk4 --dt 1e-6",
+       "simulate: --duration 1e6 / --dt 1e-06 = 1e+12 RK4 steps: at most 1e+10"},
+      {"simulate --steps 1000000 --integrator paper --dt 1e-4",
+       "simulate: --steps 1000000 x 5 s (a step's time limit) / --dt 0.0001 = 5e+10 RK4 steps: "
+       "at most 1e+10 a run"},
+      {"k-range --k-min -200 --k-max 200 --k-coarse-step 1e-4",
+       "k-range: (--k-max 200 - --k-min -200) / --k-coarse-step 1e-4 = 4e+06 limit-cycle solves: "
+       "at most 1e+06 a run: use a larger --k-coarse-step or a narrower --k-min..--k-max"},
+      {"sweep --param shank-mass-ratio --from 0.05 --to 0.8 --step 2e-5",
+       "sweep: 37501 values of --param (--from, --to, --step) x (--k-max 30 - --k-min 0) / "
+       "--k-coarse-step 0.25 = 4.5e+06 limit-cycle solves: at most 1e+06 a run"},
+      {"sweep --param leg-length --from 0.5 --to 1.8 --step 0.001 --k-coarse-step 0.01",
+       "sweep: 1301 values of --param (--from, --to, --step) x (--k-max 30 - --k-min 0) / "
+       "--k-coarse-step 0.01 = 3.9e+06 limit-cycle solves: at most 1e+06 a run"},
+      {"bifurcation --step 0.0001 --transient 100000 --record 1",
+       "bifurcation: 60001 values of k (--from, --to, --step) x (--transient 100000 + --record 1) "
+       "= 6e+09 steps: at most 1e+08 a run: use a larger --step, fewer steps or --shard i/n"},
+      {"bifurcation --integrator rk4 --dt 1e-6",
+       "bifurcation: 121 values of k (--from, --to, --step) x (--transient 100 + --record 16) x "
+       "5 s (a step's time limit) / --dt 1e-06 = 7.03e+10 RK4 steps: at most 1e+10 a run"},
+      {"basin --length-count 1000 --rate-count 1000 --max-steps 1000",
+       "basin: 1000000 cells (--length-count x --rate-count) x --max-steps 1000 = 1e+09 steps: "
+       "at most 1e+08 a run: use fewer points or --max-steps, or split the grid with --shard "
+       "i/n, n >= 10"},
+      {"timestep --transient 100000 --steps 100000",
+       "timestep: (--transient 100000 + --steps 100000) x 5 s (a step's time limit) x 13000 "
+       "steps/s (the fixed-step schemes) = 1.3e+10 RK4 steps: at most 1e+10 a run"},
+      {"fit --free hip-damping=0:0.2,gamma=0:0.3,hip-friction=0:0.1,rotor-inertia=0:1e-3,"
+       "knee-offset-deg=0:1 --target period=1.3 --refine 100 --max-iterations 1000",
+       "fit: --samples 256 + --refine 100 x (--max-iterations 1000 + 1) x (2 x 5 free + 1) = "
+       "1.1e+06 limit-cycle solves: at most 1e+06 a run: use fewer --samples, --refine or "
+       "--max-iterations"},
+      {"limit-cycle --seed-omega-ratio " + seeds,
+       "limit-cycle: --seed-step-length (7 values) x --seed-omega-ratio (200 values) = 1400 seed "
+       "starts: at most 1000 a run: give fewer seeds"},
+      {"knee-torque --offsets-deg " + values,
+       "knee-torque: --offsets-deg: 1001 values, at most 1000"},
+      {"clearance --values " + values, "clearance: --values: 1001 values, at most 1000"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const ToolRun r = runTool(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("walker_analysis " + expected, 0), 0u)
+        << args.substr(0, 200) << ":\n"
+        << r.err << "expected it to start with:\nwalker_analysis " << expected;
+  }
+}
+
 // Option values are decimal: strtod read "0x10" as 16 and "1e3x" as an error only by luck.
 TEST(Commands, NumbersAreDecimalOnly) {
   auto message = [](const std::string& cmd, const std::vector<std::string>& args) {

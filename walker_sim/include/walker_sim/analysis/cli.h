@@ -22,6 +22,9 @@ enum class NumberParse { kOk, kMalformed, kOutOfRange };
 NumberParse parseDecimal(const std::string& text, double* value);
 NumberParse parseDecimalInteger(const std::string& text, long* value);
 
+// The values one comma-separated option may hold (--values, --offsets-deg, the seeds).
+constexpr size_t kMaxListValues = 1000;
+
 class OptionParser {
  public:
   OptionParser(std::string program, std::string command, std::string summary);
@@ -46,7 +49,10 @@ class OptionParser {
                 double lo = -std::numeric_limits<double>::infinity(),
                 double hi = std::numeric_limits<double>::infinity()) const;
   long integer(const std::string& name, long fallback, long lo, long hi) const;
-  std::vector<double> numbers(const std::string& name, const std::vector<double>& fallback) const;
+  // Comma-separated numbers, at most max_count of them (each is a run of its own: a solve, a
+  // seed); UsageError naming the option otherwise.
+  std::vector<double> numbers(const std::string& name, const std::vector<double>& fallback,
+                              size_t max_count = kMaxListValues) const;
   // One of the allowed words.
   std::string choice(const std::string& name, const std::string& fallback,
                      const std::vector<std::string>& allowed) const;

@@ -32,6 +32,13 @@ BasinOptions basinSettings(const OptionParser& p) {
                   (o.shard.count > 1 ? " (shard " + p.text("shard") + ")" : std::string()),
               "use fewer points or split the grid with --shard i/n, n >= " +
                   count(std::ceil(static_cast<double>(points) / kMaxRows)));
+  requireWork(here * o.max_steps, kMaxWalkedSteps,
+              count(here) + " cells (--length-count x --rate-count" +
+                  (o.shard.count > 1 ? ", shard " + p.text("shard") : std::string()) +
+                  ") x --max-steps " + std::to_string(o.max_steps),
+              "steps",
+              "use fewer points or --max-steps, or split the grid with --shard i/n, n >= " +
+                  count(std::ceil(static_cast<double>(points) * o.max_steps / kMaxWalkedSteps)));
   return o;
 }
 

@@ -14,6 +14,21 @@ void requireOrbitRows(const OrbitOptions& o) {
                   std::to_string(o.record_steps),
               "use a larger --step, a smaller --record or --shard i/n");
 }
+
+// Each value of k walks --transient + --record steps.
+void requireOrbitWork(const OrbitOptions& o) {
+  const size_t n = sweepGrid(o.from, o.to, o.step).size();
+  const double values = static_cast<double>(o.shard.end(n) - o.shard.begin(n));
+  const double steps = static_cast<double>(o.transient_steps) + o.record_steps;
+  const std::string what = std::to_string(o.shard.end(n) - o.shard.begin(n)) +
+                           " values of k (--from, --to, --step) x (--transient " +
+                           std::to_string(o.transient_steps) + " + --record " +
+                           std::to_string(o.record_steps) + ")";
+  const std::string fix = "use a larger --step, fewer steps or --shard i/n";
+  requireWork(values * steps, kMaxWalkedSteps, what, "steps", fix);
+  requireFixedSteps(o.simulator, values * timeLimitOfSteps(o.simulator, steps),
+                    what + " x 5 s (a step's time limit)", fix + " or a larger --dt");
+}
 }  // namespace
 
 void bifurcationOptions(OptionParser& p) {
@@ -44,6 +59,7 @@ Report bifurcation(const OptionParser& p) {
   o.threads = threadsOf(p);
   o.progress = progressOf(p);
   requireOrbitRows(o);
+  requireOrbitWork(o);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<OrbitPoint> points = runOrbitDiagram(model, o);
   const double elapsed = secondsSince(t0);

@@ -29,9 +29,33 @@ constexpr double kMaxRows = static_cast<double>(kMaxTableRows);
 // Histories that are only measured, not printed (swing-sim's small cycle): ~80 bytes a sample.
 constexpr double kMaxUnprintedSamples = 1e7;
 
+// The work a run may do. Measured on this suite's shared 2-core machine, one thread: an RK4 step of
+// the walker 0.3-0.4 us, a step of the gait with the adaptive integrator 0.06-0.45 ms, a
+// limit-cycle solve ~2 ms (the uniform model; the robot's two-step maps take longer). A run whose
+// count could pass its cap is refused before anything is computed (exit 2), naming the options
+// whose product is too large: what was accepted took days (10^12 RK4 steps, 4 10^6 solves).
+constexpr double kMaxFixedSteps = 1e10;  // RK4 steps (--integrator rk4|paper): ~1 h
+constexpr double kMaxWalkedSteps = 1e8;  // gait steps simulated: 2-12 h if every run walks on
+constexpr double kMaxCycleSolves = 1e6;  // limit-cycle solves: ~35 min
+constexpr double kMaxSeedStarts = 1000;  // the seeds of one limit-cycle search (35 by default)
+
 std::string count(double n);
 // Refuses a run that would hold more than `limit` rows.
 void requireRows(double rows, double limit, const std::string& what, const std::string& fix);
+// Refuses a run that could do more than `limit` units of work:
+// "<what> = <work> <unit>: at most <limit> a run: <fix>".
+void requireWork(double work, double limit, const std::string& what, const std::string& unit,
+                 const std::string& fix);
+// The RK4 steps a fixed-step run of `simulated_s` may take (0 with the adaptive integrator), and
+// its refusal past kMaxFixedSteps; `what` names the simulated time (e.g. "--duration 10").
+double fixedSteps(const SimulatorOptions& o, double simulated_s);
+void requireFixedSteps(const SimulatorOptions& o, double simulated_s, const std::string& what,
+                       const std::string& fix);
+// The simulated time of `steps` steps at most: each ends by the step timeout (5 s).
+double timeLimitOfSteps(const SimulatorOptions& o, double steps);
+// The continuation points of a scan of k (--k-min..--k-max by --k-coarse-step), and its text.
+double continuationPoints(const GainRangeOptions& o);
+std::string continuationText(const OptionParser& p);
 // Seconds of the steady clock since t0.
 double secondsSince(std::chrono::steady_clock::time_point t0);
 

@@ -81,6 +81,18 @@ FitOptions fitSettings(const OptionParser& p, const GaitModel& model) {
   o.shard = parseShard(p.text("shard", "0/1"));
   o.threads = threadsOf(p);
   o.progress = progressOf(p);
+  // This shard's samples, then each refined start: an evaluation and its Jacobian (2 per free
+  // parameter) per iteration and the last; and the identifiability at the best point.
+  const double evaluations = 2.0 * static_cast<double>(o.free.size()) + 1.0;
+  const double samples = static_cast<double>(o.shard.end(o.samples) - o.shard.begin(o.samples));
+  requireWork(samples + (o.refine_starts * (o.max_iterations + 1.0) + 1.0) * evaluations,
+              kMaxCycleSolves,
+              "--samples " + std::to_string(o.samples) +
+                  (o.shard.count > 1 ? " (shard " + p.text("shard") + ")" : std::string()) +
+                  " + --refine " + std::to_string(o.refine_starts) + " x (--max-iterations " +
+                  std::to_string(o.max_iterations) + " + 1) x (2 x " +
+                  std::to_string(o.free.size()) + " free + 1)",
+              "limit-cycle solves", "use fewer --samples, --refine or --max-iterations");
   return o;
 }
 

@@ -1,6 +1,8 @@
 // The option tables several subcommands share, and their readers.
 #include "command_parts.h"
 
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace walker_sim {
@@ -17,6 +19,45 @@ void requireRows(double rows, double limit, const std::string& what, const std::
   if (!(rows <= limit))
     throw UsageError(what + " gives " + count(rows) + " rows, at most " + count(limit) +
                      " a run (each stays in memory until printed): " + fix);
+}
+
+namespace {
+// A count as the refusals show it: whole below 10^6, else 3 significant digits ("2.52e+07").
+std::string compact(double n) {
+  if (std::abs(n) < 1e6) return count(std::round(n));
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3g", n);
+  return text;
+}
+}  // namespace
+
+void requireWork(double work, double limit, const std::string& what, const std::string& unit,
+                 const std::string& fix) {
+  if (!(work <= limit))
+    throw UsageError(what + " = " + compact(work) + " " + unit + ": at most " + compact(limit) +
+                     " a run: " + fix);
+}
+
+double fixedSteps(const SimulatorOptions& o, double simulated_s) {
+  if (o.integrator.kind == IntegratorKind::kAdaptive) return 0.0;
+  return simulated_s / o.integrator.fixed_step_s;
+}
+
+void requireFixedSteps(const SimulatorOptions& o, double simulated_s, const std::string& what,
+                       const std::string& fix) {
+  requireWork(fixedSteps(o, simulated_s), kMaxFixedSteps,
+              what + " / --dt " + formatNumber(o.integrator.fixed_step_s), "RK4 steps", fix);
+}
+
+double timeLimitOfSteps(const SimulatorOptions& o, double steps) {
+  return steps * o.max_step_duration_s + 1.0;
+}
+
+double continuationPoints(const GainRangeOptions& o) { return (o.k_max - o.k_min) / o.coarse_step; }
+
+std::string continuationText(const OptionParser& p) {
+  return "(--k-max " + p.text("k-max", "30") + " - --k-min " + p.text("k-min", "0") +
+         ") / --k-coarse-step " + p.text("k-coarse-step", "0.25");
 }
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -131,6 +172,12 @@ LimitCycleOptions cycleOptions(const OptionParser& p) {
     o.seed_step_lengths = p.numbers("seed-step-length", o.seed_step_lengths);
   if (p.has("seed-omega-ratio"))
     o.seed_omega_ratios = p.numbers("seed-omega-ratio", o.seed_omega_ratios);
+  requireWork(static_cast<double>(o.seed_step_lengths.size() * o.seed_omega_ratios.size()),
+              kMaxSeedStarts,
+              "--seed-step-length (" + std::to_string(o.seed_step_lengths.size()) +
+                  " values) x --seed-omega-ratio (" + std::to_string(o.seed_omega_ratios.size()) +
+                  " values)",
+              "seed starts", "give fewer seeds");
   o.search = !p.flagSet("no-search");
   return o;
 }
@@ -153,6 +200,8 @@ GainRangeOptions rangeOptions(const OptionParser& p) {
   o.coarse_step = p.number("k-coarse-step", o.coarse_step, 1e-4, 10.0);
   o.resolution = p.number("k-resolution", o.resolution, 1e-6, 10.0);
   if (!(o.k_max > o.k_min)) throw UsageError("--k-max must be > --k-min");
+  requireWork(continuationPoints(o), kMaxCycleSolves, continuationText(p), "limit-cycle solves",
+              "use a larger --k-coarse-step or a narrower --k-min..--k-max");
   return o;
 }
 

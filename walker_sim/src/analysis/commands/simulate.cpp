@@ -146,17 +146,24 @@ void simulateOptions(OptionParser& p) {
 Report simulate(const OptionParser& p) {
   const GaitModel model = buildModel(modelSpec(p));
   const SimulatorOptions so = integratorOptions(p, 1e-10);
-  GaitSystem system(model.parameters, model.control, so);
-  Value start_info = Value::object();
-  const HybridState start = startState(p, model, system, &start_info);
   const int steps = static_cast<int>(p.integer("steps", 10, 0, 1000000));
   const double duration = p.number("duration", 0.0, 0.0, 1e6);
   const double period = p.number("sample-period", 0.002, 1e-5, 10.0);
+  if (duration > 0.0)
+    requireFixedSteps(so, duration, "--duration " + p.text("duration"),
+                      "use a larger --dt or a shorter --duration");
+  else
+    requireFixedSteps(so, timeLimitOfSteps(so, steps),
+                      "--steps " + std::to_string(steps) + " x 5 s (a step's time limit)",
+                      "use a larger --dt or fewer --steps");
   if (duration > 0.0)
     requireRows(std::floor(duration / period) + 1.0, kMaxRows,
                 "--duration " + p.text("duration") + " at --sample-period " +
                     p.text("sample-period", "0.002"),
                 "use a larger --sample-period or a shorter --duration");
+  GaitSystem system(model.parameters, model.control, so);
+  Value start_info = Value::object();
+  const HybridState start = startState(p, model, system, &start_info);
   Simulator& sim = system.simulator();
   History h;
   h.table.bulk = true;
@@ -179,7 +186,7 @@ Report simulate(const OptionParser& p) {
   if (duration > 0.0)
     sim.advanceTo(duration);
   else
-    sim.advanceSteps(steps, steps * so.max_step_duration_s + 1.0);
+    sim.advanceSteps(steps, timeLimitOfSteps(so, steps));
   Report r;
   r.title = "Simulation";
   r.summary.set("model", modelSummary(model));

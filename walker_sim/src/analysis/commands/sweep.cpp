@@ -31,8 +31,17 @@ SweepOptions sweepSettings(const OptionParser& p, const GaitModel& model) {
   o.shard = parseShard(p.text("shard", "0/1"));
   o.threads = threadsOf(p);
   o.progress = progressOf(p);
-  // Validate the grid and the parameter values before starting.
-  for (double v : sweepGrid(o.from, o.to, o.step)) {
+  // Validate the grid, its work and the parameter values before starting.
+  const std::vector<double> grid = sweepGrid(o.from, o.to, o.step);
+  const double points = static_cast<double>(o.shard.end(grid.size()) - o.shard.begin(grid.size()));
+  if (o.parameter != SweepParameter::kGain)  // a k range at each point
+    requireWork(
+        points * continuationPoints(o.gain_range), kMaxCycleSolves,
+        count(points) + " values of --param (--from, --to, --step) x " + continuationText(p),
+        "limit-cycle solves",
+        "use a larger --step or --k-coarse-step, a narrower --k-min..--k-max or --shard "
+        "i/n");
+  for (double v : grid) {
     WalkerParameters test = model.parameters;
     applyParameter(&test, o.parameter, v, o.mass_scaling);
     const std::string error = validate(test);

@@ -63,7 +63,7 @@ SchemeRun runScheme(const GaitModel& model, const Scheme& s, const HybridState& 
     }
   });
   sim.reset(start);
-  sim.advanceSteps(transient + record, (transient + record) * so.max_step_duration_s + 1.0);
+  sim.advanceSteps(transient + record, timeLimitOfSteps(so, transient + record));
   run.outcome = sim.stopped() ? eventName(sim.stopReason()) : "walking";
   return run;
 }
@@ -102,6 +102,16 @@ Report timestep(const OptionParser& p) {
   const GaitModel model = buildModel(modelSpec(p));
   const int transient = static_cast<int>(p.integer("transient", 20, 0, 100000));
   const int record = static_cast<int>(p.integer("steps", 40, 2, 100000));
+  // The fixed-step schemes' RK4 steps: each scheme walks --transient + --steps steps.
+  double rk4_steps_per_s = 0.0;
+  for (const Scheme& s : schemes())
+    if (s.dt > 0.0) rk4_steps_per_s += 1.0 / s.dt;
+  requireWork(timeLimitOfSteps(SimulatorOptions(), transient + record) * rk4_steps_per_s,
+              kMaxFixedSteps,
+              "(--transient " + std::to_string(transient) + " + --steps " + std::to_string(record) +
+                  ") x 5 s (a step's time limit) x " + count(rk4_steps_per_s) +
+                  " steps/s (the fixed-step schemes)",
+              "RK4 steps", "use fewer --transient or --steps");
   GaitSystem exact(model.parameters, model.control);
   const LimitCycle c = findLimitCycle(exact, LimitCycleOptions());
   if (!c.found) throw std::runtime_error("no limit cycle to start from: " + c.failure);
