@@ -135,9 +135,10 @@ Segment readSegment(const urdf::ModelInterface& model, const std::string& link_n
   s.parameters.com_m = com_planar.dot(s.axis);
   const double off_axis_m = (com_planar - s.parameters.com_m * s.axis).norm();
   if (!(off_axis_m <= kOffAxisTolerance_m)) {
-    bad << "centre of mass is off the leg axis in the sagittal plane (by " << off_axis_m
+    std::ostringstream off;
+    off << "centre of mass is off the leg axis in the sagittal plane (by " << off_axis_m
         << " m, at most " << kOffAxisTolerance_m << " m)";
-    refuse(bad.str());
+    refuse(off.str());
   }
   const Range on_link{0.0, s.parameters.length_m};
   if (!on_link.contains(s.parameters.com_m))

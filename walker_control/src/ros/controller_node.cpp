@@ -20,9 +20,8 @@ int main(int argc, char** argv) {
   }
   if (!loaded) {
     ROS_FATAL(
-        "walker_control did not start: the nodelet walker_control/ControllerNodelet could not be "
-        "loaded "
-        "(see the error above)");
+        "walker_control did not start: the nodelet walker_control/ControllerNodelet could not "
+        "be loaded (see the error above)");
     return 1;
   }
   ros::spin();

@@ -463,7 +463,7 @@ TEST(Executable, RefusesRunsWhoseWorkExceedsItsCap) {
        "steps/s (the fixed-step schemes) = 1.3e+10 RK4 steps: at most 1e+10 a run"},
       {"fit --free hip-damping=0:0.2,gamma=0:0.3,hip-friction=0:0.1,rotor-inertia=0:1e-3,"
        "knee-offset-deg=0:1 --target period=1.3 --refine 100 --max-iterations 1000",
-       "fit: --samples 256 + --refine 100 x (--max-iterations 1000 + 1) x (2 x 5 free + 1) = "
+       "fit: --samples 256 + (--refine 100 x (--max-iterations 1000 + 1) + 1) x (2 x 5 free + 1) = "
        "1.1e+06 limit-cycle solves: at most 1e+06 a run: use fewer --samples, --refine or "
        "--max-iterations"},
       {"limit-cycle --seed-omega-ratio " + seeds,

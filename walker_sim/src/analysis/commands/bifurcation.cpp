@@ -27,7 +27,7 @@ void requireOrbitWork(const OrbitOptions& o) {
   const std::string fix = "use a larger --step, fewer steps or --shard i/n";
   requireWork(values * steps, kMaxWalkedSteps, what, "steps", fix);
   requireFixedSteps(o.simulator, values * timeLimitOfSteps(o.simulator, steps),
-                    what + " x 5 s (a step's time limit)", fix + " or a larger --dt");
+                    what + timeLimitText(o.simulator), fix + " or a larger --dt");
 }
 }  // namespace
 

@@ -51,8 +51,10 @@ void requireWork(double work, double limit, const std::string& what, const std::
 double fixedSteps(const SimulatorOptions& o, double simulated_s);
 void requireFixedSteps(const SimulatorOptions& o, double simulated_s, const std::string& what,
                        const std::string& fix);
-// The simulated time of `steps` steps at most: each ends by the step timeout (5 s).
+// The simulated time of `steps` steps at most: each ends by the step timeout (5 s), and the text
+// of that factor in a refusal (" x 5 s (a step's time limit)").
 double timeLimitOfSteps(const SimulatorOptions& o, double steps);
+std::string timeLimitText(const SimulatorOptions& o);
 // The continuation points of a scan of k (--k-min..--k-max by --k-coarse-step), and its text.
 double continuationPoints(const GainRangeOptions& o);
 std::string continuationText(const OptionParser& p);

@@ -89,8 +89,8 @@ FitOptions fitSettings(const OptionParser& p, const GaitModel& model) {
               kMaxCycleSolves,
               "--samples " + std::to_string(o.samples) +
                   (o.shard.count > 1 ? " (shard " + p.text("shard") + ")" : std::string()) +
-                  " + --refine " + std::to_string(o.refine_starts) + " x (--max-iterations " +
-                  std::to_string(o.max_iterations) + " + 1) x (2 x " +
+                  " + (--refine " + std::to_string(o.refine_starts) + " x (--max-iterations " +
+                  std::to_string(o.max_iterations) + " + 1) + 1) x (2 x " +
                   std::to_string(o.free.size()) + " free + 1)",
               "limit-cycle solves", "use fewer --samples, --refine or --max-iterations");
   return o;

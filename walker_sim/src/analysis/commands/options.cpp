@@ -53,6 +53,10 @@ double timeLimitOfSteps(const SimulatorOptions& o, double steps) {
   return steps * o.max_step_duration_s + 1.0;
 }
 
+std::string timeLimitText(const SimulatorOptions& o) {
+  return " x " + formatNumber(o.max_step_duration_s) + " s (a step's time limit)";
+}
+
 double continuationPoints(const GainRangeOptions& o) { return (o.k_max - o.k_min) / o.coarse_step; }
 
 std::string continuationText(const OptionParser& p) {

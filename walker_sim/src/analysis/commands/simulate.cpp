@@ -154,7 +154,7 @@ Report simulate(const OptionParser& p) {
                       "use a larger --dt or a shorter --duration");
   else
     requireFixedSteps(so, timeLimitOfSteps(so, steps),
-                      "--steps " + std::to_string(steps) + " x 5 s (a step's time limit)",
+                      "--steps " + std::to_string(steps) + timeLimitText(so),
                       "use a larger --dt or fewer --steps");
   if (duration > 0.0)
     requireRows(std::floor(duration / period) + 1.0, kMaxRows,

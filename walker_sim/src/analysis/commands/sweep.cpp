@@ -39,8 +39,7 @@ SweepOptions sweepSettings(const OptionParser& p, const GaitModel& model) {
         points * continuationPoints(o.gain_range), kMaxCycleSolves,
         count(points) + " values of --param (--from, --to, --step) x " + continuationText(p),
         "limit-cycle solves",
-        "use a larger --step or --k-coarse-step, a narrower --k-min..--k-max or --shard "
-        "i/n");
+        "use a larger --step or --k-coarse-step, a narrower --k-min..--k-max or --shard i/n");
   for (double v : grid) {
     WalkerParameters test = model.parameters;
     applyParameter(&test, o.parameter, v, o.mass_scaling);

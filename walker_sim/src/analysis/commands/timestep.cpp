@@ -106,10 +106,10 @@ Report timestep(const OptionParser& p) {
   double rk4_steps_per_s = 0.0;
   for (const Scheme& s : schemes())
     if (s.dt > 0.0) rk4_steps_per_s += 1.0 / s.dt;
-  requireWork(timeLimitOfSteps(SimulatorOptions(), transient + record) * rk4_steps_per_s,
-              kMaxFixedSteps,
+  const SimulatorOptions so = analysisSimulatorOptions();  // runScheme's time limits
+  requireWork(timeLimitOfSteps(so, transient + record) * rk4_steps_per_s, kMaxFixedSteps,
               "(--transient " + std::to_string(transient) + " + --steps " + std::to_string(record) +
-                  ") x 5 s (a step's time limit) x " + count(rk4_steps_per_s) +
+                  ")" + timeLimitText(so) + " x " + count(rk4_steps_per_s) +
                   " steps/s (the fixed-step schemes)",
               "RK4 steps", "use fewer --transient or --steps");
   GaitSystem exact(model.parameters, model.control);
