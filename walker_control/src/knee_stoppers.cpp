@@ -9,9 +9,10 @@
 
 namespace walker_control {
 namespace {
-// The text's limits first, then urdfdom (whose XML parser overflows the stack on deep nesting).
+// The text's limits and numbers first (urdfdom's XML parser overflows the stack on deep nesting,
+// and urdfdom reads "nan" in a <limit lower> as 0), then urdfdom.
 std::string parse(const std::string& urdf_xml, urdf::ModelInterfaceSharedPtr* model) {
-  const std::string refused = checkXmlText(urdf_xml);
+  const std::string refused = checkUrdfText(urdf_xml);
   if (!refused.empty()) return refused;
   *model = urdf::parseURDF(urdf_xml);
   return *model ? "" : "the URDF does not parse";
@@ -41,10 +42,11 @@ std::string kneeStoppersFromUrdf(const std::string& urdf_xml, double* inner_rad,
     urdf::JointLimitsConstSharedPtr limits;
     const std::string missing = limitOf(model, name, &limits);
     if (!missing.empty()) return missing;
-    if (!(limits->lower <= 0.0 && limits->lower > -0.5)) {
+    if (!(limits->lower <= 0.0 && limits->lower >= -kMaxKneeStopperOffset_rad)) {
       std::ostringstream s;
       s << "joint '" << name << "' has lower limit " << limits->lower
-        << " rad; the knee stopper must be in (-0.5, 0] rad";
+        << " rad; the knee stopper must be in [" << -kMaxKneeStopperOffset_rad
+        << ", 0] rad (at most 20 deg bent)";
       return s.str();
     }
     *out[i] = limits->lower;

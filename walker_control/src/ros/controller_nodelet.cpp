@@ -58,9 +58,12 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
   margins.angle_margin_rad = p.number(spec("joint_angle_margin"));
   margins.velocity_factor = p.number(spec("joint_velocity_factor"));
   const std::string description_param = p.text(spec("robot_description_param"));
+  // Named as the public handle resolves it: the URDF lives there.
+  const std::string description = getNodeHandle().resolveName(
+      description_param.empty() ? "robot_description" : description_param);
   std::string urdf;
   if (!getNodeHandle().getParam(description_param, urdf))
-    p.fail(description_param.empty() ? "robot_description" : description_param,
+    p.fail(description,
            "(the URDF, whose knee lower limits are the stoppers) is not set or not a string; "
            "walker_control common.launch loads it");
   else {
@@ -70,7 +73,7 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
     WalkerJointLimits limits;
     if (why.empty()) why = jointLimitsFromUrdf(urdf, &limits);
     if (!why.empty())
-      p.fail(description_param, "is not a usable walker URDF: " + why);
+      p.fail(description, "is not a usable walker URDF: " + why);
     else
       options->plausibility = JointPlausibility(limits, margins);
   }
@@ -83,12 +86,22 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
 }
 
 void ControllerNodelet::onInit() {
+  // Whatever stops the start is said here, in one FATAL line: once this throws, the nodelet's
+  // NodeHandles are gone, and with the last of them roscpp (walker_control_node has no other), so
+  // the loader's process can print nothing more.
+  try {
+    start();
+  } catch (const std::exception& e) {
+    NODELET_FATAL("%s", e.what());
+    throw;
+  }
+}
+
+void ControllerNodelet::start() {
   ControllerOptions options;
   std::string error;
-  if (!loadOptions(&options, &error)) {
-    NODELET_FATAL("walker_control: bad parameters, not starting:\n%s", error.c_str());
-    throw std::runtime_error("walker_control: " + error);
-  }
+  if (!loadOptions(&options, &error))
+    throw std::runtime_error(walker_ros_utils::notStartingBecause("walker_control", error));
   logic_ = std::make_unique<ControllerLogic>(options);
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();

@@ -147,7 +147,7 @@ void readUrdf(const ros::NodeHandle& nh, const std::string& description_param, P
     }
     if (!why.empty()) {
       inner_stopper = outer_stopper = 0.0;
-      p->fail(description_param, "is not a usable walker URDF: " + why);
+      p->fail(nh.resolveName(description_param), "is not a usable walker URDF: " + why);
     }
     *have_limits = why.empty();
   } else {

@@ -1,7 +1,8 @@
 // walker_sim_node: the SimNodelet in a process of its own (a nodelet::Loader), like
 // pointcloud_to_laserscan's node. Exits with 1 when the nodelet does not start (bad parameters,
-// a bad robot_description), and with 1 when its run ends on an error (a lockstep controller that
-// does not answer): a fall or the end of ~duration is 0.
+// a bad robot_description), after the one FATAL line in which the nodelet says why, and with 1
+// when its run ends on an error (a lockstep controller that does not answer): a fall or the end
+// of ~duration is 0.
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 #include <walker_ros_utils/process_exit.h>
@@ -14,11 +15,15 @@ int main(int argc, char** argv) {
   bool loaded = false;
   try {
     loaded = loader.load(ros::this_node::getName(), "walker_sim/SimNodelet", remappings, my_argv);
-  } catch (const std::exception& e) {
-    ROS_FATAL("%s", e.what());
+  } catch (const std::exception&) {
+    // The nodelet said why in one FATAL line (its onInit); roscpp has shut down with its
+    // NodeHandles, so nothing logged here would be printed.
+    return 1;
   }
   if (!loaded) {
-    ROS_FATAL("walker_sim did not start (see the error above)");
+    ROS_FATAL(
+        "walker_sim did not start: the nodelet walker_sim/SimNodelet could not be loaded "
+        "(see the error above)");
     return 1;
   }
   ros::spin();

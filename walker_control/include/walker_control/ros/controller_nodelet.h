@@ -41,6 +41,7 @@ class ControllerNodelet : public nodelet::Nodelet {
 
  private:
   void onInit() override;
+  void start();  // onInit's work; throws why the controller cannot start
   bool loadOptions(ControllerOptions* options, std::string* error);
   bool jointStateCallback(const ros::MessageEvent<sensor_msgs::JointState const>& event);
   bool walkerStateCallback(const ros::MessageEvent<walker_msgs::WalkerState const>& event);
