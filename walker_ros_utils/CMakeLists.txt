@@ -26,7 +26,7 @@ target_include_directories(walker_message_bounds PUBLIC include)
 target_compile_options(walker_message_bounds PRIVATE -Wall -Wextra)
 
 add_library(walker_ros_utils src/guarded_subscription.cpp src/process_exit.cpp)
-target_include_directories(walker_ros_utils PUBLIC include ${catkin_INCLUDE_DIRS})
+target_include_directories(walker_ros_utils PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(walker_ros_utils PRIVATE -Wall -Wextra)
 target_link_libraries(walker_ros_utils walker_message_bounds ${catkin_LIBRARIES})
 

@@ -406,11 +406,13 @@ GuardedSubscription::GuardedSubscription(const ros::NodeHandle& nh,
       md5sum_(md5sum),
       datatype_(datatype),
       me_(ros::this_node::getName()),
+      master_uri_(ros::master::getURI()),
       schema_(std::move(schema)) {}
 
 GuardedSubscription::~GuardedSubscription() { shutdown(); }
 
 void GuardedSubscription::start(const ros::SubscriptionCallbackHelperPtr& helper) {
+  my_uri_ = ros::XMLRPCManager::instance()->getServerURI();
   subscription_ =
       boost::make_shared<ros::Subscription>(topic_, md5sum_, datatype_, options_.transport_hints);
   ros::CallbackQueueInterface* queue = options_.queue ? options_.queue : nh_.getCallbackQueue();
@@ -418,8 +420,8 @@ void GuardedSubscription::start(const ros::SubscriptionCallbackHelperPtr& helper
   subscription_->addCallback(helper, md5sum_, queue, options_.queue_size, ros::VoidConstPtr(),
                              false);
   if (options_.sources.empty())
-    ROS_INFO("%s: %s from every publisher (messages checked: at most %zu bytes)", me_.c_str(),
-             topic_.c_str(), options_.limits.max_message_bytes);
+    ROS_DEBUG("%s: %s from every publisher (messages checked: at most %zu bytes)", me_.c_str(),
+              topic_.c_str(), options_.limits.max_message_bytes);
   else
     ROS_INFO("%s: %s from %s only (no other publisher is connected; at most %zu bytes a message)",
              me_.c_str(), topic_.c_str(), sourcesText().c_str(), options_.limits.max_message_bytes);
@@ -443,13 +445,25 @@ void GuardedSubscription::shutdown() {
     std::lock_guard<std::mutex> lock(mutex_);
     registered = registered_;
   }
-  if (registered && ros::isStarted() && !ros::isShuttingDown()) {
-    XmlRpc::XmlRpcValue args, payload;
-    args[0] = me_;
-    args[1] = topic_;
-    args[2] = ros::XMLRPCManager::instance()->getServerURI();
-    master("unregisterSubscriber", args, &payload);
-  }
+  if (registered) unregisterWithMaster();
+}
+
+// With a client of its own, not roscpp's: this runs after roscpp has shut down too (a node ended
+// by the master's or rosnode's shutdown destroys its subscriptions after ros::shutdown()), and a
+// registration left behind would list a dead node as the topic's subscriber.
+void GuardedSubscription::unregisterWithMaster() {
+  std::string host;
+  std::uint32_t port = 0;
+  if (!ros::network::splitURI(master_uri_, host, port)) return;
+  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+  XmlRpc::XmlRpcValue args, result;
+  args[0] = me_;
+  args[1] = topic_;
+  args[2] = my_uri_;
+  if (!client.executeNonBlock("unregisterSubscriber", args)) return;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (!client.executeCheckDone(result) && std::chrono::steady_clock::now() < deadline)
+    client._disp.work(0.01);
 }
 
 std::string GuardedSubscription::sourcesText() const {
@@ -613,7 +627,7 @@ void GuardedSubscription::registerWithMaster() {
   args[0] = me_;
   args[1] = topic_;
   args[2] = datatype_;
-  args[3] = ros::XMLRPCManager::instance()->getServerURI();
+  args[3] = my_uri_;
   if (master("registerSubscriber", args, &payload)) {
     std::lock_guard<std::mutex> lock(mutex_);
     registered_ = true;
@@ -621,6 +635,7 @@ void GuardedSubscription::registerWithMaster() {
 }
 
 bool GuardedSubscription::pollOnce() {
+  if (!ros::ok()) return false;  // shutting down: nothing is registered or connected again
   std::vector<std::string> publishers;
   bool subscribed = false;
   if (!topicGraph(me_, topic_, &publishers, &subscribed))

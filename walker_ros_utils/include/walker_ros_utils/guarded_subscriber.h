@@ -109,6 +109,7 @@ class GuardedSubscription {
   void pollLoop();
   bool pollOnce();
   void registerWithMaster();
+  void unregisterWithMaster();
   void rejected(const std::string& publisher, const std::string& why, bool too_large);
   bool isDropped(const std::string& publisher) const;
   std::shared_ptr<const MessageSchema> schemaFor(const ros::M_string& connection_header);
@@ -122,6 +123,8 @@ class GuardedSubscription {
   std::string md5sum_;
   std::string datatype_;
   std::string me_;
+  std::string master_uri_;
+  std::string my_uri_;  // this process's XML-RPC URI, as registered
   std::shared_ptr<const MessageSchema> schema_;
   boost::shared_ptr<ros::Subscription> subscription_;
 

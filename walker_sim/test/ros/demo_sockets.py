@@ -92,12 +92,15 @@ def wait_for_nodes(master_uri, names, proc, timeout=START_TIMEOUT_S):
                        % (timeout, sorted(set(names) - set(found)), last_error))
 
 
-def wait_for_inbound(node_uri, topic, timeout=START_TIMEOUT_S):
-    """True once the node has a connected inbound (subscriber) connection on topic."""
+def wait_for_outbound(node_uri, topic, subscriber, timeout=START_TIMEOUT_S):
+    """True once the node (a publisher of topic) has a connected outbound connection on topic to
+    subscriber. (The suite's subscribers read over connections of their own, which roscpp's
+    getBusInfo does not list on their side: walker_ros_utils/guarded_subscriber.h.)"""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         code, _, info = call(node_uri, 'getBusInfo')
-        if code == 1 and any(c[2] == 'i' and c[4] == topic and (len(c) < 6 or c[5]) for c in info):
+        if code == 1 and any(c[1] == subscriber and c[2] == 'o' and c[4] == topic and (len(c) < 6 or c[5])
+                             for c in info):
             return True
         time.sleep(0.1)
     return False
@@ -242,7 +245,7 @@ def serve(argv):
     extra = {'ROS_IP': host} if 'ROS_IP' in os.environ else {}
     demo = Demo(args, host=host, port=port, **extra)
     with demo:
-        connected = wait_for_inbound(demo.nodes['/walker_state_publisher'][0], '/joint_states')
+        connected = wait_for_outbound(demo.nodes['/walker_sim'][0], '/joint_states', '/walker_state_publisher')
         print(json.dumps({'sockets': demo.sockets, 'nodes': demo.nodes, 'tree': demo.tree,
                           'joint_states_connected': connected}), flush=True)
         sys.stdin.readline()

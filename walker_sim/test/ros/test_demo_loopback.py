@@ -3,7 +3,7 @@
 ROS_HOSTNAME; a master of its own on a free port of 127.0.0.1), every listening TCP socket and
 every UDP socket of every process of the demo (roslaunch, rosmaster, rosout, every node) is on
 127.0.0.0/8 or ::1: the roscpp nodes' XML-RPC servers too, which ROS_IP alone leaves on 0.0.0.0.
-The nodes still talk (robot_state_publisher's /joint_states subscription is connected), and Ctrl-C
+The nodes still talk (walker_state_publisher's /joint_states subscription is connected), and Ctrl-C
 stops the whole tree. As processes with a recorder, as nodelets, and with rviz (under Xvfb)."""
 import os
 import shutil
@@ -22,7 +22,10 @@ class DemoLoopback(unittest.TestCase):
         args = ['mode:=realtime', 'duration:=300'] + list(args)
         with demo_sockets.Demo(args, **env) as demo:
             try:
-                connected = demo_sockets.wait_for_inbound(demo.nodes['/walker_state_publisher'][0], '/joint_states')
+                # The simulator publishes /joint_states from its own node, or from the manager's.
+                publisher = '/walker_manager' if 'nodelets:=true' in args else '/walker_sim'
+                connected = demo_sockets.wait_for_outbound(demo.nodes[publisher][0], '/joint_states',
+                                                           '/walker_state_publisher')
                 sockets = demo.sockets
                 print('walker_demo %s: %d processes, %d listening sockets:\n%s'
                       % (' '.join(args), len(demo.tree), len(sockets), demo_sockets.describe(sockets)))
@@ -38,7 +41,7 @@ class DemoLoopback(unittest.TestCase):
                 for pid in node_pids:
                     self.assertTrue(any(s['pid'] == pid for s in tcp), 'no listening socket of pid %d found' % pid)
                 self.assertIn(demo.port, [s['port'] for s in tcp], 'the master port %d is not in the list' % demo.port)
-                self.assertTrue(connected, 'robot_state_publisher never got its /joint_states connection:\n' + demo.log())
+                self.assertTrue(connected, 'walker_state_publisher never got its /joint_states connection:\n' + demo.log())
             finally:
                 code, left = demo.stop()
             self.assertEqual(left, [], 'processes left after Ctrl-C: %s' % left)

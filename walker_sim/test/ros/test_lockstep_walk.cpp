@@ -16,6 +16,7 @@
 //   ~timeout      wall seconds for the whole walk (default 100)
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <walker_msgs/GaitEvent.h>
 
 #include <cmath>
@@ -166,6 +167,12 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
 
   WalkRecorder recorder;
   ros::Subscriber sub = nh.subscribe("walker/gait_event", 1000, &WalkRecorder::onEvent, &recorder);
+  // Also a subscriber of /joint_states, which the lockstep simulator counts before its first state
+  // (the .test files raise start_subscribers by one): no gait event goes out before this node
+  // listens. Subscribed after gait_event, so that one is connected first.
+  boost::function<void(const sensor_msgs::JointState::ConstPtr&)> ignore =
+      [](const sensor_msgs::JointState::ConstPtr&) {};
+  ros::Subscriber states = nh.subscribe<sensor_msgs::JointState>("joint_states", 10, ignore);
   ros::AsyncSpinner spinner(1);
   spinner.start();
 

@@ -67,9 +67,11 @@ class SecondPublisher(unittest.TestCase):
         probe.wait('two heel strikes', lambda: probe.heel_strikes >= 2, 60.0)
         master = rosgraph.Master(rospy.get_name())
         log = open(os.path.join(os.environ.get('ROS_LOG_DIR', '/tmp'), 'display_beside.log'), 'w')
+        # Debian's Python first: joint_state_publisher starts with `#!/usr/bin/env python3`.
+        env = dict(os.environ, PATH='/usr/bin:' + os.environ.get('PATH', ''))
         display = subprocess.Popen(['roslaunch', 'walker_description', 'display.launch', 'rviz:=false',
                                     'gui:=false', 'load_description:=false'],
-                                   stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+                                   stdout=log, stderr=subprocess.STDOUT, start_new_session=True, env=env)
         try:
             def publishers_of_joint_states():
                 publishers, _, _ = master.getSystemState()
