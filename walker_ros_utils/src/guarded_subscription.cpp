@@ -34,35 +34,46 @@ bool master(const std::string& method, const XmlRpc::XmlRpcValue& args,
   return ros::master::execute(method, args, result, *payload, false);
 }
 
-// The node names publishing `topic`, and whether `me` is among its subscribers (getSystemState).
-bool topicGraph(const std::string& me, const std::string& topic,
-                std::vector<std::string>* publishers, bool* subscribed) {
+// The master's getSystemState, parsed: each topic's publishers and subscribers by node name.
+struct SystemState {
+  std::map<std::string, std::vector<std::string>> publishers, subscribers;
+};
+
+// One getSystemState for every guarded subscription of the process that asks within
+// `max_age`: a controller's two subscriptions, or a nodelet manager's, share it.
+std::shared_ptr<const SystemState> systemState(const std::string& me,
+                                               std::chrono::steady_clock::duration max_age) {
+  static std::mutex mutex;
+  static std::shared_ptr<const SystemState> cached;
+  static std::chrono::steady_clock::time_point fetched;
+  std::lock_guard<std::mutex> lock(mutex);
+  const auto now = std::chrono::steady_clock::now();
+  if (cached && now - fetched < max_age) return cached;
   XmlRpc::XmlRpcValue args, state;
   args[0] = me;
-  if (!master("getSystemState", args, &state)) return false;
-  if (state.getType() != XmlRpc::XmlRpcValue::TypeArray || state.size() < 2) return false;
-  *subscribed = false;
+  if (!master("getSystemState", args, &state) ||
+      state.getType() != XmlRpc::XmlRpcValue::TypeArray || state.size() < 2)
+    return nullptr;
+  auto parsed = std::make_shared<SystemState>();
   for (int kind = 0; kind < 2; ++kind) {
     XmlRpc::XmlRpcValue& entries = state[kind];
-    if (entries.getType() != XmlRpc::XmlRpcValue::TypeArray) return false;
+    if (entries.getType() != XmlRpc::XmlRpcValue::TypeArray) return nullptr;
+    auto& into = kind == 0 ? parsed->publishers : parsed->subscribers;
     for (int i = 0; i < entries.size(); ++i) {
       XmlRpc::XmlRpcValue& entry = entries[i];
       if (entry.getType() != XmlRpc::XmlRpcValue::TypeArray || entry.size() < 2 ||
           entry[0].getType() != XmlRpc::XmlRpcValue::TypeString ||
-          static_cast<std::string>(entry[0]) != topic ||
           entry[1].getType() != XmlRpc::XmlRpcValue::TypeArray)
         continue;
-      for (int n = 0; n < entry[1].size(); ++n) {
-        if (entry[1][n].getType() != XmlRpc::XmlRpcValue::TypeString) continue;
-        const std::string name = entry[1][n];
-        if (kind == 0)
-          publishers->push_back(name);
-        else if (name == me)
-          *subscribed = true;
-      }
+      std::vector<std::string>& names = into[static_cast<std::string>(entry[0])];
+      for (int n = 0; n < entry[1].size(); ++n)
+        if (entry[1][n].getType() == XmlRpc::XmlRpcValue::TypeString)
+          names.push_back(static_cast<std::string>(entry[1][n]));
     }
   }
-  return true;
+  cached = parsed;
+  fetched = now;
+  return cached;
 }
 
 bool lookUpNode(const std::string& me, const std::string& name, std::string* uri) {
@@ -133,6 +144,14 @@ void appendField(std::vector<std::uint8_t>* out, const std::string& key, const s
   out->insert(out->end(), field.begin(), field.end());
 }
 
+// The process's guarded subscriptions: a poll that finds the publishers changed wakes the others
+// (they use the same getSystemState), so that the subscriptions of one node connect to a new
+// publisher in the same round (a controller's joint_states and walker/state), not a period apart.
+std::mutex g_registry_mutex;
+std::set<GuardedSubscription*>& registry() {
+  static std::set<GuardedSubscription*> subscriptions;
+  return subscriptions;
+}
 }  // namespace
 
 // One accepted remote publisher, read on a thread of its own: requestTopic, the TCPROS header
@@ -425,11 +444,22 @@ void GuardedSubscription::start(const ros::SubscriptionCallbackHelperPtr& helper
   else
     ROS_INFO("%s: %s from %s only (no other publisher is connected; at most %zu bytes a message)",
              me_.c_str(), topic_.c_str(), sourcesText().c_str(), options_.limits.max_message_bytes);
+  // Named as a source (a nodelet manager's own name): its publications are looked for locally.
+  accepts_this_process_ =
+      std::find(options_.sources.begin(), options_.sources.end(), me_) != options_.sources.end();
   pollOnce();  // connects to publishers already there before start() returns
+  {
+    std::lock_guard<std::mutex> lock(g_registry_mutex);
+    registry().insert(this);
+  }
   poller_ = std::thread([this] { pollLoop(); });
 }
 
 void GuardedSubscription::shutdown() {
+  {
+    std::lock_guard<std::mutex> lock(g_registry_mutex);
+    registry().erase(this);
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stop_) return;
@@ -487,6 +517,7 @@ void GuardedSubscription::updateConnections(const std::map<std::string, std::str
   for (auto it = connections_.begin(); it != connections_.end();) {
     const auto w = wanted.find(it->first);
     if (w == wanted.end() || w->second != it->second->uri() || it->second->finished()) {
+      if (it->second->finished()) uris_.erase(it->first);  // asked for again next time
       it->second->stop();
       it = connections_.erase(it);
     } else {
@@ -609,15 +640,61 @@ void GuardedSubscription::delivered(const std::string& publisher, bool accepted)
   }
 }
 
+void GuardedSubscription::wake() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    poll_now_ = true;
+  }
+  wake_.notify_all();
+}
+
+void GuardedSubscription::wakeTheOthers() {
+  std::lock_guard<std::mutex> lock(g_registry_mutex);
+  for (GuardedSubscription* other : registry())
+    if (other != this) other->wake();
+}
+
+bool GuardedSubscription::linkInProcess() {
+  const ros::PublicationPtr publication = ros::TopicManager::instance()->lookupPublication(topic_);
+  if (!publication) return false;
+  // Linked once per publication (a nodelet that advertises again makes a new one).
+  if (publication != in_process_publication_.lock()) {
+    subscription_->addLocalConnection(publication);
+    in_process_publication_ = publication;
+  }
+  return true;
+}
+
 void GuardedSubscription::pollLoop() {
-  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(options_.poll_period_s));
+  auto seconds = [](double s) {
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(s));
+  };
+  // Often while no publisher is connected or the topic's publishers change; else seldom, so
+  // that a settled run asks the (Python) master little.
+  const auto fast = seconds(options_.poll_period_s);
+  const auto slow = seconds(options_.settled_poll_period_s);
+  // A publisher in this process (a nodelet manager's) needs no master: looked for every 10 ms
+  // until it is there, so that nodelets link as soon as one advertises.
+  const auto local = std::chrono::milliseconds(10);
+  bool changed = true;
+  auto next_poll = std::chrono::steady_clock::now() + fast;
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
-    wake_.wait_for(lock, period);
+    const bool look_locally = accepts_this_process_ && in_process_publication_.expired();
+    const auto until =
+        look_locally ? std::min(next_poll, std::chrono::steady_clock::now() + local) : next_poll;
+    wake_.wait_until(lock, until, [this] { return stop_ || poll_now_; });
     if (stop_) break;
+    const bool now = poll_now_ || std::chrono::steady_clock::now() >= next_poll;
+    poll_now_ = false;
     lock.unlock();
-    pollOnce();
+    if (look_locally && ros::ok()) linkInProcess();
+    if (now) {
+      changed = pollOnce();
+      next_poll =
+          std::chrono::steady_clock::now() + (changed || numPublishers() == 0 ? fast : slow);
+    }
     lock.lock();
   }
 }
@@ -636,11 +713,20 @@ void GuardedSubscription::registerWithMaster() {
 
 bool GuardedSubscription::pollOnce() {
   if (!ros::ok()) return false;  // shutting down: nothing is registered or connected again
-  std::vector<std::string> publishers;
-  bool subscribed = false;
-  if (!topicGraph(me_, topic_, &publishers, &subscribed))
-    return false;                             // the master is away: the connections made go on
-  if (!subscribed) registerWithMaster();      // at start, and again with a restarted master
+  const std::shared_ptr<const SystemState> state =
+      systemState(me_, std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(0.5 * options_.poll_period_s)));
+  if (!state) return false;  // the master is away: the connections made go on
+  const auto pubs = state->publishers.find(topic_);
+  const std::vector<std::string> publishers =
+      pubs == state->publishers.end() ? std::vector<std::string>() : pubs->second;
+  const auto subs = state->subscribers.find(topic_);
+  const bool subscribed =
+      subs != state->subscribers.end() &&
+      std::find(subs->second.begin(), subs->second.end(), me_) != subs->second.end();
+  if (!subscribed) registerWithMaster();  // at start, and again with a restarted master
+  const bool changed = publishers != last_publishers_;
+  last_publishers_ = publishers;
   std::map<std::string, std::string> wanted;  // accepted remote publishers: name -> URI
   std::vector<std::string> newly_foreign;
   bool in_process = false;
@@ -673,9 +759,19 @@ bool GuardedSubscription::pollOnce() {
       in_process = true;
       continue;
     }
-    std::string uri;
-    if (lookUpNode(me_, name, &uri)) wanted[name] = uri;
+    // A publisher's URI is asked for once; again when its connection ended (a restarted node
+    // of the same name has another).
+    auto known = uris_.find(name);
+    if (known == uris_.end()) {
+      std::string uri;
+      if (lookUpNode(me_, name, &uri)) known = uris_.emplace(name, uri).first;
+    }
+    if (known != uris_.end()) wanted[name] = known->second;
   }
+  for (auto it = uris_.begin(); it != uris_.end();)
+    it = std::find(publishers.begin(), publishers.end(), it->first) == publishers.end()
+             ? uris_.erase(it)
+             : std::next(it);
   for (const std::string& name : newly_foreign)
     ROS_WARN(
         "%s: %s has a publisher that is not an accepted source: %s (accepted: %s); it is not "
@@ -683,19 +779,12 @@ bool GuardedSubscription::pollOnce() {
         me_.c_str(), topic_.c_str(), name.c_str(), sourcesText().c_str());
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (stop_) return true;
+    if (stop_) return changed;
   }
   updateConnections(wanted);
-  if (in_process) {
-    // Linked once per publication (a nodelet that advertises again makes a new one).
-    const ros::PublicationPtr publication =
-        ros::TopicManager::instance()->lookupPublication(topic_);
-    if (publication && publication != in_process_publication_.lock()) {
-      subscription_->addLocalConnection(publication);
-      in_process_publication_ = publication;
-    }
-  }
-  return true;
+  if (in_process) linkInProcess();
+  if (changed) wakeTheOthers();
+  return changed;
 }
 
 }  // namespace walker_ros_utils

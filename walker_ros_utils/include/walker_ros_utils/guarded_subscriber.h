@@ -8,9 +8,10 @@
 // subscriber, starve its accepted source's connection, or make it allocate gigabytes with a message
 // of a few dozen bytes. Here:
 //   - Only the publishers whose node names are accepted (`sources`; empty: every publisher) are
-//     ever connected. A thread asks the master every `poll_period_s` (getSystemState, lookupNode)
-//     who publishes the topic; neither the master's publisherUpdate nor a forged one reaches this
-//     subscription.
+//     ever connected. A thread asks the master who publishes the topic (getSystemState, shared by
+//     the process's guarded subscriptions; lookupNode once per publisher), every `poll_period_s`
+//     until a publisher is connected and while they change, then every `settled_poll_period_s`;
+//     neither the master's publisherUpdate nor a forged one reaches this subscription.
 //   - Each accepted remote publisher is read over TCPROS by a thread of its own: the message's
 //     length prefix is checked against `limits.max_message_bytes` before a byte of the body is
 //     stored (a longer message is read through a small buffer and discarded, counted), so a
@@ -61,7 +62,9 @@ struct GuardedSubscriptionOptions {
   ros::CallbackQueueInterface* queue = nullptr;  // null: the node handle's queue
   std::uint32_t queue_size = 100;
   ros::TransportHints transport_hints = ros::TransportHints().tcpNoDelay();
-  double poll_period_s = 0.2;                // how often the master is asked who publishes
+  double poll_period_s = 0.2;                // how often the master is asked who publishes, until a
+                                             // publisher is connected and while they change
+  double settled_poll_period_s = 1.0;        // how often once settled
   std::uint32_t drop_after_rejections = 50;  // every publisher accepted: rejected in a row
 };
 
@@ -107,7 +110,10 @@ class GuardedSubscription {
 
  private:
   void pollLoop();
-  bool pollOnce();
+  bool pollOnce();  // true when the topic's publishers changed
+  void wake();
+  void wakeTheOthers();
+  bool linkInProcess();
   void registerWithMaster();
   void unregisterWithMaster();
   void rejected(const std::string& publisher, const std::string& why, bool too_large);
@@ -139,8 +145,12 @@ class GuardedSubscription {
   boost::weak_ptr<ros::Publication> in_process_publication_;  // poller thread only
   // The remote publishers read, by node name (poller thread; each runs a thread of its own).
   std::map<std::string, std::shared_ptr<RemoteConnection>> connections_;
-  std::atomic<std::uint32_t> streaming_{0};  // remote connections past their handshake
+  std::map<std::string, std::string> uris_;   // publishers' XML-RPC URIs by name (poller)
+  std::vector<std::string> last_publishers_;  // the topic's publishers at the last poll
+  std::atomic<std::uint32_t> streaming_{0};   // remote connections past their handshake
   bool stop_ = false;
+  bool poll_now_ = false;
+  bool accepts_this_process_ = false;
   std::condition_variable wake_;
   std::thread poller_;
 };
