@@ -1,4 +1,5 @@
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -8,6 +9,8 @@
 #include <ros/master.h>
 #include <ros/names.h>
 #include <ros/network.h>
+#include <ros/poll_manager.h>
+#include <ros/poll_set.h>
 #include <ros/publisher_link.h>
 #include <ros/subscription.h>
 #include <ros/topic_manager.h>
@@ -154,46 +157,181 @@ std::set<GuardedSubscription*>& registry() {
 }
 }  // namespace
 
-// One accepted remote publisher, read on a thread of its own: requestTopic, the TCPROS header
-// exchange, then length-prefixed messages. Ends (finished()) on an error, the publisher's close,
-// or stop(); the poller starts another while the publisher stays accepted.
-class GuardedSubscription::RemoteConnection {
+// One accepted remote publisher: requestTopic, the TCPROS header exchange (on a thread of its
+// own, with deadlines), then its length-prefixed messages read on roscpp's poll thread, as roscpp
+// reads its own connections, but without blocking and with a budget per wake-up: a message's
+// length is checked before a byte of its body is stored (a longer one is read through a small
+// buffer and discarded), and at most kMessagesPerWake messages or kBytesPerWake bytes are taken
+// from the socket before the poll thread serves its other sockets. Callbacks on an inline queue
+// run there, and what they publish leaves from the poll thread itself (a publish from another
+// thread wakes the poll thread through its signal pipe: two more context switches a message).
+// Ends (finished()) on an error, the publisher's close, a drop, or stop(); the poller starts
+// another while the publisher stays accepted.
+class GuardedSubscription::RemoteConnection
+    : public std::enable_shared_from_this<RemoteConnection> {
  public:
   RemoteConnection(GuardedSubscription* owner, std::string publisher, std::string uri)
       : owner_(owner), publisher_(std::move(publisher)), uri_(std::move(uri)) {}
   ~RemoteConnection() { stop(); }
 
   void start() {
-    thread_ = std::thread([this] { run(); });
+    std::weak_ptr<RemoteConnection> self = shared_from_this();
+    thread_ = std::thread([self] {
+      if (auto c = self.lock()) c->negotiate();
+    });
   }
+  // Returns when no callback of this connection runs any more (the owner may go after it).
   void stop() {
     stop_ = true;
     {
       std::lock_guard<std::mutex> lock(fd_mutex_);
-      if (fd_ >= 0) ::shutdown(fd_, SHUT_RDWR);  // wakes a blocked read
+      if (fd_ >= 0 && !streaming_) ::shutdown(fd_, SHUT_RDWR);  // wakes the negotiation
     }
-    if (thread_.joinable()) thread_.join();
+    if (thread_.joinable()) {
+      if (thread_.get_id() == std::this_thread::get_id())
+        thread_.detach();  // the last owner let go on the negotiation thread itself
+      else
+        thread_.join();
+    }
+    std::lock_guard<std::recursive_mutex> calling(callback_mutex_);  // waits for onReadable
+    close("");
   }
   bool finished() const { return finished_.load(); }
   const std::string& uri() const { return uri_; }
 
  private:
-  void run() {
+  static constexpr int kMessagesPerWake = 16;
+  static constexpr std::size_t kBytesPerWake = 256 * 1024;
+
+  void negotiate() {
     std::string why;
-    if (connect(&why) && handshake(&why)) {
-      ++owner_->streaming_;
-      read(&why);
-      --owner_->streaming_;
+    if (connect(&why) && handshake(&why) && !stop_) {
+      std::lock_guard<std::mutex> lock(fd_mutex_);
+      if (!stop_) {
+        const int flags = fcntl(fd_, F_GETFL, 0);
+        fcntl(fd_, F_SETFL, flags | O_NONBLOCK);
+        limit_ = static_cast<std::uint32_t>(
+            std::min<std::size_t>(owner_->options_.limits.max_message_bytes, 0x7FFFFFFF));
+        streaming_ = true;
+        ++owner_->streaming_;
+        std::weak_ptr<RemoteConnection> self = shared_from_this();
+        ros::PollSet& poll_set = ros::PollManager::instance()->getPollSet();
+        poll_set.addSocket(fd_, [self](int) {
+          if (auto c = self.lock()) c->onReadable();
+        });
+        poll_set.addEvents(fd_, POLLIN);
+        return;
+      }
     }
+    close(why);
+  }
+
+  // On roscpp's poll thread (level-triggered: what is left comes in its next round).
+  void onReadable() {
+    std::lock_guard<std::recursive_mutex> calling(callback_mutex_);
+    if (stop_) return;
+    std::unique_lock<std::mutex> lock(fd_mutex_);
+    if (fd_ < 0 || !streaming_) return;
+    std::size_t bytes = 0;
+    for (int messages = 0; messages < kMessagesPerWake && bytes < kBytesPerWake;) {
+      std::string why;
+      const Progress p = step(&bytes, &why);
+      if (p == Progress::kWait) return;
+      if (p == Progress::kEnded) {
+        lock.unlock();
+        close(why);
+        return;
+      }
+      if (p == Progress::kMessage) {
+        ++messages;
+        boost::shared_array<std::uint8_t> body;
+        body.swap(body_);
+        const std::uint32_t size = size_;
+        lock.unlock();  // the callback may publish, or stop this connection
+        link_->received(size);
+        owner_->subscription_->handleMessage(ros::SerializedMessage(body, size), true, false,
+                                             header_values_, link_);
+        if (owner_->isDropped(publisher_)) {
+          close("dropped for rejected messages");
+          return;
+        }
+        lock.lock();
+        if (fd_ < 0 || !streaming_) return;
+      }
+    }
+  }
+
+  enum class Progress { kWait, kMore, kMessage, kEnded };
+
+  // One non-blocking read toward the next message. Call with fd_mutex_ held.
+  Progress step(std::size_t* bytes, std::string* why) {
+    if (have_ < 4) {  // the length prefix
+      const ssize_t n =
+          ::recv(fd_, reinterpret_cast<std::uint8_t*>(&size_) + have_, 4 - have_, MSG_DONTWAIT);
+      if (n <= 0) return ended(n, why);
+      have_ += static_cast<std::uint32_t>(n);
+      if (have_ < 4) return Progress::kWait;
+      filled_ = 0;
+      if (size_ > limit_) {
+        std::ostringstream s;
+        s << size_ << " bytes: more than the " << limit_ << " bytes allowed on " << owner_->topic_;
+        owner_->rejected(publisher_, s.str(), true);
+        discard_ = size_;
+        if (owner_->isDropped(publisher_)) {
+          *why = "dropped for rejected messages";
+          return Progress::kEnded;
+        }
+        return Progress::kMore;
+      }
+      body_.reset(new std::uint8_t[size_ > 0 ? size_ : 1]);
+    }
+    if (discard_ > 0) {  // refused from its length alone: read through a small buffer
+      std::uint8_t sink[4096];
+      const ssize_t n =
+          ::recv(fd_, sink, std::min<std::uint64_t>(discard_, sizeof sink), MSG_DONTWAIT);
+      if (n <= 0) return ended(n, why);
+      discard_ -= static_cast<std::uint64_t>(n);
+      *bytes += static_cast<std::size_t>(n);
+      if (discard_ == 0) have_ = 0;
+      return Progress::kMore;
+    }
+    if (filled_ < size_) {
+      const ssize_t n = ::recv(fd_, body_.get() + filled_, size_ - filled_, MSG_DONTWAIT);
+      if (n <= 0) return ended(n, why);
+      filled_ += static_cast<std::uint32_t>(n);
+      *bytes += static_cast<std::size_t>(n);
+      if (filled_ < size_) return Progress::kMore;
+    }
+    have_ = 0;
+    return Progress::kMessage;
+  }
+
+  Progress ended(ssize_t n, std::string* why) {
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR))
+      return Progress::kWait;
+    *why = n == 0 ? "closed by the publisher" : std::string("read failed: ") + std::strerror(errno);
+    return Progress::kEnded;
+  }
+
+  // Takes the socket out of the poll set and closes it (once); `why` is logged unless stopped.
+  void close(const std::string& why) {
     {
       std::lock_guard<std::mutex> lock(fd_mutex_);
-      if (fd_ >= 0) ::close(fd_);
-      fd_ = -1;
+      if (fd_ >= 0) {
+        if (streaming_) {
+          ros::PollManager::instance()->getPollSet().delSocket(fd_);
+          --owner_->streaming_;
+          streaming_ = false;
+        }
+        ::close(fd_);
+        fd_ = -1;
+      }
+      if (finished_) return;
+      finished_ = true;
     }
     if (!stop_ && !why.empty())
       ROS_WARN_THROTTLE(5.0, "%s: the connection to %s (%s) for %s ended: %s", owner_->me_.c_str(),
                         publisher_.c_str(), uri_.c_str(), owner_->topic_.c_str(), why.c_str());
-    finished_ = true;
   }
 
   // requestTopic over XML-RPC, then a TCP connection to the host and port it names.
@@ -327,51 +465,6 @@ class GuardedSubscription::RemoteConnection {
     return true;
   }
 
-  void read(std::string* why) {
-    const std::uint32_t limit = static_cast<std::uint32_t>(
-        std::min<std::size_t>(owner_->options_.limits.max_message_bytes, 0x7FFFFFFF));
-    while (!stop_) {
-      std::uint32_t size = 0;
-      if (!readFully(reinterpret_cast<std::uint8_t*>(&size), 4)) {
-        *why = stop_ ? "" : "closed by the publisher";
-        return;
-      }
-      if (size > limit) {
-        // Refused from its length alone: read through a small buffer, never stored.
-        std::ostringstream s;
-        s << size << " bytes: more than the " << limit << " bytes allowed on " << owner_->topic_;
-        owner_->rejected(publisher_, s.str(), true);
-        std::uint8_t sink[4096];
-        for (std::uint64_t left = size; left > 0 && !stop_;) {
-          const std::size_t n =
-              static_cast<std::size_t>(std::min<std::uint64_t>(left, sizeof sink));
-          if (!readFully(sink, n)) {
-            *why = stop_ ? "" : "closed by the publisher";
-            return;
-          }
-          left -= n;
-        }
-        if (owner_->isDropped(publisher_)) {
-          *why = "dropped for rejected messages";
-          return;
-        }
-        continue;
-      }
-      boost::shared_array<std::uint8_t> body(new std::uint8_t[size > 0 ? size : 1]);
-      if (!readFully(body.get(), size)) {
-        *why = stop_ ? "" : "closed by the publisher";
-        return;
-      }
-      link_->received(size);
-      ros::SerializedMessage m(body, size);
-      owner_->subscription_->handleMessage(m, true, false, header_values_, link_);
-      if (owner_->isDropped(publisher_)) {
-        *why = "dropped for rejected messages";
-        return;
-      }
-    }
-  }
-
   bool readFully(std::uint8_t* data, std::size_t size) {
     while (size > 0) {
       const ssize_t n = ::recv(fd_, data, size, MSG_WAITALL);
@@ -408,8 +501,14 @@ class GuardedSubscription::RemoteConnection {
   std::string info_;
   boost::shared_ptr<ros::M_string> header_values_;
   boost::shared_ptr<LinkRecord> link_;
-  std::mutex fd_mutex_;
+  std::recursive_mutex callback_mutex_;  // held while onReadable runs (stop() waits on it)
+  std::mutex fd_mutex_;                  // the socket and the read state below
   int fd_ = -1;
+  bool streaming_ = false;  // in roscpp's poll set
+  std::uint32_t limit_ = 0;
+  std::uint32_t size_ = 0, have_ = 0, filled_ = 0;  // the message being read
+  std::uint64_t discard_ = 0;                       // bytes of a refused message still to skip
+  boost::shared_array<std::uint8_t> body_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_{false};
   std::thread thread_;
