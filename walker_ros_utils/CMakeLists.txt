@@ -29,6 +29,13 @@ add_library(walker_ros_utils src/guarded_subscription.cpp src/process_exit.cpp)
 target_include_directories(walker_ros_utils PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(walker_ros_utils PRIVATE -Wall -Wextra)
 target_link_libraries(walker_ros_utils walker_message_bounds ${catkin_LIBRARIES})
+# ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed libraries name
+# no path of the machine that built them (tools/install-test.sh checks).
+foreach(_target walker_message_bounds walker_ros_utils)
+  target_compile_options(${_target} PRIVATE
+    -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
+    -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
+endforeach()
 
 install(TARGETS walker_message_bounds walker_ros_utils
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
