@@ -49,14 +49,10 @@ const char* eventName(EventType type) {
       return "step timeout";
     case EventType::kSwingKneeReload:
       return "swing knee reload";
+    case EventType::kIntegrationFailed:
+      return "integration failed";
   }
   return "unknown";
-}
-
-bool isFailure(EventType type) {
-  return type == EventType::kScuff || type == EventType::kFallForward ||
-         type == EventType::kFallBackward || type == EventType::kFootDidNotLift ||
-         type == EventType::kStepTimeout;
 }
 
 void Simulator::reset(const HybridState& state) {

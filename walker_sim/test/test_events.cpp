@@ -4,6 +4,8 @@
 // figures below, to 1e-12 s).
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
 #include <vector>
 
 #include "test_support.h"
@@ -133,5 +135,27 @@ TEST(EventTable, ImpactsAndFailuresHaveTheirGuards) {
     const bool monitor = g == kTipRateGuard || g == kStanceKneeGuard || g == kSwingKneeGuard;
     EXPECT_EQ(kGuards[g].terminal, !monitor) << kGuards[g].name;
   }
+}
+
+// Every event type has a name of its own, the failure set is the one the suite documents
+// (GaitEvent.msg; walker_msgs.conventions.FAILURES in Python), and a value past the last type is
+// "unknown" and no failure.
+TEST(EventTable, EveryTypeIsNamedAndClassified) {
+  std::set<std::string> names;
+  for (int t = 0; t < kEventTypeCount; ++t) {
+    const std::string name = eventName(static_cast<EventType>(t));
+    EXPECT_NE(name, "unknown") << t;
+    EXPECT_TRUE(names.insert(name).second) << name;
+  }
+  EXPECT_EQ(eventName(EventType::kIntegrationFailed), std::string("integration failed"));
+  EXPECT_EQ(eventName(static_cast<EventType>(kEventTypeCount)), std::string("unknown"));
+  const std::set<EventType> failures = {EventType::kScuff,        EventType::kFallForward,
+                                        EventType::kFallBackward, EventType::kFootDidNotLift,
+                                        EventType::kStepTimeout,  EventType::kIntegrationFailed};
+  for (int t = 0; t <= kEventTypeCount; ++t) {
+    const EventType type = static_cast<EventType>(t);
+    EXPECT_EQ(isFailure(type), failures.count(type) == 1) << t;
+  }
+  static_assert(isFailure(EventType::kIntegrationFailed) && !isFailure(EventType::kHeelStrike));
 }
 }  // namespace walker_sim::test

@@ -19,6 +19,7 @@
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/WalkerState.h>
 #include <walker_ros_utils/param_table_checks.h>
+#include <walker_sim/ros/gait_event.h>
 #include <xmlrpcpp/XmlRpc.h>
 
 #include <atomic>
@@ -38,11 +39,8 @@ namespace walker_driver_hil {
 
 inline double wallNow() { return ros::WallTime::now().toSec(); }
 
-inline bool isFailure(int type) {
-  using E = walker_msgs::GaitEvent;
-  return type == E::SCUFF || type == E::FALL_FORWARD || type == E::FALL_BACKWARD ||
-         type == E::FOOT_DID_NOT_LIFT || type == E::STEP_TIMEOUT;
-}
+// A GaitEvent type that stops the walker until reset: the core's failure set.
+using walker_sim::isFailure;
 
 // Everything the tests observe, guarded by one mutex; waitFor() re-checks its predicate on every
 // message and at least every 10 ms.

@@ -7,28 +7,11 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "walker_sim/event_type.h"
 #include "walker_sim/hybrid_state.h"
 #include "walker_sim/walker_model.h"
 
 namespace walker_sim {
-// Values match walker_msgs/GaitEvent.
-enum class EventType : int {
-  kKneeStrike = 0,
-  kHeelStrike = 1,
-  kScuff = 2,
-  kFallForward = 3,
-  kFallBackward = 4,
-  kStanceKneeUnload = 5,
-  kStanceKneeReload = 6,
-  kSwingKneeUnload = 7,
-  kFootDidNotLift = 8,
-  kStepTimeout = 9,
-  kSwingKneeReload = 10,
-};
-const char* eventName(EventType type);
-// Scuff, falls, a foot that does not lift and a stall stop the walker until reset.
-bool isFailure(EventType type);
-
 enum class Crossing { kFalling, kRising, kEither };
 
 inline bool crosses(double g0, double g1, Crossing direction) {
@@ -84,7 +67,7 @@ constexpr GuardSpec kGuards[kGuardCount] = {
 };
 
 // The guard an event type is the crossing of (kGuardCount: a foot that does not lift is checked
-// once, at the start of phase 1).
+// once, at the start of phase 1; an integration failure is the session's check, no guard).
 inline EventGuard guardOf(EventType type) {
   switch (type) {
     case EventType::kKneeStrike:
@@ -104,6 +87,7 @@ inline EventGuard guardOf(EventType type) {
     case EventType::kSwingKneeReload:
       return kSwingKneeGuard;
     case EventType::kFootDidNotLift:
+    case EventType::kIntegrationFailed:
       break;
   }
   return kGuardCount;

@@ -64,7 +64,7 @@ geometry_msgs::Transform toTransform(const Eigen::Isometry3d& pose) {
 }
 
 void fillGaitEvent(const GaitEventRecord& r, walker_msgs::GaitEvent* msg) {
-  msg->type = static_cast<std::uint8_t>(r.type);
+  msg->type = toGaitEventType(r.type);  // GaitEvent's constants: ros/gait_event.h
   msg->stance_leg = r.stance == Leg::kInner ? walker_msgs::WalkerState::LEG_INNER
                                             : walker_msgs::WalkerState::LEG_OUTER;
   msg->step_index = static_cast<std::uint32_t>(r.step_index);

@@ -257,7 +257,7 @@ void SimNodelet::reportIntegrationFailure() {
   auto msg = boost::make_shared<walker_msgs::GaitEvent>();
   msg->header.frame_id = options_.world_frame;
   msg->header.stamp = stampOf(session_->tick());
-  msg->type = walker_msgs::GaitEvent::INTEGRATION_FAILED;
+  msg->type = toGaitEventType(EventType::kIntegrationFailed);
   msg->stance_leg = good.stance == Leg::kInner ? walker_msgs::WalkerState::LEG_INNER
                                                : walker_msgs::WalkerState::LEG_OUTER;
   msg->step_index = static_cast<std::uint32_t>(good.step_index);

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "walker_sim/analysis/gait.h"
+#include "walker_sim/ros/gait_event.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace {
@@ -40,11 +41,7 @@ class WalkRecorder {
     std::lock_guard<std::mutex> lock(mutex_);
     if (e->type == walker_msgs::GaitEvent::HEEL_STRIKE)
       steps_.push_back(Step{e->step_duration_s, e->step_length_m, e->stance_leg});
-    else if (e->type == walker_msgs::GaitEvent::SCUFF ||
-             e->type == walker_msgs::GaitEvent::FALL_FORWARD ||
-             e->type == walker_msgs::GaitEvent::FALL_BACKWARD ||
-             e->type == walker_msgs::GaitEvent::FOOT_DID_NOT_LIFT ||
-             e->type == walker_msgs::GaitEvent::STEP_TIMEOUT) {
+    else if (walker_sim::isFailure(*e)) {
       if (!fell_) {
         fall_type_ = e->type;
         fall_step_ = static_cast<int>(e->step_index);

@@ -7,6 +7,7 @@
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/WalkerState.h>
 
+#include "walker_sim/ros/gait_event.h"
 #include "walker_sim/ros/world_geometry.h"
 #include "walker_sim/simulator.h"
 
@@ -21,7 +22,7 @@ void fillWalkerState(const WalkerModel& model, const WorldGeometry& world, const
 
 geometry_msgs::Transform toTransform(const Eigen::Isometry3d& pose);
 
-// Everything but the header.
+// Everything but the header; the type is the core's (GaitEvent's constants: ros/gait_event.h).
 void fillGaitEvent(const GaitEventRecord& record, walker_msgs::GaitEvent* msg);
 
 }  // namespace walker_sim
