@@ -36,6 +36,7 @@ import rosbag
 import rospy
 import rostest
 from sensor_msgs.msg import JointState
+from walker_msgs.conventions import FAILURES
 from walker_msgs.msg import GaitEvent
 
 SKIP_STEPS = 6
@@ -51,8 +52,6 @@ IDENTIFIED = {
 NOT_IDENTIFIED = {'rotor-inertia': (2e-5, '0:0.0001')}
 FIT = ['--model', 'uniform', '--k', '5', '--theta3', 'estimate', '--skip-steps', '0', '--threads',
        '2', '--json', '--no-progress']
-FAILURES = {GaitEvent.SCUFF, GaitEvent.FALL_FORWARD, GaitEvent.FALL_BACKWARD,
-            GaitEvent.FOOT_DID_NOT_LIFT, GaitEvent.STEP_TIMEOUT, GaitEvent.INTEGRATION_FAILED}
 
 
 class Recorder:

@@ -18,10 +18,9 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
+from walker_msgs.conventions import FAILURES, JOINT_NAMES
 from walker_msgs.msg import GaitEvent, HipTorque, WalkerState
 
-FAILURES = {GaitEvent.SCUFF, GaitEvent.FALL_FORWARD, GaitEvent.FALL_BACKWARD, GaitEvent.FOOT_DID_NOT_LIFT,
-            GaitEvent.STEP_TIMEOUT}
 N = 5  # of each kind
 
 
@@ -90,7 +89,7 @@ class MalformedInputs(unittest.TestCase):
         self.wait('two heel strikes', lambda: self.heel_strikes >= 2, 60.0)
         for pub in (self.js_pub, self.ws_pub, self.cmd_pub):
             self.wait('subscribers of %s' % pub.name, lambda: self.connected(pub), 10.0)
-        names = ['hip', 'inner_knee', 'outer_knee']
+        names = list(JOINT_NAMES)
         nan, inf = float('nan'), float('inf')
         bad_states = {
             'missing joint': [joint_state(['hip', 'inner_knee'], [0.1, 0.0]),

@@ -12,10 +12,8 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
+from walker_msgs.conventions import FAILURES
 from walker_msgs.msg import GaitEvent
-
-FAILURES = {GaitEvent.SCUFF, GaitEvent.FALL_FORWARD, GaitEvent.FALL_BACKWARD, GaitEvent.FOOT_DID_NOT_LIFT,
-            GaitEvent.STEP_TIMEOUT}
 
 
 class RealtimeRate(unittest.TestCase):

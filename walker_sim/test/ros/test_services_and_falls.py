@@ -18,13 +18,12 @@ import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from std_srvs.srv import Trigger
+from walker_msgs.conventions import FAILURES
 from walker_msgs.msg import GaitEvent, WalkerState
 from walker_msgs.srv import Reset, ResetRequest
 
 import limit_cycle_reference
 
-FAILURES = {GaitEvent.SCUFF, GaitEvent.FALL_FORWARD, GaitEvent.FALL_BACKWARD, GaitEvent.FOOT_DID_NOT_LIFT,
-            GaitEvent.STEP_TIMEOUT}
 FALLING_STEP_M = 0.05  # far outside the k = 6 gait's basin: it scuffs in the first step
 
 

@@ -29,6 +29,7 @@ import rospy
 import rosunit
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
+from walker_msgs.conventions import JOINT_NAMES
 from walker_msgs.msg import HipTorque
 
 PKG = 'walker_sim'
@@ -55,7 +56,7 @@ def joint_state(i, positions=3, frame_id=''):
     m.header.seq = i
     m.header.stamp = rospy.Time(1, i * 1000000)
     m.header.frame_id = frame_id
-    m.name = ['hip', 'inner_knee', 'outer_knee']
+    m.name = list(JOINT_NAMES)
     m.position = [0.1 * i, 0.2, -0.3][:positions]
     m.velocity = [1.0, 0.0, -1.0]
     m.effort = [0.5, 0.0, 0.0]
@@ -204,7 +205,7 @@ class BagReportErrors(unittest.TestCase):
                     setattr(m, field, values)
                     write_bag(bag, messages)
                     self.assert_fails(bag, '/joint_states message #41 (bag time 1.080000 s) has a non-finite %s of %s (%r)'
-                                      % (field, ('hip', 'inner_knee', 'outer_knee')[joint], value))
+                                      % (field, JOINT_NAMES[joint], value))
 
     def test_time_running_backwards(self):
         # Message #41 stamped 13 ms before message #40 (the bag's own times still go forward).
@@ -221,7 +222,7 @@ class BagReportErrors(unittest.TestCase):
         # (8 x n is 8 in 32 bits). Each alone (one array decode) and as message #3 of good ones
         # (message by message): one line naming the message and the count, and the report's
         # peak memory stays within 16 MiB of its peak on a good bag of 2000 messages.
-        names = b''.join(struct.pack('<I', len(n)) + n for n in (b'hip', b'inner_knee', b'outer_knee'))
+        names = b''.join(struct.pack('<I', len(n)) + n.encode() for n in JOINT_NAMES)
         header = struct.pack('<IIII', 7, 1, 2000000, 0)
         crafted = {
             'positions_1e9_bytes': (header + struct.pack('<I', 3) + names + struct.pack('<I', 125000000),
