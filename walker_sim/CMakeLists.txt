@@ -27,8 +27,8 @@ find_package(urdfdom REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES walker_sim_core walker_sim_closed_loop walker_sim_urdf walker_sim_analysis
-    walker_sim_ros_messages
+  LIBRARIES walker_sim_core walker_sim_closed_loop walker_sim_urdf walker_sim_gait
+    walker_sim_analysis walker_sim_ros_messages
   CATKIN_DEPENDS walker_control walker_msgs walker_ros_utils roscpp nodelet sensor_msgs geometry_msgs
     visualization_msgs rosgraph_msgs std_srvs tf2_ros diagnostic_updater
   DEPENDS EIGEN3 urdfdom
@@ -65,7 +65,16 @@ target_link_libraries(walker_sim_urdf walker_sim_core ${walker_control_LIBRARIES
   ${urdfdom_LIBRARIES})
 target_compile_options(walker_sim_urdf PRIVATE -Wall -Wextra)
 
-install(TARGETS walker_sim_core walker_sim_closed_loop walker_sim_urdf
+# The gait (ROS-free, no Ceres): the step map, the limit cycle (Newton's fixed point) and its
+# Floquet multipliers by central differences and by the variational equations (gait/gait.h). The
+# analysis builds on it, and the simulation nodelet's limit-cycle reset links it alone (not the
+# analysis, its CLI and Ceres).
+add_library(walker_sim_gait src/gait/gait.cpp src/gait/variational.cpp)
+target_include_directories(walker_sim_gait PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_sim_gait walker_sim_closed_loop walker_sim_core)
+target_compile_options(walker_sim_gait PRIVATE -Wall -Wextra)
+
+install(TARGETS walker_sim_core walker_sim_closed_loop walker_sim_urdf walker_sim_gait
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

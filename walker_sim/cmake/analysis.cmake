@@ -11,8 +11,6 @@ add_library(walker_sim_analysis
   src/analysis/report.cpp
   src/analysis/model_options.cpp
   src/analysis/swing_leg.cpp
-  src/analysis/gait.cpp
-  src/analysis/variational.cpp
   src/analysis/parallel.cpp
   src/analysis/studies.cpp
   src/analysis/continuation.cpp
@@ -41,8 +39,8 @@ add_library(walker_sim_analysis
 )
 target_include_directories(walker_sim_analysis PUBLIC include)
 target_include_directories(walker_sim_analysis PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(walker_sim_analysis walker_sim_closed_loop walker_sim_urdf walker_sim_core
-  Threads::Threads nlohmann_json::nlohmann_json Ceres::ceres)
+target_link_libraries(walker_sim_analysis walker_sim_gait walker_sim_closed_loop walker_sim_urdf
+  walker_sim_core Threads::Threads nlohmann_json::nlohmann_json Ceres::ceres)
 target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
 
 # The bag reader of `fit --bag` (rosbag_storage via rosbag, found by nodes.cmake, included

@@ -26,7 +26,8 @@ add_library(walker_sim_nodelet
   src/nodes/command_checks.cpp
 )
 target_include_directories(walker_sim_nodelet PRIVATE ${catkin_INCLUDE_DIRS} ${pluginlib_INCLUDE_DIRS})
-target_link_libraries(walker_sim_nodelet walker_sim_ros_messages walker_sim_analysis walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
+# walker_sim_gait for the limit-cycle reset (not walker_sim_analysis: no CLI, no fit, no Ceres).
+target_link_libraries(walker_sim_nodelet walker_sim_ros_messages walker_sim_gait walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
 target_compile_options(walker_sim_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(walker_sim_nodelet ${catkin_EXPORTED_TARGETS})
 
@@ -86,14 +87,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_sim_node_parts PRIVATE
     WALKER_URDF_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../walker_description/urdf")
   target_include_directories(test_sim_node_parts PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_sim_node_parts walker_sim_nodelet)
+  target_link_libraries(test_sim_node_parts walker_sim_nodelet walker_sim_gait)
   # walker_record's check of a bag path (no master).
   catkin_add_gtest(test_bag_path test/ros/test_bag_path.cpp src/nodes/bag_path.cpp test/gtest_main.cpp)
   target_include_directories(test_bag_path PRIVATE ${catkin_INCLUDE_DIRS})
 
   # rostest nodes written in C++ (they use the core for their reference).
   add_executable(test_lockstep_walk test/ros/test_lockstep_walk.cpp)
-  target_link_libraries(test_lockstep_walk walker_sim_nodelet ${GTEST_LIBRARIES} ${catkin_LIBRARIES})
+  target_link_libraries(test_lockstep_walk walker_sim_nodelet walker_sim_gait ${GTEST_LIBRARIES} ${catkin_LIBRARIES})
   set_target_properties(test_lockstep_walk PROPERTIES EXCLUDE_FROM_ALL TRUE)
   target_include_directories(test_lockstep_walk PRIVATE ${GTEST_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
   add_dependencies(tests test_lockstep_walk)

@@ -1,6 +1,6 @@
 // The walker's events, each defined once: a guard, a function of the state whose zero crossing
 // in a given direction is the event; when the guard is watched; and, for the impacts, the reset
-// map. The Simulator locates them on its dense output; the variational code (analysis/gait.cpp)
+// map. The Simulator locates them on its dense output; the variational code (gait/variational.cpp)
 // builds its saltation matrices from the same guards and resets.
 #pragma once
 

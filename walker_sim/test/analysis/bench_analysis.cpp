@@ -5,9 +5,9 @@
 // Run: rosrun walker_sim walker_analysis_bench  (medians over the repetitions are printed).
 #include <benchmark/benchmark.h>
 
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/analysis/parallel.h"
 #include "walker_sim/analysis/studies.h"
+#include "walker_sim/gait/gait.h"
 
 using namespace walker_sim;
 using namespace walker_sim::analysis;

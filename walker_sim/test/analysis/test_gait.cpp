@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/analysis/model_options.h"
 #include "walker_sim/analysis/studies.h"
+#include "walker_sim/gait/gait.h"
 
 using namespace walker_sim;
 using namespace walker_sim::analysis;

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/analysis/model_options.h"
 #include "walker_sim/constants.h"
+#include "walker_sim/gait/gait.h"
 #include "walker_sim/simulator.h"
 
 using namespace walker_sim;

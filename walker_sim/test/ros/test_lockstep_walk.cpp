@@ -24,7 +24,7 @@
 #include <numeric>
 #include <vector>
 
-#include "walker_sim/analysis/gait.h"
+#include "walker_sim/gait/gait.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace {

@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/constants.h"
+#include "walker_sim/gait/gait.h"
 #include "walker_sim/ros/command_checks.h"
 #include "walker_sim/ros/ros_messages.h"
 #include "walker_sim/ros/sim_options.h"

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/analysis/model_options.h"
+#include "walker_sim/gait/gait.h"
 
 namespace walker_sim {
 namespace analysis {

@@ -50,7 +50,7 @@
 #include <thread>
 #include <vector>
 
-#include "walker_sim/analysis/gait.h"
+#include "walker_sim/gait/gait.h"
 #include "walker_sim/ros/command_checks.h"
 #include "walker_sim/ros/gait_markers.h"
 #include "walker_sim/ros/latency_stats.h"
@@ -207,7 +207,7 @@ class SimNodelet : public nodelet::Nodelet {
   SteadyClock::time_point diag_time_;
   double diag_rate_ = 0.0;
 
-  // Limit cycle for MODE_LIMIT_CYCLE (walker_sim_analysis's Newton fixed point, on first use).
+  // Limit cycle for MODE_LIMIT_CYCLE (walker_sim_gait's Newton fixed point, on first use).
   std::mutex limit_cycle_mutex_;
   std::unique_ptr<analysis::LimitCycle> limit_cycle_;
 

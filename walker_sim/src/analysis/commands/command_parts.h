@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "walker_sim/analysis/cli.h"
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/analysis/model_options.h"
 #include "walker_sim/analysis/parallel.h"
 #include "walker_sim/analysis/report.h"
 #include "walker_sim/analysis/studies.h"
 #include "walker_sim/constants.h"
+#include "walker_sim/gait/gait.h"
 
 namespace walker_sim {
 namespace analysis {

@@ -1,4 +1,4 @@
-#include "walker_sim/analysis/gait.h"
+#include "walker_sim/gait/gait.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>

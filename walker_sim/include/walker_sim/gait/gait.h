@@ -9,6 +9,10 @@
 // The map's image is 3-dimensional (the phase-2 state just before heel strike has two angles and
 // two rates on the 1-D touchdown condition, and the impact maps it one-to-one), so one multiplier
 // is 0 up to rounding; the other three decide stability.
+//
+// Library walker_sim_gait (ROS-free, no Ceres: the core and the closed loop), shared by the
+// analysis and the simulation nodelet's limit-cycle reset. The names stay in walker_sim::analysis,
+// where the analysis and its tests use them.
 #pragma once
 
 #include <Eigen/Core>

@@ -7,8 +7,8 @@
 #include <limits>
 #include <string>
 
-#include "walker_sim/analysis/gait.h"
 #include "walker_sim/events.h"
+#include "walker_sim/gait/gait.h"
 #include "walker_sim/integrator.h"
 
 namespace walker_sim {
