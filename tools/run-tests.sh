@@ -6,6 +6,8 @@
 #   walker_checks/  format-check (clang-format), catkin_lint on every package, package_graph (no
 #                   dependency cycle, every launch file roslaunch-checked), hostname_check
 #                   (a rostest under an unresolvable hostname: tools/hostname-check.sh),
+#                   ros_free_links (the ROS-free libraries' binaries, link lines and exported
+#                   config carry no roscpp, nodelet, rosbag, tf2; tools/check-ros-free-links.py),
 #                   install_test (make install into a temporary prefix, then the install space
 #                   alone: tools/install-test.sh)
 #   <package>/      the packages' catkin tests (gtest, rosunit, roslaunch-check, rostest)
@@ -83,6 +85,16 @@ printf '  %s\n' "${lint_summary[@]}"
 echo "== package_graph"
 # No dependency cycle among the packages (build, exec or test), every launch file roslaunch-checked.
 "${junit[@]}" "$checks/package_graph.xml" walker_checks package_graph -- /usr/bin/python3 tools/check-package-graph.py
+
+echo "== ros_free_links"
+# The ROS-free libraries link no ROS (readelf -d, their link lines, the exported config); the
+# simulation nodelet no Ceres. Needs every package.
+if [[ ${#skip_packages[@]} -eq 0 ]]; then
+  "${junit[@]}" "$checks/ros_free_links.xml" walker_checks ros_free_links -- \
+    /usr/bin/python3 tools/check-ros-free-links.py "$build_dir"
+else
+  echo "skipped: SKIP_PACKAGES is set"
+fi
 
 echo "== catkin run_tests"
 # Package by package (run_tests_<package>), so one package's broken test build does not hide

@@ -24,11 +24,13 @@ find_package(urdfdom REQUIRED)
 
 generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 
-# The node-side headers (include/walker_control/ros/) use these; the law's header uses none.
+# The exported libraries (the law and the URDF reader) and the installed headers use no ROS, so
+# no CATKIN_DEPENDS: walker_control_LIBRARIES is those two and urdfdom, without roscpp, nodelet
+# or tf2 (tools/check-ros-free-links.py checks). The node's headers (include/walker_control/ros/)
+# are the plugin's own, not installed; the node's ROS dependencies are build and exec depends.
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES walker_control_law walker_control_urdf
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs nodelet roscpp sensor_msgs tf2_ros walker_msgs walker_ros_utils
   DEPENDS urdfdom
 )
 
@@ -53,7 +55,8 @@ install(TARGETS walker_control_law walker_control_urdf
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
-  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+  PATTERN ros EXCLUDE)
 # genmsg and dynamic_reconfigure install the .pyc files compiled in the devel space, which name
 # it: compile the installed modules again, naming where they are installed (under $DESTDIR).
 #catkin_lint: ignore_once env_var

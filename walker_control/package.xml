@@ -7,17 +7,29 @@
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <depend>roscpp</depend>
-  <depend>nodelet</depend>
-  <depend>pluginlib</depend>
-  <depend>dynamic_reconfigure</depend>
-  <depend>diagnostic_updater</depend>
-  <depend>sensor_msgs</depend>
-  <depend>geometry_msgs</depend>
-  <depend>tf2_ros</depend>
-  <depend>walker_msgs</depend>
-  <depend>walker_ros_utils</depend>
-  <depend>urdfdom</depend>
+  <!-- The node's (ControllerNodelet, walker_state_publisher): build and exec, not exported (the
+       exported libraries and installed headers use no ROS; catkin_package has no CATKIN_DEPENDS) -->
+  <build_depend>roscpp</build_depend>
+  <build_depend>nodelet</build_depend>
+  <build_depend>pluginlib</build_depend>
+  <build_depend>dynamic_reconfigure</build_depend>
+  <build_depend>diagnostic_updater</build_depend>
+  <build_depend>sensor_msgs</build_depend>
+  <build_depend>geometry_msgs</build_depend>
+  <build_depend>tf2_ros</build_depend>
+  <build_depend>walker_msgs</build_depend>
+  <build_depend>walker_ros_utils</build_depend>
+  <exec_depend>roscpp</exec_depend>
+  <exec_depend>nodelet</exec_depend>
+  <exec_depend>pluginlib</exec_depend>
+  <exec_depend>dynamic_reconfigure</exec_depend>
+  <exec_depend>diagnostic_updater</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>walker_msgs</exec_depend>
+  <exec_depend>walker_ros_utils</exec_depend>
+  <depend>urdfdom</depend>  <!-- walker_control_urdf: exported (catkin_package DEPENDS) -->
   <!-- launch/common.launch: robot_description (walker_description's load.launch) beside the
        controller and walker_state_publisher -->
   <exec_depend>walker_description</exec_depend>
