@@ -32,6 +32,16 @@ add_library(walker_sim_analysis
   src/analysis/commands/basin.cpp
   src/analysis/commands/timestep.cpp
   src/analysis/commands/simulate.cpp
+)
+target_include_directories(walker_sim_analysis PUBLIC include)
+target_include_directories(walker_sim_analysis PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_sim_analysis walker_sim_closed_loop walker_sim_urdf walker_sim_core
+  Threads::Threads nlohmann_json::nlohmann_json)
+target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
+
+# `fit` and the recorded walk it fits (Ceres): a library of its own, so that walker_analysis's
+# other commands start without Ceres (registerFitCommand() adds `fit` to the command table).
+add_library(walker_sim_fit
   src/analysis/fit_parameters.cpp
   src/analysis/fit.cpp
   src/analysis/recorded_walk.cpp
@@ -39,24 +49,31 @@ add_library(walker_sim_analysis
   src/analysis/commands/fit.cpp
   src/analysis/commands/fit_bag.cpp
 )
-target_include_directories(walker_sim_analysis PUBLIC include)
-target_include_directories(walker_sim_analysis PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(walker_sim_analysis walker_sim_closed_loop walker_sim_urdf walker_sim_core
-  Threads::Threads nlohmann_json::nlohmann_json Ceres::ceres)
-target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
+target_include_directories(walker_sim_fit PUBLIC include)
+target_link_libraries(walker_sim_fit walker_sim_analysis walker_sim_closed_loop walker_sim_urdf
+  walker_sim_core Threads::Threads nlohmann_json::nlohmann_json Ceres::ceres)
+target_compile_options(walker_sim_fit PRIVATE -Wall -Wextra)
 
 # The bag reader of `fit --bag` (rosbag_storage via rosbag, found by nodes.cmake, included
 # before this file; sensor_msgs), for the tool and its tests only: walker_sim_analysis stays
 # ROS-free and gets the reader at run time.
 add_library(walker_sim_bag src/analysis/bag_walk.cpp)
 target_include_directories(walker_sim_bag PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS})
-target_link_libraries(walker_sim_bag walker_sim_analysis ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
+target_link_libraries(walker_sim_bag walker_sim_fit ${catkin_LIBRARIES} ${rosbag_LIBRARIES})
 target_compile_options(walker_sim_bag PRIVATE -Wall -Wextra)
 
+# walker_analysis maps neither Ceres nor rosbag: `fit` runs walker_analysis_fit, its sibling
+# (the same tool with fit and the bag reader), through execv.
 add_executable(walker_analysis src/analysis/walker_analysis_main.cpp)
-target_link_libraries(walker_analysis walker_sim_analysis walker_sim_bag)
-set_target_properties(walker_analysis PROPERTIES
-  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+target_link_libraries(walker_analysis walker_sim_analysis)
+add_executable(walker_analysis_fit src/analysis/walker_analysis_fit_main.cpp)
+target_link_libraries(walker_analysis_fit walker_sim_fit walker_sim_bag)
+add_dependencies(walker_analysis walker_analysis_fit)
+foreach(_target walker_analysis walker_analysis_fit)
+  target_compile_options(${_target} PRIVATE -Wall -Wextra)
+  set_target_properties(${_target} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_walker_analysis
@@ -72,7 +89,7 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_walker_analysis)
     target_include_directories(test_walker_analysis PRIVATE ${catkin_INCLUDE_DIRS})
     target_include_directories(test_walker_analysis PRIVATE ${rosbag_INCLUDE_DIRS})
-    target_link_libraries(test_walker_analysis walker_sim_analysis walker_sim_bag)
+    target_link_libraries(test_walker_analysis walker_sim_fit walker_sim_bag)
     add_dependencies(test_walker_analysis walker_analysis)
     target_compile_definitions(test_walker_analysis PRIVATE
       WALKER_ANALYSIS_EXE="$<TARGET_FILE:walker_analysis>")
@@ -90,10 +107,18 @@ if(benchmark_FOUND)
   install(TARGETS walker_analysis_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
+# walker_analysis's start-up against a bare process (no Google Benchmark: whole processes).
+add_executable(walker_analysis_startup_bench test/analysis/bench_startup.cpp)
+target_compile_options(walker_analysis_startup_bench PRIVATE -Wall -Wextra)
+add_dependencies(walker_analysis_startup_bench walker_analysis walker_analysis_fit)
+set_target_properties(walker_analysis_startup_bench PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS walker_analysis_startup_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 catkin_install_python(PROGRAMS scripts/walker_plots
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS walker_sim_analysis walker_sim_bag walker_analysis
+install(TARGETS walker_sim_analysis walker_sim_fit walker_sim_bag walker_analysis walker_analysis_fit
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <iostream>
 #include <new>
+#include <stdexcept>
 #include <sstream>
 
 #include "commands/command_parts.h"
@@ -18,6 +19,19 @@ struct Command {
   void (*options)(OptionParser&);
   Report (*run)(const OptionParser&);
 };
+
+// fit (Ceres, and rosbag for --bag) lives in walker_sim_fit, which registers itself
+// (registerFitCommand): walker_analysis's other commands load neither library.
+CommandHandlers& fitHandlers() {
+  static CommandHandlers h;
+  return h;
+}
+void fitOptionsHook(OptionParser& p) {
+  if (!fitHandlers().options)
+    throw std::logic_error("fit is not in this program (walker_sim_fit is not linked)");
+  fitHandlers().options(p);
+}
+Report fitHook(const OptionParser& p) { return fitHandlers().run(p); }
 
 const std::vector<Command>& table() {
   using namespace command;
@@ -64,8 +78,8 @@ const std::vector<Command>& table() {
        simulate},
       {{"fit",
         "free model parameters within bounds fitted to gait figures (global sample, then Ceres)"},
-       fitOptions,
-       fit},
+       fitOptionsHook,
+       fitHook},
   };
   return t;
 }
@@ -83,6 +97,8 @@ std::string toolHelp() {
   return out.str();
 }
 }  // namespace
+
+void setFitCommand(const CommandHandlers& handlers) { fitHandlers() = handlers; }
 
 const std::vector<CommandInfo>& commands() {
   static std::vector<CommandInfo> infos;

@@ -615,4 +615,30 @@ TEST(Executable, RefusesHostileValuesOfThePhysicsAndFitOptions) {
     EXPECT_NE(r.err.find(words), std::string::npos) << args << ": " << r.err;
   }
 }
+// walker_analysis itself loads neither Ceres nor rosbag (nor what they bring: glog, SuiteSparse,
+// BLAS): only `fit` needs them, and it runs walker_analysis_fit. ldd lists every shared library
+// the loader maps at start-up.
+TEST(Executable, LoadsNoCeresAndNoRosbagAtStartUp) {
+  const ToolRun r = runTool("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  FILE* pipe = popen("ldd " WALKER_ANALYSIS_EXE, "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string libraries;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof(buffer), pipe)) libraries.append(buffer, n);
+  ASSERT_EQ(WEXITSTATUS(pclose(pipe)), 0);
+  ASSERT_NE(libraries.find("libwalker_sim_analysis"), std::string::npos) << libraries;
+  for (const char* name : {"ceres", "glog", "suitesparse", "cholmod", "blas", "rosbag", "roscpp"})
+    EXPECT_EQ(libraries.find(name), std::string::npos) << name << " in:\n" << libraries;
+}
+
+// ... and hands `fit` over to walker_analysis_fit: fit's options, its refusals and its exit codes.
+TEST(Executable, HandsFitToItsSibling) {
+  const ToolRun help = runTool("fit --help");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_NE(help.out.find("--free"), std::string::npos) << help.out;
+  const ToolRun bad = runTool("fit --free no-such=0:1 --target period=1.3");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err.rfind("walker_analysis fit: ", 0), 0u) << bad.err;
+}
 #endif

@@ -24,6 +24,15 @@ struct CommandOutput {
   std::string help_text;
 };
 
+class OptionParser;
+// A command whose code lives in another library: its options and its run.
+struct CommandHandlers {
+  void (*options)(OptionParser&) = nullptr;
+  Report (*run)(const OptionParser&) = nullptr;
+};
+// `fit`'s handlers (walker_sim_fit's registerFitCommand() sets them).
+void setFitCommand(const CommandHandlers& handlers);
+
 // Throws UsageError (bad options) or std::invalid_argument (bad model values); both name the
 // option.
 CommandOutput runCommand(const std::string& name, const std::vector<std::string>& args);

@@ -7,7 +7,9 @@
 
 #include "fit_parts.h"
 #include "walker_sim/analysis/continuation.h"
+#include "walker_sim/analysis/commands.h"
 #include "walker_sim/analysis/fit.h"
+#include "walker_sim/analysis/fit_command.h"
 
 namespace walker_sim {
 namespace analysis {
@@ -275,5 +277,8 @@ Report fit(const OptionParser& p) {
 }
 
 }  // namespace command
+
+void registerFitCommand() { setFitCommand({command::fitOptions, command::fit}); }
+
 }  // namespace analysis
 }  // namespace walker_sim
