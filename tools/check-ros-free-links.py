@@ -19,8 +19,9 @@ For each library of LIBRARIES (a Makefile-generated catkin build tree):
      its package variable by design, and only its libraries' parts 1 and 2 are checked.
 Forbidden: roscpp, nodelet, rosbag, tf2 (their lib*.so, e.g. libroscpp_serialization,
 librosbag_storage, libtf2_ros), and for the simulation's core, URDF, closed-loop and gait
-libraries Ceres too. The simulation nodelet (a ROS library) is held to no Ceres and no
-walker_sim_analysis. Prints one line per problem, naming the library, where it was found and the
+libraries and the analysis library (walker_analysis without `fit`) Ceres too; walker_sim_fit
+(the fit, Ceres) is held to no ROS. The simulation nodelet (a ROS library) is held to no Ceres,
+no walker_sim_analysis and no walker_sim_fit. Prints one line per problem, naming the library, where it was found and the
 offending dependency, and exits 1 if there is one."""
 import os
 import re
@@ -36,12 +37,13 @@ LIBRARIES = {
     'walker_sim_urdf': ('walker_sim', NO_ROS_NO_CERES),
     'walker_sim_closed_loop': ('walker_sim', NO_ROS_NO_CERES),
     'walker_sim_gait': ('walker_sim', NO_ROS_NO_CERES),
-    'walker_sim_analysis': ('walker_sim', ROS),
+    'walker_sim_analysis': ('walker_sim', NO_ROS_NO_CERES),
+    'walker_sim_fit': ('walker_sim', ROS),
     'walker_control_law': ('walker_control', ROS),
     'walker_control_urdf': ('walker_control', ROS),
     'walker_message_bounds': ('walker_ros_utils', ROS),
     # The simulator plugin: ROS, but no Ceres and not the analysis (issue 17).
-    'walker_sim_nodelet': ('walker_sim', ('ceres', 'walker_sim_analysis')),
+    'walker_sim_nodelet': ('walker_sim', ('ceres', 'walker_sim_analysis', 'walker_sim_fit')),
 }
 
 
