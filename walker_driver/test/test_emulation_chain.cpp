@@ -387,5 +387,43 @@ TEST(Section5Core, RefusesAStepCountPastItsCap) {
   }
 }
 
+// Its numbers: atof read "nan", "inf", "0x10" and garbage ("fast" as 0); now decimal only within
+// walker_analysis's and the controller's ranges, one line naming the option, exit 2.
+TEST(Section5Core, RefusesHostileNumbersNamingTheOption) {
+  const struct {
+    std::vector<std::string> args;
+    const char* expected;
+  } cases[] = {
+      {{"--k", "nan"},
+       "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got "
+       "'nan'\n"},
+      {{"--k", "fast"},
+       "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got "
+       "'fast'\n"},
+      {{"--slope-deg", "inf"},
+       "walker_section5_core: --slope-deg: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+       "got 'inf'\n"},
+      {{"--gear-ratio", "0x10"},
+       "walker_section5_core: --gear-ratio: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+       "got '0x10'\n"},
+      {{"--heel-factor", "1e999"},
+       "walker_section5_core: --heel-factor: 1e999 is out of range [1e-06, 1]\n"},
+      {{"--rotor-inertia", "-1"}, "walker_section5_core: --rotor-inertia: -1 is out of range [0, 1]\n"},
+      {{"--k"}, "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got ''\n"},
+      {{"--knee-locked-below", "0.03"},
+       "walker_section5_core: --knee-locked-below 0.03 must be below --knee-free-above (0.02 "
+       "rad)\n"},
+      {{"--controller", "ideel"},
+       "walker_section5_core: --controller: expected hardware or ideal, got 'ideel'\n"},
+  };
+  for (const auto& c : cases) {
+    std::string out;
+    const int code = walker_ros_utils::runCapturing(
+        walker_ros_utils::siblingExecutable("walker_section5_core"), c.args, &out);
+    EXPECT_EQ(code, 2) << c.args[0] << ": " << out;
+    EXPECT_EQ(out, c.expected);
+  }
+}
+
 }  // namespace
 }  // namespace walker_driver

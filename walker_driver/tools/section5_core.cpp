@@ -26,16 +26,17 @@
 //                        [--rotor-inertia 0] [--gear-ratio 10] [--hip-friction-rate-scale 0.01]
 //                        [--knee-free-above 0.02] [--knee-locked-below 0.005]
 //                        [--controller hardware|ideal] [--steps 60] [--verbose]
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <map>
 #include <string>
 #include <vector>
 
 #include "walker_control/self_excitation_law.h"
+#include "walker_sim/analysis/cli.h"
 #include "walker_sim/closed_loop.h"
 #include "walker_sim/constants.h"
 #include "walker_sim/package_files.h"
@@ -171,29 +172,66 @@ bool parseSteps(const char* text, int* steps) {
   return true;
 }
 
-// False on an unknown argument (after the usage line) or a refused --steps (after its reason).
+// A number option: decimal only (no nan, inf, hex or trailing characters) within its range, as
+// walker_analysis reads its options; false after one line naming the option.
+struct NumberOption {
+  const char* name;
+  double* value;
+  double lo, hi;
+};
+bool parseNumber(const NumberOption& option, const char* text) {
+  double x = 0.0;
+  const walker_sim::analysis::NumberParse parsed = walker_sim::analysis::parseDecimal(text, &x);
+  if (parsed == walker_sim::analysis::NumberParse::kMalformed) {
+    std::fprintf(stderr,
+                 "walker_section5_core: %s: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+                 "got '%s'\n",
+                 option.name, text);
+    return false;
+  }
+  if (parsed == walker_sim::analysis::NumberParse::kOutOfRange || x < option.lo || x > option.hi) {
+    std::fprintf(stderr, "walker_section5_core: %s: %s is out of range [%g, %g]\n", option.name,
+                 text, option.lo, option.hi);
+    return false;
+  }
+  *option.value = x;
+  return true;
+}
+
+// False on an unknown argument (after the usage line) or a refused value (after its reason).
+// The ranges are walker_analysis's (--k, --slope-deg, --restitution, --rotor-inertia,
+// --gear-ratio, --hip-friction-rate-scale) and the controller's (~knee_free_above,
+// ~knee_locked_below).
 bool parseOptions(int argc, char** argv, Options* o) {
-  const std::map<std::string, double*> numbers = {
-      {"--k", &o->k},
-      {"--slope-deg", &o->slope_deg},
-      {"--heel-factor", &o->heel},
-      {"--rotor-inertia", &o->rotor_inertia},
-      {"--gear-ratio", &o->gear_ratio},
-      {"--hip-friction-rate-scale", &o->friction_rate_scale},
-      {"--knee-free-above", &o->phase.free_above_rad},
-      {"--knee-locked-below", &o->phase.locked_below_rad},
+  const std::vector<NumberOption> numbers = {
+      {"--k", &o->k, -200.0, 200.0},
+      {"--slope-deg", &o->slope_deg, -15.0, 15.0},
+      {"--heel-factor", &o->heel, 1e-6, 1.0},
+      {"--rotor-inertia", &o->rotor_inertia, 0.0, 1.0},
+      {"--gear-ratio", &o->gear_ratio, 1e-3, 1000.0},
+      {"--hip-friction-rate-scale", &o->friction_rate_scale, 1e-6, 100.0},
+      {"--knee-free-above", &o->phase.free_above_rad, 0.0, 0.5},
+      {"--knee-locked-below", &o->phase.locked_below_rad, 0.0, 0.5},
   };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : ""; };
-    const auto number = numbers.find(a);
-    if (number != numbers.end())
-      *number->second = std::atof(next());
-    else if (a == "--urdf")
+    const auto number = std::find_if(numbers.begin(), numbers.end(),
+                                     [&](const NumberOption& n) { return a == n.name; });
+    if (number != numbers.end()) {
+      if (!parseNumber(*number, next())) return false;
+    } else if (a == "--urdf")
       o->urdf = next();
-    else if (a == "--controller")
-      o->hardware = std::strcmp(next(), "ideal") != 0;
-    else if (a == "--steps") {
+    else if (a == "--controller") {
+      const std::string c = next();
+      if (c != "hardware" && c != "ideal") {
+        std::fprintf(stderr,
+                     "walker_section5_core: --controller: expected hardware or ideal, got '%s'\n",
+                     c.c_str());
+        return false;
+      }
+      o->hardware = c == "hardware";
+    } else if (a == "--steps") {
       if (!parseSteps(next(), &o->max_steps)) return false;
     } else if (a == "--verbose")
       o->verbose = true;
@@ -206,6 +244,13 @@ bool parseOptions(int argc, char** argv, Options* o) {
           argv[0]);
       return false;
     }
+  }
+  if (!(o->phase.locked_below_rad < o->phase.free_above_rad)) {
+    std::fprintf(stderr,
+                 "walker_section5_core: --knee-locked-below %g must be below --knee-free-above "
+                 "(%g rad)\n",
+                 o->phase.locked_below_rad, o->phase.free_above_rad);
+    return false;
   }
   return true;
 }

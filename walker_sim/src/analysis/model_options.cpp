@@ -66,7 +66,7 @@ GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
     *robot_like = true;
   } else if (spec.model == "uniform") {
     m.parameters = WalkerParameters::paperUniform();
-    m.name = "uniform (Table 1, gamma3 = 0.15)";
+    m.name = "uniform (Table 1)";
   } else if (spec.model == "robot") {
     std::vector<std::string> searched;
     const std::string path = findDescriptionUrdf("walker.urdf", &searched);

@@ -48,6 +48,24 @@ TEST(Commands, SwingLinearJsonHasTheIssueKeys) {
   EXPECT_GT(v["growth"].size(), 100u);
 }
 
+// The model block names every joint parameter of both legs and the hip, as set (the summary
+// showed only the inner knee's damping and offset, and called the uniform model "gamma3 = 0.15"
+// whatever --gamma said).
+TEST(Commands, TheModelBlockShowsEveryJointParameterOfBothLegs) {
+  const Value v = runJson("limit-cycle", {"--model", "robot", "--hip-damping", "0.05",
+                                          "--outer-knee-damping", "0.2"})["model"];
+  EXPECT_DOUBLE_EQ(v["hip_damping_nms"].asNumber(), 0.05);
+  EXPECT_DOUBLE_EQ(v["outer_knee_damping_nms"].asNumber(), 0.2);
+  for (const char* key : {"inner_knee_damping_nms", "inner_knee_offset_deg", "outer_knee_offset_deg",
+                          "hip_friction_nm", "hip_friction_rate_scale_radps", "rotor_inertia_kgm2",
+                          "gear_ratio"})
+    expectNumber(v, key);
+  const Value u = runJson("limit-cycle", {"--gamma", "0.3"})["model"];
+  EXPECT_EQ(u["name"].asString().find("gamma3"), std::string::npos) << u["name"].asString();
+  EXPECT_DOUBLE_EQ(u["inner_knee_damping_nms"].asNumber(), 0.3);
+  EXPECT_DOUBLE_EQ(u["outer_knee_damping_nms"].asNumber(), 0.3);
+}
+
 TEST(Commands, SwingSimJson) {
   const Value v = runJson("swing-sim", {"--case", "fig4"});
   EXPECT_GT(v["fig4"]["knee_strikes"].asNumber(), 4);
@@ -597,6 +615,16 @@ TEST(Executable, RefusesHostileValuesOfThePhysicsAndFitOptions) {
       {"limit-cycle --support-leg-inertia nan", "--support-leg-inertia"},
       {"limit-cycle --support-leg-inertia -1", "--support-leg-inertia: -1 is out of range"},
       {"limit-cycle --support-leg-inertia 1e300", "--support-leg-inertia: 1e300 is out of range"},
+      // --continue-from reads its values as the options do (it took strtod's nan, inf and hex).
+      {"limit-cycle --continue-from k=nan", "--continue-from k: expected a decimal number"},
+      {"limit-cycle --continue-from k=inf", "--continue-from k: expected a decimal number"},
+      {"limit-cycle --continue-from gamma=0x10", "--continue-from gamma: expected a decimal"},
+      {"limit-cycle --continue-from k=", "--continue-from k: expected a decimal number"},
+      {"limit-cycle --continue-from k=1e999", "--continue-from k: 1e999 is out of range"},
+      {"limit-cycle --continue-from k=500", "--continue-from k: 500 is out of range [-200, 200]"},
+      {"limit-cycle --continue-from restitution=0", "--continue-from restitution: 0 is out of"},
+      {"limit-cycle --continue-from slope-deg=-90", "--continue-from slope-deg: -90 is out of"},
+      {"limit-cycle --continue-from mass=1", "--continue-from: mass cannot be continued"},
       {"fit --free k=nan% --target period=1.3", "--free k: 'nan' is not a number"},
       {"fit --free k=1e400% --target period=1.3", "--free k: '1e400' is not a number"},
       {"fit --free k=-1000% --target period=1.3", "--free: k=-1000%: P% is the box"},

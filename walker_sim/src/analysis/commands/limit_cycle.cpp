@@ -10,32 +10,36 @@
 namespace walker_sim {
 namespace analysis {
 namespace command {
-// --continue-from NAME=VALUE[,..]: the model the continuation starts from.
+// --continue-from NAME=VALUE[,..]: the model the continuation starts from. Values are decimal
+// only and held to the option's own range, as --NAME VALUE is.
 ModelSpec continuationStart(const OptionParser& p) {
   ModelSpec from = modelSpec(p);
   std::stringstream in(p.text("continue-from"));
   std::string item;
   while (std::getline(in, item, ',')) {
     const size_t eq = item.find('=');
-    char* end = nullptr;
-    const double value = eq == std::string::npos ? 0.0 : std::strtod(item.c_str() + eq + 1, &end);
-    if (eq == std::string::npos || !end || *end != '\0')
+    if (eq == std::string::npos)
       throw UsageError("--continue-from: expected NAME=VALUE[,NAME=VALUE..], got '" + item + "'");
-    const std::string name = item.substr(0, eq);
-    if (name == "k")
-      from.k = value;
-    else if (name == "knee-offset-deg")
-      from.knee_offset_deg = value;
-    else if (name == "slope-deg")
-      from.slope_deg = value;
-    else if (name == "restitution")
-      from.restitution = value;
-    else if (name == "gamma")
-      from.gamma_nms = value;
-    else
+    const std::string name = item.substr(0, eq), text = item.substr(eq + 1);
+    const auto& options = continuableOptions();
+    const auto o = std::find_if(options.begin(), options.end(),
+                                [&](const ContinuableOption& c) { return name == c.name; });
+    if (o == options.end())
       throw UsageError("--continue-from: " + name +
                        " cannot be continued (k, knee-offset-deg, slope-deg, "
                        "restitution, gamma)");
+    double value = 0.0;
+    const NumberParse parsed = parseDecimal(text, &value);
+    if (parsed == NumberParse::kMalformed)
+      throw UsageError("--continue-from " + name +
+                       ": expected a decimal number (like 6, -0.5 or 2.5e-3), got '" + text + "'");
+    if (parsed == NumberParse::kOutOfRange || value < o->lo || value > o->hi) {
+      std::ostringstream m;
+      m << "--continue-from " << name << ": " << text << " is out of range [" << o->lo << ", "
+        << o->hi << "]";
+      throw UsageError(m.str());
+    }
+    from.*o->field = value;
   }
   return from;
 }

@@ -119,15 +119,23 @@ void readJointOptions(const OptionParser& p, ModelSpec* s) {
 }
 }  // namespace
 
+const std::vector<ContinuableOption>& continuableOptions() {
+  static const std::vector<ContinuableOption> options = {
+      {"k", &ModelSpec::k, -200.0, 200.0},
+      {"gamma", &ModelSpec::gamma_nms, 0.0, 100.0},
+      {"slope-deg", &ModelSpec::slope_deg, -15.0, 15.0},
+      {"restitution", &ModelSpec::restitution, 1e-6, 1.0},
+      {"knee-offset-deg", &ModelSpec::knee_offset_deg, -20.0, 20.0},
+  };
+  return options;
+}
+
 ModelSpec modelSpec(const OptionParser& p) {
   ModelSpec s;
   s.model = p.choice("model", "uniform", {"uniform", "robot"});
   s.urdf_path = p.text("urdf");
-  s.k = p.number("k", s.k, -200.0, 200.0);
-  s.gamma_nms = p.number("gamma", s.gamma_nms, 0.0, 100.0);
-  s.slope_deg = p.number("slope-deg", s.slope_deg, -15.0, 15.0);
-  s.restitution = p.number("restitution", s.restitution, 1e-6, 1.0);
-  s.knee_offset_deg = p.number("knee-offset-deg", s.knee_offset_deg, -20.0, 20.0);
+  for (const ContinuableOption& o : continuableOptions())
+    s.*o.field = p.number(o.name, s.*o.field, o.lo, o.hi);
   readJointOptions(p, &s);
   if (p.has("theta3")) s.theta3 = p.choice("theta3", "true", {"true", "estimate"});
   s.max_torque_nm = p.number("max-torque", 20.0, 1e-6, 1e6);

@@ -23,6 +23,17 @@ Value modelSummary(const GaitModel& m) {
   v.set("shank_length_ratio", leg.shank.length_m / leg.length_m());
   v.set("shank_mass_ratio", leg.shank.mass_kg / leg.mass_kg());
   v.set("leg_mass_kg", leg.mass_kg());
+  // Every joint parameter of both legs and the hip, under its option's name.
+  for (const Leg l : {Leg::kInner, Leg::kOuter}) {
+    const std::string side = l == Leg::kInner ? "inner" : "outer";
+    v.set(side + "_knee_damping_nms", m.parameters.leg(l).knee_damping_nms);
+    v.set(side + "_knee_offset_deg", m.parameters.leg(l).knee_offset_rad * kDeg);
+  }
+  v.set("hip_damping_nms", m.parameters.hip_damping_nms);
+  v.set("hip_friction_nm", m.parameters.hip_friction_nm);
+  v.set("hip_friction_rate_scale_radps", m.parameters.hip_friction_rate_scale_radps);
+  v.set("rotor_inertia_kgm2", m.parameters.rotor_inertia_kgm2);
+  v.set("gear_ratio", m.parameters.hip_gear_ratio);
   return v;
 }
 
