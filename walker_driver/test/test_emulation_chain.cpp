@@ -408,8 +408,10 @@ TEST(Section5Core, RefusesHostileNumbersNamingTheOption) {
        "got '0x10'\n"},
       {{"--heel-factor", "1e999"},
        "walker_section5_core: --heel-factor: 1e999 is out of range [1e-06, 1]\n"},
-      {{"--rotor-inertia", "-1"}, "walker_section5_core: --rotor-inertia: -1 is out of range [0, 1]\n"},
-      {{"--k"}, "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got ''\n"},
+      {{"--rotor-inertia", "-1"},
+       "walker_section5_core: --rotor-inertia: -1 is out of range [0, 1]\n"},
+      {{"--k"},
+       "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got ''\n"},
       {{"--knee-locked-below", "0.03"},
        "walker_section5_core: --knee-locked-below 0.03 must be below --knee-free-above (0.02 "
        "rad)\n"},

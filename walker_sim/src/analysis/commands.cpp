@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <iostream>
 #include <new>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 
 #include "commands/command_parts.h"
 #include "walker_sim/analysis/cli.h"

@@ -26,8 +26,9 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "fit") == 0) {
     const std::string fit = siblingProgram("walker_analysis_fit");
     if (!fit.empty()) execv(fit.c_str(), argv);
-    std::cerr << "walker_analysis fit: error: cannot run " << (fit.empty() ? "walker_analysis_fit" : fit)
-              << ": " << std::strerror(errno) << "\n";
+    std::cerr << "walker_analysis fit: error: cannot run "
+              << (fit.empty() ? "walker_analysis_fit" : fit) << ": " << std::strerror(errno)
+              << "\n";
     return 1;
   }
   return walker_sim::analysis::walkerAnalysisMain(argc, argv);

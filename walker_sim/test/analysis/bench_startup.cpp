@@ -82,8 +82,10 @@ int main(int argc, char** argv) {
     if (std::fscanf(f, "%lf", &load) != 1) load = 0;
     std::fclose(f);
   }
-  std::printf("walker_analysis_startup_bench: whole-process wall time, %d runs each in turn, "
-              "medians (load average %.2f)\n", runs, load);
+  std::printf(
+      "walker_analysis_startup_bench: whole-process wall time, %d runs each in turn, "
+      "medians (load average %.2f)\n",
+      runs, load);
   for (int i = 0; i < runs; ++i)
     for (Case& c : cases) {
       const double ms = runOnce(c.argv);
@@ -99,7 +101,8 @@ int main(int argc, char** argv) {
     std::printf("  %-52s %7.2f ms", c.label, m);
     if (&c != &cases[0]) std::printf("  (+%.2f ms)", m - bare);
     if (std::string(c.label) == "walker_analysis limit-cycle")
-      std::printf("  [goal within 2 ms of the bare process: %s]", m - bare <= 2.0 ? "met" : "missed");
+      std::printf("  [goal within 2 ms of the bare process: %s]",
+                  m - bare <= 2.0 ? "met" : "missed");
     std::printf("\n");
   }
   return 0;

@@ -56,9 +56,9 @@ TEST(Commands, TheModelBlockShowsEveryJointParameterOfBothLegs) {
                                           "--outer-knee-damping", "0.2"})["model"];
   EXPECT_DOUBLE_EQ(v["hip_damping_nms"].asNumber(), 0.05);
   EXPECT_DOUBLE_EQ(v["outer_knee_damping_nms"].asNumber(), 0.2);
-  for (const char* key : {"inner_knee_damping_nms", "inner_knee_offset_deg", "outer_knee_offset_deg",
-                          "hip_friction_nm", "hip_friction_rate_scale_radps", "rotor_inertia_kgm2",
-                          "gear_ratio"})
+  for (const char* key :
+       {"inner_knee_damping_nms", "inner_knee_offset_deg", "outer_knee_offset_deg",
+        "hip_friction_nm", "hip_friction_rate_scale_radps", "rotor_inertia_kgm2", "gear_ratio"})
     expectNumber(v, key);
   const Value u = runJson("limit-cycle", {"--gamma", "0.3"})["model"];
   EXPECT_EQ(u["name"].asString().find("gamma3"), std::string::npos) << u["name"].asString();

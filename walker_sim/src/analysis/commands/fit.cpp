@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "fit_parts.h"
-#include "walker_sim/analysis/continuation.h"
 #include "walker_sim/analysis/commands.h"
+#include "walker_sim/analysis/continuation.h"
 #include "walker_sim/analysis/fit.h"
 #include "walker_sim/analysis/fit_command.h"
 
