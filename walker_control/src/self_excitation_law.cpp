@@ -30,14 +30,6 @@ double SelfExcitationLaw::estimateTheta3(const JointAngles& joints, SwingLeg swi
   return 0.5 * alpha + beta;
 }
 
-double SelfExcitationLaw::hipMotorTorqueFromSwingTorque(double t2_nm, SwingLeg swing) {
-  return swing == SwingLeg::kInner ? t2_nm : -t2_nm;
-}
-
-double SelfExcitationLaw::swingTorqueFromHipMotorTorque(double hip_torque_nm, SwingLeg swing) {
-  return swing == SwingLeg::kInner ? hip_torque_nm : -hip_torque_nm;
-}
-
 double SelfExcitationLaw::hipMotorTorque(const JointAngles& joints, SwingLeg swing,
                                          bool swing_knee_free, double true_theta3_rad) const {
   if (!swing_knee_free) return 0.0;

@@ -48,6 +48,7 @@ namespace {
 using walker_sim::Leg;
 
 using walker_sim::kPi;
+using walker_sim::kRadPerDeg;
 
 // The starts tried: both stance legs x 16 step lengths x 21 rate ratios (main's loops).
 constexpr int kStarts = 2 * 16 * 21;
@@ -259,7 +260,7 @@ bool parseOptions(int argc, char** argv, Options* o) {
 // false (with the core's reason) if the core refuses it.
 bool walkerFor(const Options& o, walker_sim::WalkerParameters* p) {
   *p = walker_sim::loadWalkerFromUrdfFile(o.urdf);
-  p->slope_rad = o.slope_deg * kPi / 180.0;
+  p->slope_rad = o.slope_deg * kRadPerDeg;
   p->heel_strike_velocity_factor = o.heel;
   p->rotor_inertia_kgm2 = o.rotor_inertia;
   p->hip_gear_ratio = o.gear_ratio;

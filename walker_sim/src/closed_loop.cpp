@@ -3,6 +3,24 @@
 #include "walker_sim/constants.h"
 
 namespace walker_sim {
+namespace {
+// The hip sign map has two writers, the plant's (WalkerModel) and the law's
+// (SelfExcitationLaw): held to one map here, where both are seen. Inner stance = outer swing.
+using Law = walker_control::SelfExcitationLaw;
+using walker_control::SwingLeg;
+static_assert(WalkerModel::swingTorque(Leg::kOuter, 1.0) ==
+                  Law::swingTorqueFromHipMotorTorque(1.0, SwingLeg::kInner),
+              "hip sign map: inner leg swinging");
+static_assert(WalkerModel::swingTorque(Leg::kInner, 1.0) ==
+                  Law::swingTorqueFromHipMotorTorque(1.0, SwingLeg::kOuter),
+              "hip sign map: outer leg swinging");
+static_assert(WalkerModel::hipMotorTorque(Leg::kOuter, 1.0) ==
+                  Law::hipMotorTorqueFromSwingTorque(1.0, SwingLeg::kInner),
+              "hip sign map: inner leg swinging");
+static_assert(WalkerModel::hipMotorTorque(Leg::kInner, 1.0) ==
+                  Law::hipMotorTorqueFromSwingTorque(1.0, SwingLeg::kOuter),
+              "hip sign map: outer leg swinging");
+}  // namespace
 
 walker_control::JointAngles jointAngles(const WalkerModel& model, Leg stance,
                                         const Vector3& theta) {

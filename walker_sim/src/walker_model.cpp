@@ -90,15 +90,6 @@ namespace {
 Vector4 bodyRates(const Vector3& omega) { return Vector4(omega[0], omega[0], omega[1], omega[2]); }
 }  // namespace
 
-double WalkerModel::swingTorque(Leg stance, double hip_torque_nm) {
-  // The motor drives the inner leg: T2 = +tau when the inner leg swings.
-  return stance == Leg::kOuter ? hip_torque_nm : -hip_torque_nm;
-}
-
-double WalkerModel::hipMotorTorque(Leg stance, double swing_torque_nm) {
-  return swingTorque(stance, swing_torque_nm);
-}
-
 void SinCosCache::evaluate(const Vector3& theta, double s[3], double c[3]) {
   bool near = valid_;
   for (int i = 0; i < 3 && near; ++i)

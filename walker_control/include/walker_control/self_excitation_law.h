@@ -49,9 +49,14 @@ class SelfExcitationLaw {
   // Eq. (10). alpha = swing thigh - stance thigh, beta = swing knee angle.
   static double estimateTheta3(const JointAngles& joints, SwingLeg swing);
 
-  // T2 acts on the swing thigh; the hip motor's torque acts on the inner leg.
-  static double hipMotorTorqueFromSwingTorque(double t2_nm, SwingLeg swing);
-  static double swingTorqueFromHipMotorTorque(double hip_torque_nm, SwingLeg swing);
+  // T2 acts on the swing thigh; the hip motor's torque acts on the inner leg (walker_sim's
+  // WalkerModel::swingTorque is held to this map by static_assert, closed_loop.cpp).
+  static constexpr double hipMotorTorqueFromSwingTorque(double t2_nm, SwingLeg swing) {
+    return swing == SwingLeg::kInner ? t2_nm : -t2_nm;
+  }
+  static constexpr double swingTorqueFromHipMotorTorque(double hip_torque_nm, SwingLeg swing) {
+    return swing == SwingLeg::kInner ? hip_torque_nm : -hip_torque_nm;
+  }
 
   // The whole law: the hip motor torque (URDF `hip` sense) for the given measurements.
   // Zero while the swing knee is locked. true_theta3_rad is used only with kGroundTruth.

@@ -105,7 +105,7 @@ void loadWalker(ParamChecker& p, const EmulatorOptions& o, walker_sim::WalkerPar
     p.fail(o.urdf_file.empty() ? nh.resolveName(o.robot_description_param) : "urdf_file",
            std::string("is not a usable walker URDF: ") + e.what());
   }
-  w->slope_rad = o.slope_deg * walker_sim::kPi / 180.0;
+  w->slope_rad = o.slope_deg * walker_sim::kRadPerDeg;
   w->heel_strike_velocity_factor = o.heel_strike_velocity_factor;
   const std::string why = walker_sim::validate(*w);
   if (p.ok() && !why.empty()) {

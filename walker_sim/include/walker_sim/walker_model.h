@@ -101,9 +101,14 @@ class WalkerModel {
   double angularMomentumAbout(Leg stance, const Vector3& theta, const Vector3& omega,
                               const Vector2& point) const;
 
-  // Swing thigh torque T2 for a hip motor torque, and the converse.
-  static double swingTorque(Leg stance, double hip_torque_nm);
-  static double hipMotorTorque(Leg stance, double swing_torque_nm);
+  // Swing thigh torque T2 for a hip motor torque, and the converse. The motor drives the inner
+  // leg: T2 = +tau when the inner leg swings.
+  static constexpr double swingTorque(Leg stance, double hip_torque_nm) {
+    return stance == Leg::kOuter ? hip_torque_nm : -hip_torque_nm;
+  }
+  static constexpr double hipMotorTorque(Leg stance, double swing_torque_nm) {
+    return swingTorque(stance, swing_torque_nm);
+  }
 
   KneeTorques kneeTorques(Leg stance, Phase phase, const Vector3& theta, const Vector3& omega,
                           double hip_torque_nm) const;

@@ -9,7 +9,6 @@
 namespace walker_sim {
 namespace analysis {
 namespace {
-constexpr double kDegree = kPi / 180.0;
 using Getter = std::function<double(const GaitModel&)>;
 using Setter = std::function<void(GaitModel*, double)>;
 
@@ -71,7 +70,7 @@ std::vector<ModelParameter> buildTable() {
   std::vector<ModelParameter> t = {
       {"k", "N m/rad", [](const GaitModel& m) { return m.control.gain_nm_per_rad; },
        [](GaitModel* m, double v) { m->control.gain_nm_per_rad = v; }},
-      field("slope-deg", "deg", &W::slope_rad, kDegree),
+      field("slope-deg", "deg", &W::slope_rad, kRadPerDeg),
       field("restitution", "", &W::heel_strike_velocity_factor),
       field("hip-damping", "N m s/rad", &W::hip_damping_nms),
       field("hip-friction", "N m", &W::hip_friction_nm),
@@ -84,7 +83,7 @@ std::vector<ModelParameter> buildTable() {
     const std::string p = prefixes[leg + 1];
     t.push_back(
         legField(p + (leg < 0 ? "gamma" : "knee-damping"), "N m s/rad", leg, &L::knee_damping_nms));
-    t.push_back(legField(p + "knee-offset-deg", "deg", leg, &L::knee_offset_rad, kDegree));
+    t.push_back(legField(p + "knee-offset-deg", "deg", leg, &L::knee_offset_rad, kRadPerDeg));
     for (auto link : {std::make_pair("thigh", &L::thigh), std::make_pair("shank", &L::shank)}) {
       const std::string n = p + link.first;
       t.push_back(linkField(n + "-mass", "kg", leg, link.second, &SegmentParameters::mass_kg));

@@ -16,7 +16,6 @@
 namespace walker_sim {
 namespace analysis {
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 // A regular file (stat only: opening a FIFO found there would block).
 bool exists(const std::string& path) {
@@ -95,7 +94,7 @@ void applyOverrides(const ModelSpec& spec, WalkerParameters* model) {
   if (!std::isnan(spec.slope_deg)) {
     require(std::isfinite(spec.slope_deg) && std::abs(spec.slope_deg) <= 15.0,
             "--slope-deg: the slope must be in [-15, 15] deg");
-    p.slope_rad = spec.slope_deg * kDeg;
+    p.slope_rad = spec.slope_deg * kRadPerDeg;
   }
   if (!std::isnan(spec.restitution)) {
     require(std::isfinite(spec.restitution) && spec.restitution > 0.0 && spec.restitution <= 1.0,
@@ -106,7 +105,7 @@ void applyOverrides(const ModelSpec& spec, WalkerParameters* model) {
   if (!std::isnan(spec.knee_offset_deg)) {
     require(std::isfinite(spec.knee_offset_deg) && std::abs(spec.knee_offset_deg) <= 20.0,
             "--knee-offset-deg: the knee stopper offset must be in [-20, 20] deg");
-    for (auto& leg : p.legs) leg.knee_offset_rad = spec.knee_offset_deg * kDeg;
+    for (auto& leg : p.legs) leg.knee_offset_rad = spec.knee_offset_deg * kRadPerDeg;
   }
   if (!std::isnan(spec.leg_length_m)) {
     if (spec.mass_scaling != "constant" && spec.mass_scaling != "square")
@@ -135,8 +134,8 @@ void applyJointOverrides(const ModelSpec& spec, WalkerParameters* p) {
   const auto set = [](double value, double scale, double* field) {
     if (!std::isnan(value)) *field = value * scale;
   };
-  set(spec.inner_knee_offset_deg, kDeg, &p->leg(Leg::kInner).knee_offset_rad);
-  set(spec.outer_knee_offset_deg, kDeg, &p->leg(Leg::kOuter).knee_offset_rad);
+  set(spec.inner_knee_offset_deg, kRadPerDeg, &p->leg(Leg::kInner).knee_offset_rad);
+  set(spec.outer_knee_offset_deg, kRadPerDeg, &p->leg(Leg::kOuter).knee_offset_rad);
   set(spec.inner_knee_damping_nms, 1.0, &p->leg(Leg::kInner).knee_damping_nms);
   set(spec.outer_knee_damping_nms, 1.0, &p->leg(Leg::kOuter).knee_damping_nms);
   set(spec.hip_damping_nms, 1.0, &p->hip_damping_nms);

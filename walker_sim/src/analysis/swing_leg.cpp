@@ -321,7 +321,7 @@ SwingOscillation measureOscillation(const std::vector<SwingSample>& samples, dou
   c3 *= 2.0 / total;
   out.amplitude2_rad = std::abs(c2);
   out.amplitude3_rad = std::abs(c3);
-  double lag = (std::arg(c2) - std::arg(c3)) * 180.0 / kPi;
+  double lag = (std::arg(c2) - std::arg(c3)) * kDegPerRad;
   while (lag > 180.0) lag -= 360.0;
   while (lag <= -180.0) lag += 360.0;
   out.lag3_deg = lag;

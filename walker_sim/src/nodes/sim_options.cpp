@@ -211,7 +211,7 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
 }
 
 void applyModelOptions(const SimNodeOptions& options, WalkerParameters* parameters) {
-  parameters->slope_rad = options.slope_deg * kPi / 180.0;
+  parameters->slope_rad = options.slope_deg * kRadPerDeg;
   parameters->heel_strike_velocity_factor = options.heel_strike_velocity_factor;
   parameters->rotor_inertia_kgm2 = options.rotor_inertia_kgm2;
   parameters->hip_friction_rate_scale_radps = options.hip_friction_rate_scale_radps;

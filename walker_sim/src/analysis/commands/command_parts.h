@@ -20,7 +20,6 @@
 namespace walker_sim {
 namespace analysis {
 namespace command {
-constexpr double kDeg = 180.0 / kPi;
 // A run holds every row it prints (basin cells, recorded steps, samples) in memory until it
 // prints them: measured, ~1.5 kB a basin cell with --csv and ~2.4 kB with --json, ~5-8 kB a
 // simulate sample. kMaxTableRows (10^6) rows a run therefore stay under ~8 GB; a grid that needs

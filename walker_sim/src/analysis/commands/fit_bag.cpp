@@ -46,7 +46,7 @@ std::unique_ptr<RecordedWalkData> recordedWalkData(const OptionParser& p, double
       static_cast<size_t>(p.integer("skip-steps", static_cast<long>(o.skip_steps), 0, 100000));
   o.phase_points =
       static_cast<size_t>(p.integer("phase-points", static_cast<long>(o.phase_points), 2, 1000));
-  const double angle_sigma = p.number("angle-sigma-deg", 0.5, 1e-6, 90.0) / kDeg;
+  const double angle_sigma = p.number("angle-sigma-deg", 0.5, 1e-6, 90.0) / kDegPerRad;
   const double time_sigma = p.number("time-sigma", 0.005, 1e-9, 10.0);
   const std::string topic = p.text("joint-states-topic", "/joint_states");
   const std::vector<JointSample> samples = readJointStates(p.text("bag"), topic);
@@ -93,7 +93,7 @@ Table residualGroupTable(const RecordedWalkData& data, const FitResult& f) {
       const size_t n = m.hip_rad.size();
       for (size_t j = 0; j < n; ++j, ++i)
         if (have) {
-          error += std::pow((f.simulated[i] - f.targets[i]) * kDeg, 2);
+          error += std::pow((f.simulated[i] - f.targets[i]) * kDegPerRad, 2);
           residual += f.residuals[i] * f.residuals[i];
         }
       t.add({leg + joint, "deg", Value(), Value(), have ? std::sqrt(error / n) : kNotANumber,

@@ -15,9 +15,9 @@ Value modelSummary(const GaitModel& m) {
                       ? "true"
                       : "estimate");
   v.set("gamma_nms", m.parameters.leg(Leg::kInner).knee_damping_nms);
-  v.set("slope_deg", m.parameters.slope_rad * kDeg);
+  v.set("slope_deg", m.parameters.slope_rad * kDegPerRad);
   v.set("restitution", m.parameters.heel_strike_velocity_factor);
-  v.set("knee_offset_deg", m.parameters.leg(Leg::kInner).knee_offset_rad * kDeg);
+  v.set("knee_offset_deg", m.parameters.leg(Leg::kInner).knee_offset_rad * kDegPerRad);
   const LegParameters& leg = m.parameters.leg(Leg::kInner);
   v.set("leg_length_m", leg.length_m());
   v.set("shank_length_ratio", leg.shank.length_m / leg.length_m());
@@ -27,7 +27,7 @@ Value modelSummary(const GaitModel& m) {
   for (const Leg l : {Leg::kInner, Leg::kOuter}) {
     const std::string side = l == Leg::kInner ? "inner" : "outer";
     v.set(side + "_knee_damping_nms", m.parameters.leg(l).knee_damping_nms);
-    v.set(side + "_knee_offset_deg", m.parameters.leg(l).knee_offset_rad * kDeg);
+    v.set(side + "_knee_offset_deg", m.parameters.leg(l).knee_offset_rad * kDegPerRad);
   }
   v.set("hip_damping_nms", m.parameters.hip_damping_nms);
   v.set("hip_friction_nm", m.parameters.hip_friction_nm);
@@ -77,14 +77,14 @@ void cycleSummary(const LimitCycle& c, Value* s) {
     const StepRecord& first = c.steps.front();
     Value knee = Value::object();
     knee.set("time_from_step_start_s", first.knee_strike_time_s);
-    knee.set("omega3_before_degps", first.knee_strike_omega_before_radps[2] * kDeg);
-    knee.set("omega3_after_degps", first.knee_strike_omega_after_radps[2] * kDeg);
-    knee.set("omega1_before_degps", first.knee_strike_omega_before_radps[0] * kDeg);
-    knee.set("omega1_after_degps", first.knee_strike_omega_after_radps[0] * kDeg);
+    knee.set("omega3_before_degps", first.knee_strike_omega_before_radps[2] * kDegPerRad);
+    knee.set("omega3_after_degps", first.knee_strike_omega_after_radps[2] * kDegPerRad);
+    knee.set("omega1_before_degps", first.knee_strike_omega_before_radps[0] * kDegPerRad);
+    knee.set("omega1_after_degps", first.knee_strike_omega_after_radps[0] * kDegPerRad);
     s->set("knee_strike", knee);
     Value heel = Value::object();
-    heel.set("omega3_before_degps", first.heel_strike_omega_before_radps[2] * kDeg);
-    heel.set("omega1_after_degps", first.end_state.omega_radps[0] * kDeg);
+    heel.set("omega3_before_degps", first.heel_strike_omega_before_radps[2] * kDegPerRad);
+    heel.set("omega1_after_degps", first.end_state.omega_radps[0] * kDegPerRad);
     s->set("heel_strike", heel);
   }
   s->set("stance_knee_torque_max_nm",
@@ -105,7 +105,7 @@ Table stepTable(const std::vector<StepRecord>& steps) {
   for (const StepRecord& s : steps)
     t.add({s.step_index, legName(s.stance), s.duration_s, s.length_m, s.mean_velocity_mps,
            s.input_energy_paper_j, s.work_mechanical_j, s.min_clearance_m, s.knee_strike_time_s,
-           s.knee_strike_omega_before_radps[2] * kDeg, s.knee_strike_omega_after_radps[2] * kDeg,
+           s.knee_strike_omega_before_radps[2] * kDegPerRad, s.knee_strike_omega_after_radps[2] * kDegPerRad,
            nanIfInfinite(s.stance_knee_torque_max_nm), nanIfInfinite(s.swing_knee_torque_max_nm)});
   return t;
 }

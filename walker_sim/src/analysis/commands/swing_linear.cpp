@@ -53,9 +53,9 @@ Report swingLinear(const OptionParser& p) {
   s.set("undamped_unstable_range",
         Value(Value::Array{Value(a.undamped_flutter_low), Value(a.undamped_flutter_high)}));
   s.set("mode_ratio_magnitude", std::abs(a.mode_ratio_positive));
-  s.set("mode_ratio_phase_deg", std::arg(a.mode_ratio_positive) * kDeg);
+  s.set("mode_ratio_phase_deg", std::arg(a.mode_ratio_positive) * kDegPerRad);
   s.set("mode_ratio_negative_magnitude", std::abs(a.mode_ratio_negative));
-  s.set("mode_ratio_negative_phase_deg", std::arg(a.mode_ratio_negative) * kDeg);
+  s.set("mode_ratio_negative_phase_deg", std::arg(a.mode_ratio_negative) * kDegPerRad);
   s.set("undamped_note",
         "flutter (a complex pair leaves the imaginary axis) inside the range; above it the "
         "undamped leg diverges statically (real positive root)");

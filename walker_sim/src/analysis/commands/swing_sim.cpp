@@ -123,7 +123,7 @@ void smallCycle(const OptionParser& p, const SwingRun& run, const SwingLegModel&
   const SwingLinearAnalysis a = leg.analyseLinear();
   v.set("linear_growth_rate_per_s", leg.growthRate(run.k_small, leg.parameters().knee_damping_nms));
   v.set("linear_mode_ratio_magnitude", std::abs(a.mode_ratio_positive));
-  v.set("linear_mode_ratio_phase_deg", std::arg(a.mode_ratio_positive) * kDeg);
+  v.set("linear_mode_ratio_phase_deg", std::arg(a.mode_ratio_positive) * kDegPerRad);
   r->summary.set("small", v);
   if (p.flagSet("small-history")) addHistory(leg, "small", sim, &r->table("history"));
 }
