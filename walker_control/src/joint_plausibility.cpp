@@ -4,6 +4,8 @@
 #include <limits>
 #include <sstream>
 
+#include "walker_control/joint_names.h"
+
 namespace walker_control {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -25,8 +27,8 @@ PlausibilityFinding finding(Implausibility kind, int joint, double value, double
 }  // namespace
 
 const char* walkerJointName(int joint) {
-  static const char* const kNames[kWalkerJointCount] = {"hip", "inner_knee", "outer_knee"};
-  return joint >= 0 && joint < kWalkerJointCount ? kNames[joint] : "?";
+  static_assert(kWalkerJointNames.size() == kWalkerJointCount, "one name a joint");
+  return joint >= 0 && joint < kWalkerJointCount ? kWalkerJointNames[joint] : "?";
 }
 
 std::string PlausibilityMargins::validate() const {

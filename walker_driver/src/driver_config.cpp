@@ -2,6 +2,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "walker_control/joint_names.h"
 #include "walker_driver/driver_core.h"
 
 namespace walker_driver {
@@ -48,16 +49,10 @@ std::string describeReading(const ReadingFinding& f) {
 }
 
 const char* jointName(int joint) {
-  switch (joint) {
-    case kHip:
-      return "hip";
-    case kInnerKnee:
-      return "inner_knee";
-    case kOuterKnee:
-      return "outer_knee";
-    default:
-      return "?";
-  }
+  static_assert(kHip == 0 && kInnerKnee == 1 && kOuterKnee == 2 &&
+                    static_cast<std::size_t>(kJointCount) == walker_control::kWalkerJointNames.size(),
+                "the driver's joint order is the suite's");
+  return joint >= 0 && joint < kJointCount ? walker_control::kWalkerJointNames[joint] : "?";
 }
 
 std::string DriverConfig::validate() const {

@@ -5,6 +5,8 @@
 #include <walker_ros_utils/master_watch.h>
 #include <walker_ros_utils/param_checks.h>
 
+#include "walker_control/joint_names.h"
+
 namespace walker_driver {
 
 DriverNode::DriverNode(ros::NodeHandle nh, ros::NodeHandle pnh, const NodeOptions& options)
@@ -43,7 +45,8 @@ void DriverNode::stop() {
 }
 
 void DriverNode::advertiseTopics() {
-  joint_msg_.name = {"hip", "inner_knee", "outer_knee"};
+  joint_msg_.name.assign(walker_control::kWalkerJointNames.begin(),
+                         walker_control::kWalkerJointNames.end());
   if (options_.publish_outer_knee_right) {
     joint_msg_.name.push_back("outer_knee_right");  // the mimic of outer_knee (linked shanks)
   }

@@ -4,6 +4,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/JointState.h>
+#include <walker_control/joint_names.h>
 #include <walker_ros_utils/message_bounds.h>
 
 #include <algorithm>
@@ -91,7 +92,8 @@ void checkFinite(const JointSample& s, const std::string& where) {
 }  // namespace
 
 const std::vector<std::string>& walkerJointNames() {
-  static const std::vector<std::string> names = {"hip", "inner_knee", "outer_knee"};
+  static const std::vector<std::string> names(walker_control::kWalkerJointNames.begin(),
+                                              walker_control::kWalkerJointNames.end());
   return names;
 }
 

@@ -3,13 +3,15 @@
 #include <Eigen/Geometry>
 #include <cstdio>
 
+#include "walker_control/joint_names.h"
 #include "walker_sim/closed_loop.h"
 
 namespace walker_sim {
 void fillJointState(const WalkerModel& model, const HybridState& state, double hip_torque_nm,
                     sensor_msgs::JointState* msg) {
   if (msg->name.size() != 3) {
-    msg->name = {"hip", "inner_knee", "outer_knee"};
+    msg->name.assign(walker_control::kWalkerJointNames.begin(),
+                     walker_control::kWalkerJointNames.end());
     msg->position.resize(3);
     msg->velocity.resize(3);
     msg->effort.resize(3);

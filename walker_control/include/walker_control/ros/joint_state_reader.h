@@ -10,15 +10,11 @@
 #include <array>
 #include <string>
 
+#include "walker_control/joint_names.h"
 #include "walker_control/joint_plausibility.h"
 #include "walker_control/self_excitation_law.h"
 
 namespace walker_control {
-// URDF joint names (docs/conventions.md).
-constexpr const char* kHipJoint = "hip";
-constexpr const char* kInnerKneeJoint = "inner_knee";
-constexpr const char* kOuterKneeJoint = "outer_knee";
-
 enum class JointStateError : int {
   kNone = 0,
   kMissingJoint,     // hip, inner_knee or outer_knee not among the names

@@ -1,0 +1,14 @@
+// The walker's joints as the URDF names them and /joint_states carries them, in the suite's order
+// (docs/conventions.md): the one C++ source of these names (Python: walker_msgs.conventions).
+#pragma once
+
+#include <array>
+
+namespace walker_control {
+constexpr const char* kHipJoint = "hip";
+constexpr const char* kInnerKneeJoint = "inner_knee";
+constexpr const char* kOuterKneeJoint = "outer_knee";
+// The order of the simulator's and the driver's /joint_states and of the driver's arrays.
+constexpr std::array<const char*, 3> kWalkerJointNames = {kHipJoint, kInnerKneeJoint,
+                                                          kOuterKneeJoint};
+}  // namespace walker_control
