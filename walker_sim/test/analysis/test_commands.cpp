@@ -66,6 +66,22 @@ TEST(Commands, TheModelBlockShowsEveryJointParameterOfBothLegs) {
   EXPECT_DOUBLE_EQ(u["outer_knee_damping_nms"].asNumber(), 0.3);
 }
 
+// The model block gives each leg's thigh and shank length as the URDF reader read them (what
+// walker_bag_report's stick figure draws): walker.urdf's links are 0.4 m, its stoppers 2 deg.
+TEST(Commands, TheModelBlockShowsBothLegsLinkLengths) {
+  const Value v = runJson("limit-cycle", {"--model", "robot"})["model"];
+  for (const char* side : {"inner", "outer"}) {
+    const std::string leg(side);
+    EXPECT_DOUBLE_EQ(v[leg + "_thigh_length_m"].asNumber(), 0.4) << leg;
+    EXPECT_DOUBLE_EQ(v[leg + "_shank_length_m"].asNumber(), 0.4) << leg;
+    EXPECT_NEAR(v[leg + "_knee_offset_deg"].asNumber(), 2.0, 1e-8) << leg;  // -0.034906585 rad
+  }
+  const Value u =
+      runJson("limit-cycle", {"--leg-length", "1.2", "--shank-length-ratio", "0.25"})["model"];
+  EXPECT_DOUBLE_EQ(u["inner_thigh_length_m"].asNumber(), 0.9);
+  EXPECT_DOUBLE_EQ(u["outer_shank_length_m"].asNumber(), 0.3);
+}
+
 TEST(Commands, SwingSimJson) {
   const Value v = runJson("swing-sim", {"--case", "fig4"});
   EXPECT_GT(v["fig4"]["knee_strikes"].asNumber(), 4);

@@ -23,11 +23,14 @@ Value modelSummary(const GaitModel& m) {
   v.set("shank_length_ratio", leg.shank.length_m / leg.length_m());
   v.set("shank_mass_ratio", leg.shank.mass_kg / leg.mass_kg());
   v.set("leg_mass_kg", leg.mass_kg());
-  // Every joint parameter of both legs and the hip, under its option's name.
+  // Every joint parameter of both legs and the hip, under its option's name, and each leg's link
+  // lengths (what walker_bag_report's stick figure draws from the URDF).
   for (const Leg l : {Leg::kInner, Leg::kOuter}) {
     const std::string side = l == Leg::kInner ? "inner" : "outer";
     v.set(side + "_knee_damping_nms", m.parameters.leg(l).knee_damping_nms);
     v.set(side + "_knee_offset_deg", m.parameters.leg(l).knee_offset_rad * kDeg);
+    v.set(side + "_thigh_length_m", m.parameters.leg(l).thigh.length_m);
+    v.set(side + "_shank_length_m", m.parameters.leg(l).shank.length_m);
   }
   v.set("hip_damping_nms", m.parameters.hip_damping_nms);
   v.set("hip_friction_nm", m.parameters.hip_friction_nm);
