@@ -49,9 +49,10 @@ std::string describeReading(const ReadingFinding& f) {
 }
 
 const char* jointName(int joint) {
-  static_assert(kHip == 0 && kInnerKnee == 1 && kOuterKnee == 2 &&
-                    static_cast<std::size_t>(kJointCount) == walker_control::kWalkerJointNames.size(),
-                "the driver's joint order is the suite's");
+  static_assert(
+      kHip == 0 && kInnerKnee == 1 && kOuterKnee == 2 &&
+          static_cast<std::size_t>(kJointCount) == walker_control::kWalkerJointNames.size(),
+      "the driver's joint order is the suite's");
   return joint >= 0 && joint < kJointCount ? walker_control::kWalkerJointNames[joint] : "?";
 }
 

@@ -108,7 +108,8 @@ Table stepTable(const std::vector<StepRecord>& steps) {
   for (const StepRecord& s : steps)
     t.add({s.step_index, legName(s.stance), s.duration_s, s.length_m, s.mean_velocity_mps,
            s.input_energy_paper_j, s.work_mechanical_j, s.min_clearance_m, s.knee_strike_time_s,
-           s.knee_strike_omega_before_radps[2] * kDegPerRad, s.knee_strike_omega_after_radps[2] * kDegPerRad,
+           s.knee_strike_omega_before_radps[2] * kDegPerRad,
+           s.knee_strike_omega_after_radps[2] * kDegPerRad,
            nanIfInfinite(s.stance_knee_torque_max_nm), nanIfInfinite(s.swing_knee_torque_max_nm)});
   return t;
 }
