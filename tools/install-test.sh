@@ -4,7 +4,7 @@
 # or the devel space (env -i, PATH=/usr/bin:/bin, only DIR/setup.bash sourced, a temp working
 # directory, ROS_HOME and ROS_LOG_DIR of their own, ROS_IP=127.0.0.1):
 #   1. no installed file (text or binary) names the source tree or the build directory, and
-#      neither does the environment setup.bash makes;
+#      neither does the environment setup.bash makes, and no test support header is installed;
 #   2. rosrun walker_sim walker_analysis limit-cycle --json: the uniform model's stable limit
 #      cycle with its keys; --model robot (--theta3 true --k 6: a stable cycle) reads walker.urdf
 #      from DIR/share/walker_description;
@@ -138,6 +138,9 @@ if [[ $hits -eq 0 ]]; then
 fi
 env_hits=$(in_install_space 0 env | sed "s#$prefix##g" | grep -F -e "$root" -e "$build_dir")
 if [[ -n $env_hits ]]; then fail "the install space's environment names the tree: $env_hits"; else pass "the environment of $prefix/setup.bash names neither"; fi
+# Test support is the workspace's, not installed API.
+support=$(find "$prefix/include" \( -name param_table_checks.h -o -name temp_dir.h \) 2>/dev/null)
+if [[ -n $support ]]; then fail "test support installed as API: $support"; else pass "no test support header installed (param_table_checks.h, temp_dir.h)"; fi
 
 echo "== 2. walker_analysis limit-cycle --json"
 check_json='

@@ -42,8 +42,12 @@ install(TARGETS walker_message_bounds walker_ros_utils
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+# The test support (param_table_checks.h: the parameter tables' checks; temp_dir.h) serves the
+# workspace's tests from the source tree and is not installed as API.
 install(DIRECTORY include/${PROJECT_NAME}/
-  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+  PATTERN "param_table_checks.h" EXCLUDE
+  PATTERN "temp_dir.h" EXCLUDE)
 
 # libwalker_bind.so, preloaded by scripts/walker_bound (and so by walker_sim's walker_demo): every
 # wildcard bind() of the processes it starts goes to one address. Not exported (nothing links
