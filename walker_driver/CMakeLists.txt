@@ -195,12 +195,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(${PROJECT_NAME}_emulation_test PRIVATE
     WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
 
-  # The nodes' parameter tables against config/*.yaml and README.md (no ROS, header-only).
+  # The nodes' parameter tables against config/*.yaml and README.md (no ROS).
   catkin_add_gtest(${PROJECT_NAME}_param_tables_test test/gtest_main.cpp test/test_param_tables.cpp)
   target_include_directories(${PROJECT_NAME}_param_tables_test PRIVATE ${catkin_INCLUDE_DIRS}
     ${walker_sim_INCLUDE_DIRS})
   target_compile_definitions(${PROJECT_NAME}_param_tables_test PRIVATE
     WALKER_DRIVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The emulator's table holds the model registry's rows (walker_sim_closed_loop).
+  target_link_libraries(${PROJECT_NAME}_param_tables_test ${walker_sim_LIBRARIES})
 
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
@@ -210,7 +212,9 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_executable(${PROJECT_NAME}_hil_test test/hil/hil_test.cpp test/hil/hil_test_commands.cpp)
   target_include_directories(${PROJECT_NAME}_hil_test PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
-  target_link_libraries(${PROJECT_NAME}_hil_test ${catkin_LIBRARIES} ${GTEST_LIBRARIES} Threads::Threads)
+  # (walker_sim_closed_loop: the emulator's parameter table holds the model registry's rows.)
+  target_link_libraries(${PROJECT_NAME}_hil_test ${catkin_LIBRARIES} ${GTEST_LIBRARIES} Threads::Threads
+    ${walker_sim_LIBRARIES})
   add_dependencies(${PROJECT_NAME}_hil_test ${catkin_EXPORTED_TARGETS})
   add_dependencies(tests ${PROJECT_NAME}_hil_test)
   foreach(t hil_walk hil_corrupt_bytes hil_disconnect hil_services

@@ -51,7 +51,7 @@ target_compile_options(walker_sim_core PRIVATE -Wall -Wextra)
 # The closed loop (ROS-free): the core driven by walker_control's law (closed_loop.h), for the
 # analysis, the simulation node and the emulator. catkin_INCLUDE_DIRS is for walker_control's
 # headers here and below (walker_control_INCLUDE_DIRS is a part of it).
-add_library(walker_sim_closed_loop src/closed_loop.cpp)
+add_library(walker_sim_closed_loop src/closed_loop.cpp src/model_registry.cpp)
 target_include_directories(walker_sim_closed_loop PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_sim_closed_loop walker_sim_core ${walker_control_LIBRARIES})
 target_compile_options(walker_sim_closed_loop PRIVATE -Wall -Wextra)

@@ -6,8 +6,8 @@ ground_truth_rate: 200.0    # Hz: ~ground_truth (walker_msgs/WalkerState); up to
 tf_rate: 50.0               # Hz: world -> base_link (ground truth, for rviz); 0: none
 robot_description_param: robot_description  # the robot to emulate (or urdf_file: a path)
 urdf_file: ""
-slope_deg: 0.0              # deg, [-10, 10]: > 0 descends in the walking direction
-heel_strike_velocity_factor: 1.0  # (0, 1]: Section 5.3's 0.94 for the robot on its floor
+slope_deg: 0.0              # deg, [-15, 15]: > 0 descends in the walking direction
+heel_strike_velocity_factor: 1.0  # [1e-6, 1]: Section 5.3's 0.94 for the robot on its floor
 initial_step_length: 0.22   # m: paperInitialState (in the gait's basin)
 initial_stance: inner       # inner | outer
 initial_omega_ratio: 7.53   # 1/s: theta1' / theta0 of the start
@@ -22,8 +22,8 @@ watchdog_timeout: 0.020     # s: no host frame while enabled -> zero current, co
 torque_constant: 0.30       # N m/A at the motor
 motor_peak_torque: 0.95     # N m at the motor (a 100 W AC servo)
 gear_ratio: 10.0            # motor turns per hip turn: the encoders', the torque's and the model's
-rotor_inertia: 0.0          # kg m^2 at the motor, [0, 0.01]: the model's hip sees gear_ratio^2 times it
-hip_friction_rate_scale: 0.01  # rad/s, (0, 10]: the tanh scale of the URDF's hip friction
+rotor_inertia: 0.0          # kg m^2 at the motor, [0, 0.1]: the model's hip sees gear_ratio^2 times it
+hip_friction_rate_scale: 0.01  # rad/s, [1e-6, 100]: the tanh scale of the URDF's hip friction
 motor_counts_per_rev: 10000
 knee_counts_per_rev: 4000
 # The counts the encoders read in the calibration pose (hip 0, knees on their stoppers): 0 = the

@@ -83,6 +83,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_fit.cpp
     test/analysis/test_paper_readings.cpp
     test/analysis/test_fit_bag.cpp
+    test/analysis/test_model_registry.cpp
   )
   if(TARGET test_walker_analysis)
     target_include_directories(test_walker_analysis PRIVATE ${catkin_INCLUDE_DIRS})
@@ -90,7 +91,8 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_walker_analysis walker_sim_fit walker_sim_bag)
     add_dependencies(test_walker_analysis walker_analysis)
     target_compile_definitions(test_walker_analysis PRIVATE
-      WALKER_ANALYSIS_EXE="$<TARGET_FILE:walker_analysis>")
+      WALKER_ANALYSIS_EXE="$<TARGET_FILE:walker_analysis>"
+      WALKER_REPO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
   endif()
 endif()
 

@@ -20,10 +20,10 @@ startup_timeout: 30.0        # s (wall): lockstep: wait this long for the contro
 start_subscribers: 1         # lockstep: /joint_states subscribers needed before the first state
 initial_step_length: 0.22    # m: the start (paperInitialState), in the k = 6 gait's basin
 initial_stance: inner        # inner | outer: the leg that stands first
-slope_deg: 0.0               # deg, [-10, 10]: > 0 descends in the walking direction
-heel_strike_velocity_factor: 1.0  # (0, 1]: Section 5.3's 0.94 on the robot
-rotor_inertia: 0.0           # kg m^2 at the motor, [0, 0.01]: the hip sees 10^2 times it
-hip_friction_rate_scale: 0.01  # rad/s, (0, 10]: the hip friction's tanh scale
+slope_deg: 0.0               # deg, [-15, 15]: > 0 descends in the walking direction
+heel_strike_velocity_factor: 1.0  # [1e-6, 1]: Section 5.3's 0.94 on the robot
+rotor_inertia: 0.0           # kg m^2 at the motor, [0, 0.1]: the hip sees 10^2 times it
+hip_friction_rate_scale: 0.01  # rad/s, [1e-6, 100]: the hip friction's tanh scale
 auto_reset: false            # after a fall, restart from the initial state by itself
 auto_reset_delay: 1.0        # s of simulated time after the fall
 duration: 0.0                # s of simulated time, then stop (0: run until shut down)

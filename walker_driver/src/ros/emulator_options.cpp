@@ -30,15 +30,15 @@ void readLinkAndWorld(ParamChecker& p, EmulatorOptions* o) {
   o->tf_rate_hz = p.number(spec("tf_rate"));
   o->urdf_file = p.text(spec("urdf_file"));
   o->robot_description_param = p.text(spec("robot_description_param"));
-  o->slope_deg = p.number(spec("slope_deg"));
-  o->heel_strike_velocity_factor = p.number(spec("heel_strike_velocity_factor"));
+  o->model = walker_sim::readRegistryParams(p, emulatorParams());
   o->auto_reset = p.boolean(spec("auto_reset"));
   o->auto_reset_delay_s = p.number(spec("auto_reset_delay"));
   o->reset_duration_s = p.number(spec("reset_duration"));
   o->hold_until_enabled = p.boolean(spec("hold_until_enabled"));
 }
 
-void readRobot(ParamChecker& p, double state_rate_hz, EmulatedRobotOptions* r) {
+void readRobot(ParamChecker& p, double state_rate_hz,
+               const std::vector<walker_sim::ParameterSetting>& model, EmulatedRobotOptions* r) {
   r->integration_step_s = p.number(spec("integration_step"));
   const double tick = 1.0 / state_rate_hz;
   if (p.ok() &&
@@ -51,7 +51,8 @@ void readRobot(ParamChecker& p, double state_rate_hz, EmulatedRobotOptions* r) {
   r->initial_stance = stance == "outer" ? walker_sim::Leg::kOuter : walker_sim::Leg::kInner;
   r->initial_omega_ratio = p.number(spec("initial_omega_ratio"));
   r->motor_counts_per_rev = p.number(spec("motor_counts_per_rev"));
-  r->gear_ratio = p.number(spec("gear_ratio"));
+  // The drive train is the device's too (the encoders' and the torque's gear).
+  r->gear_ratio = walker_sim::settingValue(model, "gear_ratio");
   r->knee_counts_per_rev = p.number(spec("knee_counts_per_rev"));
   const char* pose_names[3] = {"hip_counts_at_pose", "inner_knee_counts_at_pose",
                                "outer_knee_counts_at_pose"};
@@ -60,8 +61,8 @@ void readRobot(ParamChecker& p, double state_rate_hz, EmulatedRobotOptions* r) {
   }
   r->torque_constant_nm_per_a = p.number(spec("torque_constant"));
   r->motor_peak_torque_nm = p.number(spec("motor_peak_torque"));
-  r->rotor_inertia_kgm2 = p.number(spec("rotor_inertia"));
-  r->hip_friction_rate_scale_radps = p.number(spec("hip_friction_rate_scale"));
+  r->rotor_inertia_kgm2 = walker_sim::settingValue(model, "rotor_inertia");
+  r->hip_friction_rate_scale_radps = walker_sim::settingValue(model, "hip_friction_rate_scale");
   r->encoder_noise_counts = p.number(spec("encoder_noise"));
   r->current_noise_ma = p.number(spec("current_noise"));
   r->seed = static_cast<unsigned>(p.integer(spec("seed")));
@@ -105,8 +106,7 @@ void loadWalker(ParamChecker& p, const EmulatorOptions& o, walker_sim::WalkerPar
     p.fail(o.urdf_file.empty() ? nh.resolveName(o.robot_description_param) : "urdf_file",
            std::string("is not a usable walker URDF: ") + e.what());
   }
-  w->slope_rad = o.slope_deg * walker_sim::kRadPerDeg;
-  w->heel_strike_velocity_factor = o.heel_strike_velocity_factor;
+  walker_sim::applySettings(o.model, w);
   const std::string why = walker_sim::validate(*w);
   if (p.ok() && !why.empty()) {
     p.fail("slope_deg", "gives a walker the core rejects: " + why);
@@ -119,7 +119,7 @@ bool loadEmulatorOptions(ros::NodeHandle& pnh, EmulatorOptions* o, walker_sim::W
                          std::string* error) {
   ParamChecker p(pnh);
   readLinkAndWorld(p, o);
-  readRobot(p, o->state_rate_hz, &o->robot);
+  readRobot(p, o->state_rate_hz, o->model, &o->robot);
   readDeviceAndFaults(p, o);
   if (p.ok()) {
     loadWalker(p, *o, w);

@@ -5,9 +5,11 @@
 #include <ros/ros.h>
 
 #include <string>
+#include <vector>
 
 #include "walker_driver/device_logic.h"
 #include "walker_driver/emulated_robot.h"
+#include "walker_sim/model_registry.h"
 #include "walker_sim/parameters.h"
 
 namespace walker_driver {
@@ -21,8 +23,8 @@ struct EmulatorOptions {
   double tf_rate_hz = 0.0;
   std::string urdf_file;
   std::string robot_description_param;
-  double slope_deg = 0.0;
-  double heel_strike_velocity_factor = 0.0;
+  // The registry's rows that are not in the URDF (walker_sim/model_registry.h), as read.
+  std::vector<walker_sim::ParameterSetting> model;
   bool auto_reset = false;
   double auto_reset_delay_s = 0.0;
   double reset_duration_s = 0.0;  // ~reset and auto_reset: EmulatedRobot::carryBack over this

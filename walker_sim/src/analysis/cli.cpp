@@ -164,20 +164,23 @@ std::string OptionParser::text(const std::string& name, const std::string& fallb
   return fallback;
 }
 
-double OptionParser::number(const std::string& name, double fallback, double lo, double hi) const {
-  if (!has(name)) return fallback;
-  const std::string t = text(name);
+double decimalInRange(const std::string& what, const std::string& t, double lo, double hi) {
   double x = 0.0;
   const NumberParse parsed = parseDecimal(t, &x);
   if (parsed == NumberParse::kMalformed)
-    throw UsageError("--" + name + ": expected a decimal number (like 6, -0.5 or 2.5e-3), got '" +
-                     t + "'");
+    throw UsageError(what + ": expected a decimal number (like 6, -0.5 or 2.5e-3), got '" + t +
+                     "'");
   if (parsed == NumberParse::kOutOfRange || x < lo || x > hi) {
     std::ostringstream m;
-    m << "--" << name << ": " << t << " is out of range [" << lo << ", " << hi << "]";
+    m << what << ": " << t << " is out of range [" << lo << ", " << hi << "]";
     throw UsageError(m.str());
   }
   return x;
+}
+
+double OptionParser::number(const std::string& name, double fallback, double lo, double hi) const {
+  if (!has(name)) return fallback;
+  return decimalInRange("--" + name, text(name), lo, hi);
 }
 
 long OptionParser::integer(const std::string& name, long fallback, long lo, long hi) const {

@@ -27,17 +27,18 @@ ContinuationPoint pointOf(double lambda, const LimitCycle& cycle) {
 
 WalkerParameters interpolateParameters(const WalkerParameters& a, const WalkerParameters& b,
                                        double lambda) {
-  WalkerParameters q = b;
-  for (int leg = 0; leg < 2; ++leg) {
-    q.legs[leg].knee_offset_rad =
-        between(a.legs[leg].knee_offset_rad, b.legs[leg].knee_offset_rad, lambda);
-    q.legs[leg].knee_damping_nms =
-        between(a.legs[leg].knee_damping_nms, b.legs[leg].knee_damping_nms, lambda);
+  // Every registry parameter of the walker that differs (each leg's own row; a value both share
+  // stays bit for bit the target's).
+  ModelValues from, to;
+  from.parameters = a;
+  to.parameters = b;
+  ModelValues q = to;
+  for (const ModelParameter& p : modelParameters()) {
+    if (p.group == ParameterGroup::kController || p.group == ParameterGroup::kBothLegs) continue;
+    const double va = p.get(from), vb = p.get(to);
+    if (va != vb) p.set(&q, between(va, vb, lambda));
   }
-  q.slope_rad = between(a.slope_rad, b.slope_rad, lambda);
-  q.heel_strike_velocity_factor =
-      between(a.heel_strike_velocity_factor, b.heel_strike_velocity_factor, lambda);
-  return q;
+  return q.parameters;
 }
 
 Continuation continueLimitCycle(const GaitModel& from, const GaitModel& to, int steps,

@@ -36,7 +36,7 @@ double halton(size_t i, unsigned base) {
 GaitModel modelAt(const GaitModel& base, const std::vector<FreeParameter>& free,
                   const std::vector<double>& values) {
   GaitModel m = base;
-  for (size_t j = 0; j < free.size(); ++j) findModelParameter(free[j].name)->set(&m, values[j]);
+  for (size_t j = 0; j < free.size(); ++j) findFitParameter(free[j].name)->set(&m, values[j]);
   return m;
 }
 
@@ -263,17 +263,17 @@ void checkFreeParameters(const GaitModel& base, const std::vector<FreeParameter>
   if (free.empty()) throw std::invalid_argument("--free: at least one parameter is required");
   for (size_t j = 0; j < free.size(); ++j) {
     const FreeParameter& f = free[j];
-    const ModelParameter* p = findModelParameter(f.name);
+    const FitParameter* p = findFitParameter(f.name);
     if (!p) {
       std::string known;
-      for (const ModelParameter& q : modelParameters())
-        known += (known.empty() ? "" : ", ") + q.name;
+      for (const FitParameter& q : fitParameters()) known += (known.empty() ? "" : ", ") + q.name;
       throw std::invalid_argument("--free: unknown parameter '" + f.name + "' (known: " + known +
                                   ")");
     }
     for (size_t i = 0; i < j; ++i)
-      if (free[i].name == f.name)
-        throw std::invalid_argument("--free: " + f.name + " is given twice");
+      if (findFitParameter(free[i].name) == p)
+        throw std::invalid_argument("--free: " + f.name + " is given twice" +
+                                    (free[i].name == f.name ? "" : " (as " + free[i].name + ")"));
     if (!(std::isfinite(f.lower) && std::isfinite(f.upper) && f.lower < f.upper))
       throw std::invalid_argument("--free: " + f.name + "'s bounds must be min < max, got " +
                                   formatNumber(f.lower) + ":" + formatNumber(f.upper));
@@ -386,7 +386,7 @@ FitResult fitModel(const GaitModel& base, const FitData& data, const FitOptions&
   const Evaluator e(base, data, o);
   std::vector<double> start_u;
   for (const FreeParameter& f : o.free) {
-    const double v = std::min(f.upper, std::max(f.lower, findModelParameter(f.name)->get(base)));
+    const double v = std::min(f.upper, std::max(f.lower, findFitParameter(f.name)->get(base)));
     r.start.push_back(v);
     start_u.push_back((v - f.lower) / (f.upper - f.lower));
   }

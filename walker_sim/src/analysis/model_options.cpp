@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -44,7 +45,22 @@ std::string findDescriptionUrdf(const std::string& file_name, std::vector<std::s
   return findPackageFile("walker_description", "urdf/" + file_name, searched);
 }
 
+void ModelSpec::set(const std::string& name, double value) { setParameter(&settings, name, value); }
+
+double ModelSpec::value(const std::string& name) const { return settingValue(settings, name); }
+
 namespace {
+// A walker_description URDF by name, or one line saying where it was looked for.
+std::string descriptionUrdf(const std::string& model, const std::string& file) {
+  std::vector<std::string> searched;
+  const std::string path = findDescriptionUrdf(file, &searched);
+  require(!path.empty(), "--model " + model + ": walker_description/urdf/" + file +
+                             " not found; set WALKER_DESCRIPTION_DIR to the walker_description "
+                             "folder or pass --urdf PATH (searched: " +
+                             joinSearched(searched) + ")");
+  return path;
+}
+
 // The walker of --urdf or --model; robot_like: the robot's defaults apply (k = 3, eq. (10)).
 GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
   GaitModel m;
@@ -64,49 +80,21 @@ GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
     m.name = spec.urdf_path;
     *robot_like = true;
   } else if (spec.model == "uniform") {
-    m.parameters = WalkerParameters::paperUniform();
+    m.parameters = loadWalkerFromUrdfFile(descriptionUrdf("uniform", "walker_uniform.urdf"));
     m.name = "uniform (Table 1)";
   } else if (spec.model == "robot") {
-    std::vector<std::string> searched;
-    const std::string path = findDescriptionUrdf("walker.urdf", &searched);
-    require(!path.empty(),
-            "--model robot: walker_description/urdf/walker.urdf not found; set "
-            "WALKER_DESCRIPTION_DIR to the walker_description folder or pass --urdf PATH "
-            "(searched: " +
-                joinSearched(searched) + ")");
+    const std::string path = descriptionUrdf("robot", "walker.urdf");
     m.parameters = loadWalkerFromUrdfFile(path);
     m.name = "robot (Table 2 after improvement, " + path + ")";
     *robot_like = true;
   } else
     throw std::invalid_argument("--model: expected 'uniform' or 'robot', got '" + spec.model + "'");
-
   return m;
 }
 
-// --gamma, --slope-deg, --restitution, --knee-offset-deg and the link changes.
-void applyOverrides(const ModelSpec& spec, WalkerParameters* model) {
+// Section 4.3's link changes (before the registry's settings, which may change a link again).
+void applyLinkChanges(const ModelSpec& spec, WalkerParameters* model) {
   WalkerParameters& p = *model;
-  if (!std::isnan(spec.gamma_nms)) {
-    require(std::isfinite(spec.gamma_nms) && spec.gamma_nms >= 0.0,
-            "--gamma: the knee damping must be >= 0 N m s/rad");
-    for (auto& leg : p.legs) leg.knee_damping_nms = spec.gamma_nms;
-  }
-  if (!std::isnan(spec.slope_deg)) {
-    require(std::isfinite(spec.slope_deg) && std::abs(spec.slope_deg) <= 15.0,
-            "--slope-deg: the slope must be in [-15, 15] deg");
-    p.slope_rad = spec.slope_deg * kRadPerDeg;
-  }
-  if (!std::isnan(spec.restitution)) {
-    require(std::isfinite(spec.restitution) && spec.restitution > 0.0 && spec.restitution <= 1.0,
-            "--restitution: the heel-strike velocity factor must be in (0, 1] (the paper's robot: "
-            "0.94)");
-    p.heel_strike_velocity_factor = spec.restitution;
-  }
-  if (!std::isnan(spec.knee_offset_deg)) {
-    require(std::isfinite(spec.knee_offset_deg) && std::abs(spec.knee_offset_deg) <= 20.0,
-            "--knee-offset-deg: the knee stopper offset must be in [-20, 20] deg");
-    for (auto& leg : p.legs) leg.knee_offset_rad = spec.knee_offset_deg * kRadPerDeg;
-  }
   if (!std::isnan(spec.leg_length_m)) {
     if (spec.mass_scaling != "constant" && spec.mass_scaling != "square")
       throw std::invalid_argument("--mass-scaling: expected 'constant' or 'square', got '" +
@@ -128,33 +116,9 @@ void applyOverrides(const ModelSpec& spec, WalkerParameters* model) {
   }
 }
 
-// The per-leg knee options, the hip's and the support leg's inertia; the model's validate()
-// checks the ranges.
-void applyJointOverrides(const ModelSpec& spec, WalkerParameters* p) {
-  const auto set = [](double value, double scale, double* field) {
-    if (!std::isnan(value)) *field = value * scale;
-  };
-  set(spec.inner_knee_offset_deg, kRadPerDeg, &p->leg(Leg::kInner).knee_offset_rad);
-  set(spec.outer_knee_offset_deg, kRadPerDeg, &p->leg(Leg::kOuter).knee_offset_rad);
-  set(spec.inner_knee_damping_nms, 1.0, &p->leg(Leg::kInner).knee_damping_nms);
-  set(spec.outer_knee_damping_nms, 1.0, &p->leg(Leg::kOuter).knee_damping_nms);
-  set(spec.hip_damping_nms, 1.0, &p->hip_damping_nms);
-  set(spec.hip_friction_nm, 1.0, &p->hip_friction_nm);
-  set(spec.hip_friction_rate_scale_radps, 1.0, &p->hip_friction_rate_scale_radps);
-  set(spec.rotor_inertia_kgm2, 1.0, &p->rotor_inertia_kgm2);
-  set(spec.gear_ratio, 1.0, &p->hip_gear_ratio);
-  set(spec.support_leg_inertia_kgm2, 1.0, &p->support_leg_inertia_kgm2);
-}
-
 void setControl(const ModelSpec& spec, bool robot_like,
                 walker_control::SelfExcitationConfig* control) {
-  const double k = std::isnan(spec.k) ? (robot_like ? 3.0 : 6.0) : spec.k;
-  require(std::isfinite(k) && std::abs(k) <= 200.0,
-          "--k: the gain must be a number in [-200, 200] N m/rad");
-  control->gain_nm_per_rad = k;
-  require(spec.max_torque_nm > 0.0 && std::isfinite(spec.max_torque_nm),
-          "--max-torque must be > 0 N m");
-  control->max_torque_nm = spec.max_torque_nm;
+  if (std::isnan(spec.value("k"))) control->gain_nm_per_rad = robot_like ? 3.0 : 6.0;
   if (spec.theta3.empty())
     control->theta3_source = robot_like ? walker_control::Theta3Source::kEstimate
                                         : walker_control::Theta3Source::kGroundTruth;
@@ -166,16 +130,38 @@ void setControl(const ModelSpec& spec, bool robot_like,
     throw std::invalid_argument("--theta3: expected 'true' or 'estimate', got '" + spec.theta3 +
                                 "'");
 }
+
+// A row's source: set (directly, or through its both-legs row or one of its legs' rows), else
+// from the URDF where a URDF holds it, else the default.
+std::vector<ParameterSource> sourcesOf(const ModelSpec& spec) {
+  const auto given = [&](const ModelParameter& p) {
+    for (const ParameterSetting& s : spec.settings) {
+      const ModelParameter& q = *s.parameter;
+      if (&q == &p || q.inner_row == p.name || q.outer_row == p.name || p.inner_row == q.name ||
+          p.outer_row == q.name)
+        return true;
+    }
+    return false;
+  };
+  std::vector<ParameterSource> sources;
+  for (const ModelParameter& p : modelParameters())
+    sources.push_back(given(p) ? ParameterSource::kOption
+                               : (p.inUrdf() ? ParameterSource::kUrdf : ParameterSource::kDefault));
+  return sources;
+}
 }  // namespace
 
 GaitModel buildModel(const ModelSpec& spec) {
   bool robot_like = false;
   GaitModel m = loadModel(spec, &robot_like);
-  applyOverrides(spec, &m.parameters);
-  applyJointOverrides(spec, &m.parameters);
+  applyLinkChanges(spec, &m.parameters);
   setControl(spec, robot_like, &m.control);
+  applySettings(spec.settings, &m);
+  m.sources = sourcesOf(spec);
   const std::string error = validate(m.parameters);
   if (!error.empty()) throw std::invalid_argument("model parameters: " + error);
+  const std::string control_error = walker_control::SelfExcitationLaw::validate(m.control);
+  if (!control_error.empty()) throw std::invalid_argument("controller: " + control_error);
   return m;
 }
 

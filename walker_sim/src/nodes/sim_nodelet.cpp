@@ -178,8 +178,8 @@ void SimNodelet::logStart() const {
       lockstep() ? "lockstep" : "realtime", lockstep() ? "control period (s)" : "publish rate (Hz)",
       lockstep() ? options_.control_period_s : options_.publish_rate_hz,
       options_.integration_step_s, p.leg(Leg::kInner).length_m(), p.leg(Leg::kOuter).length_m(),
-      options_.slope_deg, options_.initial_step_length_m, legName(options_.initial_stance),
-      options_.start_paused ? " (paused)" : "");
+      settingValue(options_.model, "slope_deg"), options_.initial_step_length_m,
+      legName(options_.initial_stance), options_.start_paused ? " (paused)" : "");
 }
 
 bool SimNodelet::resetTo(const HybridState& s, std::string* message) {

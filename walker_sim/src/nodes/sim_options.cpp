@@ -3,6 +3,8 @@
 #include <ros/console.h>
 #include <walker_ros_utils/param_checks.h>
 
+#include "walker_sim/ros/registry_params.h"
+
 #include "walker_sim/constants.h"
 
 #include <cmath>
@@ -25,82 +27,80 @@ const walker_ros_utils::ParamTable& simParams() {
   using walker_ros_utils::textParam;
   constexpr ParamChecker::Bound kOpen = ParamChecker::kOpen;
   static const SimNodeOptions d;  // the defaults (its strings outlive the table)
-  static const walker_ros_utils::ParamTable table = {
-      choiceParam("mode", "realtime", "realtime|lockstep",
-                  "realtime: paced to the wall clock; lockstep: /clock, a state per command"),
-      numberParam("publish_rate", d.publish_rate_hz, 1.0, 10000.0, "Hz",
-                  "realtime: the state rate = the physics tick"),
-      numberParam("control_period", d.control_period_s, 1e-5, 0.05, "s",
-                  "lockstep: simulated time per state/command cycle"),
-      numberParam("integration_step", d.integration_step_s, 1e-6, 0.005, "s",
-                  "RK4 step (events located exactly inside it); divides the tick"),
-      numberParam("command_timeout", d.command_timeout_s, 0.0, 10.0, "s",
-                  "realtime: a command is held at most this long, then zero torque", kOpen),
-      numberParam("max_hip_torque", d.max_hip_torque_nm, 0.0, 1000.0, "N m",
-                  "commands beyond it are rejected (and counted)", kOpen),
-      numberParam("hip_torque_limit", d.hip_torque_limit_nm, 0.0, 1000.0, "N m",
-                  "the simulated motor saturates here (at most max_hip_torque)", kOpen),
-      textParam("command_source", "walker_control",
-                "node names (space/comma-separated, resolved in the node's namespace) obeyed, no "
-                "other publisher is connected; '': any"),
-      numberParam("max_stamp_ahead", d.max_stamp_ahead_s, 0.0, 3600.0, "s",
-                  "realtime: a command stamped further ahead is rejected (counted)", kOpen),
-      numberParam("max_stamp_age", d.max_stamp_age_s, 0.0, 1e6, "s",
-                  "realtime: a command stamped longer ago is rejected (counted)", kOpen),
-      numberParam("lockstep_command_wait", d.lockstep_command_wait_s, 0.0, 600.0, "s",
-                  "lockstep (wall time): no answer within this -> error and stop", kOpen),
-      numberParam("startup_timeout", d.startup_timeout_s, 0.0, 3600.0, "s",
-                  "lockstep (wall time): wait this long for the controller to connect", kOpen),
-      integerParam("start_subscribers", d.start_subscribers, 0, 100,
-                   "lockstep: /joint_states subscribers needed before the first state"),
-      numberParam("lockstep_resend", d.lockstep_resend_s, 0.0, 60.0, "s",
-                  "lockstep (wall time): send the state again after this long without an answer",
-                  kOpen),
-      numberParam("busy_poll", d.busy_poll_s, 0.0, 0.01, "s",
-                  "lockstep (wall time): poll for the answer this long before sleeping"),
-      numberParam("max_speed", d.max_speed, 0.0, 1e6, "x real time (0: no limit)",
-                  "lockstep: at most this many simulated seconds per wall second"),
-      numberParam("initial_step_length", d.initial_step_length_m, 0.0, 1.0, "m",
-                  "the start (paperInitialState), in the k = 6 gait's basin", kOpen),
-      choiceParam("initial_stance", "inner", "inner|outer", "the leg that stands first"),
-      numberParam("slope_deg", d.slope_deg, -10.0, 10.0, "deg",
-                  "> 0 descends in the walking direction"),
-      numberParam("heel_strike_velocity_factor", d.heel_strike_velocity_factor, 0.0, 1.0, "",
-                  "Section 5.3's 0.94 on the robot", kOpen),
-      numberParam("rotor_inertia", d.rotor_inertia_kgm2, 0.0, 0.01, "kg m^2",
-                  "hip motor's rotor at the motor; the hip sees the model's 10^2 times it"),
-      numberParam("hip_friction_rate_scale", d.hip_friction_rate_scale_radps, 0.0, 10.0, "rad/s",
-                  "the hip friction's tanh scale (the URDF's hip friction)", kOpen),
-      booleanParam("auto_reset", d.auto_reset,
-                   "after a fall, restart from the initial state by itself"),
-      numberParam("auto_reset_delay", d.auto_reset_delay_s, 0.0, 60.0, "s",
-                  "of simulated time after the fall"),
-      numberParam("duration", d.duration_s, 0.0, 1e7, "s",
-                  "of simulated time, then stop (0: run until shut down)"),
-      booleanParam("shutdown_after_duration", d.shutdown_after_duration,
-                   "end the node when duration is over"),
-      booleanParam("shutdown_on_error", d.shutdown_on_error,
-                   "lockstep: a command that never comes also ends the node"),
-      booleanParam("start_paused", d.start_paused, "start paused (the ~pause service)"),
-      booleanParam("wait_for_command", d.wait_for_command,
-                   "realtime: hold the start pose until the first command arrives"),
-      numberParam("tf_rate", d.tf_rate_hz, 0.0, 10000.0, "Hz (0: no /tf)",
-                  "(sim time) of world -> base_link on /tf"),
-      numberParam("marker_rate", d.marker_rate_hz, 0.0, 1000.0, "Hz (0: no markers)",
-                  "(sim time) of walker/markers"),
-      numberParam("clock_period", d.clock_period_s, 0.0, 1.0, "s (0: every control period)",
-                  "lockstep: the /clock period"),
-      numberParam("path_sample_period", d.path_sample_period_s, 1e-4, 1.0, "s",
-                  "between points of the hip and swing-tip paths"),
-      integerParam("path_points", d.path_points, 2, 100000, "points kept per path"),
-      integerParam("footprints", d.footprints, 0, 10000, "footprints kept"),
-      numberParam("reference_k", d.reference_gain_nm_per_rad, 0.0, 15.0, "N m/rad",
-                  "the gain of the limit cycle that MODE_LIMIT_CYCLE resets to"),
-      textParam("world_frame", d.world_frame.c_str(), "the fixed frame"),
-      textParam("base_frame", d.base_frame.c_str(), "the walker's frame on /tf"),
-      textParam("robot_description_param", d.robot_description_param.c_str(),
-                "the parameter holding the walker's URDF"),
-  };
+  // The registry's rows that are not in the URDF (slope_deg, heel_strike_velocity_factor, the hip
+  // motor's rotor and gear, ...) come before auto_reset.
+  static const walker_ros_utils::ParamTable table = withRegistryParams(
+      {
+          choiceParam("mode", "realtime", "realtime|lockstep",
+                      "realtime: paced to the wall clock; lockstep: /clock, a state per command"),
+          numberParam("publish_rate", d.publish_rate_hz, 1.0, 10000.0, "Hz",
+                      "realtime: the state rate = the physics tick"),
+          numberParam("control_period", d.control_period_s, 1e-5, 0.05, "s",
+                      "lockstep: simulated time per state/command cycle"),
+          numberParam("integration_step", d.integration_step_s, 1e-6, 0.005, "s",
+                      "RK4 step (events located exactly inside it); divides the tick"),
+          numberParam("command_timeout", d.command_timeout_s, 0.0, 10.0, "s",
+                      "realtime: a command is held at most this long, then zero torque", kOpen),
+          numberParam("max_hip_torque", d.max_hip_torque_nm, 0.0, 1000.0, "N m",
+                      "commands beyond it are rejected (and counted)", kOpen),
+          numberParam("hip_torque_limit", d.hip_torque_limit_nm, 0.0, 1000.0, "N m",
+                      "the simulated motor saturates here (at most max_hip_torque)", kOpen),
+          textParam(
+              "command_source", "walker_control",
+              "node names (space/comma-separated, resolved in the node's namespace) obeyed, no "
+              "other publisher is connected; '': any"),
+          numberParam("max_stamp_ahead", d.max_stamp_ahead_s, 0.0, 3600.0, "s",
+                      "realtime: a command stamped further ahead is rejected (counted)", kOpen),
+          numberParam("max_stamp_age", d.max_stamp_age_s, 0.0, 1e6, "s",
+                      "realtime: a command stamped longer ago is rejected (counted)", kOpen),
+          numberParam("lockstep_command_wait", d.lockstep_command_wait_s, 0.0, 600.0, "s",
+                      "lockstep (wall time): no answer within this -> error and stop", kOpen),
+          numberParam("startup_timeout", d.startup_timeout_s, 0.0, 3600.0, "s",
+                      "lockstep (wall time): wait this long for the controller to connect", kOpen),
+          integerParam("start_subscribers", d.start_subscribers, 0, 100,
+                       "lockstep: /joint_states subscribers needed before the first state"),
+          numberParam(
+              "lockstep_resend", d.lockstep_resend_s, 0.0, 60.0, "s",
+              "lockstep (wall time): send the state again after this long without an answer",
+              kOpen),
+          numberParam("busy_poll", d.busy_poll_s, 0.0, 0.01, "s",
+                      "lockstep (wall time): poll for the answer this long before sleeping"),
+          numberParam("max_speed", d.max_speed, 0.0, 1e6, "x real time (0: no limit)",
+                      "lockstep: at most this many simulated seconds per wall second"),
+          numberParam("initial_step_length", d.initial_step_length_m, 0.0, 1.0, "m",
+                      "the start (paperInitialState), in the k = 6 gait's basin", kOpen),
+          choiceParam("initial_stance", "inner", "inner|outer", "the leg that stands first"),
+          booleanParam("auto_reset", d.auto_reset,
+                       "after a fall, restart from the initial state by itself"),
+          numberParam("auto_reset_delay", d.auto_reset_delay_s, 0.0, 60.0, "s",
+                      "of simulated time after the fall"),
+          numberParam("duration", d.duration_s, 0.0, 1e7, "s",
+                      "of simulated time, then stop (0: run until shut down)"),
+          booleanParam("shutdown_after_duration", d.shutdown_after_duration,
+                       "end the node when duration is over"),
+          booleanParam("shutdown_on_error", d.shutdown_on_error,
+                       "lockstep: a command that never comes also ends the node"),
+          booleanParam("start_paused", d.start_paused, "start paused (the ~pause service)"),
+          booleanParam("wait_for_command", d.wait_for_command,
+                       "realtime: hold the start pose until the first command arrives"),
+          numberParam("tf_rate", d.tf_rate_hz, 0.0, 10000.0, "Hz (0: no /tf)",
+                      "(sim time) of world -> base_link on /tf"),
+          numberParam("marker_rate", d.marker_rate_hz, 0.0, 1000.0, "Hz (0: no markers)",
+                      "(sim time) of walker/markers"),
+          numberParam("clock_period", d.clock_period_s, 0.0, 1.0, "s (0: every control period)",
+                      "lockstep: the /clock period"),
+          numberParam("path_sample_period", d.path_sample_period_s, 1e-4, 1.0, "s",
+                      "between points of the hip and swing-tip paths"),
+          integerParam("path_points", d.path_points, 2, 100000, "points kept per path"),
+          integerParam("footprints", d.footprints, 0, 10000, "footprints kept"),
+          numberParam("reference_k", d.reference_gain_nm_per_rad, 0.0, 15.0, "N m/rad",
+                      "the gain of the limit cycle that MODE_LIMIT_CYCLE resets to"),
+          textParam("world_frame", d.world_frame.c_str(), "the fixed frame"),
+          textParam("base_frame", d.base_frame.c_str(), "the walker's frame on /tf"),
+          textParam("robot_description_param", d.robot_description_param.c_str(),
+                    "the parameter holding the walker's URDF"),
+      },
+      "auto_reset");
   return table;
 }
 
@@ -148,10 +148,7 @@ void readStartAndEnd(ParamChecker& p, SimNodeOptions* o) {
   o->initial_step_length_m = p.number(spec("initial_step_length"));
   const std::string stance = p.choice(spec("initial_stance"));
   o->initial_stance = stance == "outer" ? Leg::kOuter : Leg::kInner;
-  o->slope_deg = p.number(spec("slope_deg"));
-  o->heel_strike_velocity_factor = p.number(spec("heel_strike_velocity_factor"));
-  o->rotor_inertia_kgm2 = p.number(spec("rotor_inertia"));
-  o->hip_friction_rate_scale_radps = p.number(spec("hip_friction_rate_scale"));
+  o->model = readRegistryParams(p, simParams());
   o->auto_reset = p.boolean(spec("auto_reset"));
   o->auto_reset_delay_s = p.number(spec("auto_reset_delay"));
   o->duration_s = p.number(spec("duration"));
@@ -211,10 +208,7 @@ bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* o, st
 }
 
 void applyModelOptions(const SimNodeOptions& options, WalkerParameters* parameters) {
-  parameters->slope_rad = options.slope_deg * kRadPerDeg;
-  parameters->heel_strike_velocity_factor = options.heel_strike_velocity_factor;
-  parameters->rotor_inertia_kgm2 = options.rotor_inertia_kgm2;
-  parameters->hip_friction_rate_scale_radps = options.hip_friction_rate_scale_radps;
+  applySettings(options.model, parameters);
 }
 
 }  // namespace walker_sim

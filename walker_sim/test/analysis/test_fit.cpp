@@ -14,7 +14,7 @@ namespace {
 // The uniform model's gait figures with the hip damped by `hip_damping`.
 LimitCycle uniformGait(double hip_damping) {
   ModelSpec spec;
-  spec.hip_damping_nms = hip_damping;
+  spec.set("hip_damping", hip_damping);
   const GaitModel m = buildModel(spec);
   GaitSystem system(m.parameters, m.control);
   LimitCycleOptions o;
@@ -121,7 +121,7 @@ TEST(Fit, MoreParametersThanTargetsLeaveACombinationUndetermined) {
 // stable_only.
 TEST(Fit, StableOnlyRefusesAnUnstableGait) {
   ModelSpec spec;
-  spec.k = 8.0;
+  spec.set("k", 8.0);
   const GaitModel model = buildModel(spec);
   const GaitFigureData data({{"velocity", 0.284}});
   FitOptions o;
@@ -142,15 +142,15 @@ TEST(Fit, StableOnlyRefusesAnUnstableGait) {
 
 TEST(Fit, EveryParameterNameSetsAndReadsTheModel) {
   const GaitModel base = buildModel(ModelSpec());
-  for (const ModelParameter& p : modelParameters()) {
+  for (const FitParameter& p : fitParameters()) {
     GaitModel m = base;
     const double v = p.get(m) + 0.01;
     p.set(&m, v);
     EXPECT_NEAR(p.get(m), v, 1e-12) << p.name;
   }
-  EXPECT_NE(findModelParameter("inner-shank-mass"), nullptr);
-  EXPECT_NE(findModelParameter("rotor-inertia"), nullptr);
-  EXPECT_EQ(findModelParameter("no-such"), nullptr);
+  EXPECT_NE(findFitParameter("inner-shank-mass"), nullptr);
+  EXPECT_NE(findFitParameter("rotor-inertia"), nullptr);
+  EXPECT_EQ(findFitParameter("no-such"), nullptr);
 }
 
 // A both-legs parameter on legs that differ (the robot's inner shank 1.20 kg, outer pair 1.29 kg):
@@ -159,7 +159,7 @@ TEST(Fit, ABothLegsParameterKeepsTheLegsRatio) {
   ModelSpec spec;
   spec.model = "robot";
   const GaitModel robot = buildModel(spec);
-  const ModelParameter* shank = findModelParameter("shank-mass");
+  const FitParameter* shank = findFitParameter("shank-mass");
   ASSERT_NE(shank, nullptr);
   const double inner = robot.parameters.legs[0].shank.mass_kg;
   const double outer = robot.parameters.legs[1].shank.mass_kg;
@@ -171,7 +171,7 @@ TEST(Fit, ABothLegsParameterKeepsTheLegsRatio) {
   EXPECT_DOUBLE_EQ(m.parameters.legs[0].shank.mass_kg, 1.1 * inner);
   EXPECT_DOUBLE_EQ(m.parameters.legs[1].shank.mass_kg, 1.1 * outer);
   // Equal legs (the robot's knee offsets, 2 deg each) get the value itself.
-  const ModelParameter* offset = findModelParameter("knee-offset-deg");
+  const FitParameter* offset = findFitParameter("knee-offset-deg");
   offset->set(&m, 1.5);
   EXPECT_DOUBLE_EQ(m.parameters.legs[0].knee_offset_rad, m.parameters.legs[1].knee_offset_rad);
 }

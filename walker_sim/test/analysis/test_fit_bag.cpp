@@ -69,8 +69,8 @@ SimulatedWalk walkOf(const GaitModel& model, double duration_s, double urdf_knee
 GaitModel robotModel(double knee_offset_deg, double hip_damping_nms) {
   ModelSpec spec;
   spec.model = "robot";
-  spec.knee_offset_deg = knee_offset_deg;
-  spec.hip_damping_nms = hip_damping_nms;
+  spec.set("knee_offset_deg", knee_offset_deg);
+  spec.set("hip_damping", hip_damping_nms);
   return buildModel(spec);
 }
 
@@ -151,9 +151,9 @@ MainRun runMain(std::vector<std::string> args) {
 
 GaitModel hiddenUniformModel() {
   ModelSpec spec;
-  spec.hip_damping_nms = 0.2;
-  spec.gamma_nms = 0.05;
-  spec.rotor_inertia_kgm2 = 1e-4;
+  spec.set("hip_damping", 0.2);
+  spec.set("knee_damping", 0.05);
+  spec.set("rotor_inertia", 1e-4);
   return buildModel(spec);
 }
 

@@ -109,8 +109,8 @@ TEST(Continuation, InterpolatesOnlyTheContinuedParameters) {
 
 TEST(Continuation, ReachesTheTargetGaitFromAnotherGain) {
   ModelSpec from_spec, to_spec;
-  from_spec.k = 6.0;
-  to_spec.k = 6.4;
+  from_spec.set("k", 6.0);
+  to_spec.set("k", 6.4);
   const GaitModel from = buildModel(from_spec), to = buildModel(to_spec);
   const Continuation c = continueLimitCycle(from, to, 2, LimitCycleOptions(), 1e-10, 0);
   ASSERT_TRUE(c.cycle.found) << c.end;
@@ -130,7 +130,7 @@ TEST(Continuation, ReachesTheTargetGaitFromAnotherGain) {
 
 TEST(Continuation, ReportsAStartWithoutAGait) {
   ModelSpec from_spec;
-  from_spec.k = 0.5;  // too weak to walk
+  from_spec.set("k", 0.5);  // too weak to walk
   const GaitModel from = buildModel(from_spec), to = buildModel(ModelSpec());
   LimitCycleOptions o;
   o.search = false;

@@ -41,7 +41,7 @@ double energyDrift(const WalkerModel& model, Phase phase) {
 
 ModelSpec uniformAt6() {
   ModelSpec spec;
-  spec.k = 6.0;
+  spec.set("k", 6.0);
   return spec;
 }
 }  // namespace
@@ -52,7 +52,7 @@ TEST(PaperReadings, SupportLegInertiaOptionSetsTheStanceLegsInertiaOnly) {
   const WalkerParameters bars = WalkerParameters::paperUniform();
   EXPECT_NEAR(lockedLegInertiaAboutCentre(bars.leg(Leg::kInner)), 0.64 / 3.0, 1e-15);
   ModelSpec spec = uniformAt6();
-  spec.support_leg_inertia_kgm2 = 0.21;
+  spec.set("support_leg_inertia", 0.21);
   const GaitModel table1 = buildModel(spec);
   EXPECT_EQ(table1.parameters.support_leg_inertia_kgm2, 0.21);
   const Vector3 theta(kPi - 0.1, 0.2, 0.4);
@@ -63,7 +63,7 @@ TEST(PaperReadings, SupportLegInertiaOptionSetsTheStanceLegsInertiaOnly) {
     EXPECT_NEAR(without(0, 0), 0.64 / 3.0 + 4.0 * 0.4 * 0.4 + 4.0 * 0.8 * 0.8, 1e-12);
     EXPECT_NEAR((with - without).norm(), 0.64 / 3.0 - 0.21, 1e-12);  // only M11 differs
   }
-  spec.support_leg_inertia_kgm2 = -1.0;
+  spec.set("support_leg_inertia", -1.0);
   EXPECT_THROW(buildModel(spec), std::invalid_argument);
 }
 
@@ -86,11 +86,11 @@ TEST(PaperReadings, Section41TableRowsAtK6) {
   };
   std::vector<Row> rows;
   rows.push_back({"support leg I1 = 0.21", uniformAt6(), 0.15120, 0.23097, true});
-  rows.back().spec.support_leg_inertia_kgm2 = 0.21;
+  rows.back().spec.set("support_leg_inertia", 0.21);
   rows.push_back({"theta3 from eq. (10)", uniformAt6(), 0.20003, 0.28783, false});
   rows.back().spec.theta3 = "estimate";
   rows.push_back({"knee locked 2 deg bent", uniformAt6(), 0.20088, 0.31523, true});
-  rows.back().spec.knee_offset_deg = -2.0;
+  rows.back().spec.set("knee_offset_deg", -2.0);
   for (const Row& row : rows) {
     const GaitModel m = buildModel(row.spec);
     GaitSystem system(m.parameters, m.control);

@@ -53,7 +53,7 @@ class BadParameters(unittest.TestCase):
 
     def test_sim_reports_every_bad_parameter(self):
         self.expect_refusal('walker_sim_node', 'bad_many', ['_slope_deg:=45', '_command_timeout:=-1', '_auto_reset:=7'],
-                            '/bad_many/slope_deg = 45 is out of range: allowed [-10, 10] deg',
+                            '/bad_many/slope_deg = 45 is out of range: allowed [-15, 15] deg',
                             '/bad_many/command_timeout = -1 is out of range: allowed (0, 10] s',
                             '/bad_many/auto_reset must be true or false')
 

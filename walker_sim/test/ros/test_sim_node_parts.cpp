@@ -202,9 +202,9 @@ TEST(SimOptions, TheModelGetsTheRotorAndTheFrictionRateScale) {
   EXPECT_EQ(p.reflectedRotorInertia(), 0.0);
   EXPECT_EQ(p.hip_friction_rate_scale_radps, urdf.hip_friction_rate_scale_radps);
   SimNodeOptions o;
-  o.rotor_inertia_kgm2 = 2e-5;
-  o.hip_friction_rate_scale_radps = 0.05;
-  o.slope_deg = 0.8;
+  setParameter(&o.model, "rotor_inertia", 2e-5);
+  setParameter(&o.model, "hip_friction_rate_scale", 0.05);
+  setParameter(&o.model, "slope_deg", 0.8);
   applyModelOptions(o, &p);
   const WalkerModel model(p);
   EXPECT_DOUBLE_EQ(model.parameters().reflectedRotorInertia(), 10.0 * 10.0 * 2e-5);

@@ -21,6 +21,9 @@ class UsageError : public std::invalid_argument {
 enum class NumberParse { kOk, kMalformed, kOutOfRange };
 NumberParse parseDecimal(const std::string& text, double* value);
 NumberParse parseDecimalInteger(const std::string& text, long* value);
+// `text` as a decimal number in [lo, hi]; else UsageError "<what>: expected a decimal number
+// (..), got '<text>'" or "<what>: <text> is out of range [lo, hi]".
+double decimalInRange(const std::string& what, const std::string& text, double lo, double hi);
 
 // The values one comma-separated option may hold (--values, --offsets-deg, the seeds).
 constexpr size_t kMaxListValues = 1000;

@@ -27,8 +27,8 @@ struct Continuation {
   std::string end;                      // empty when the branch reached lambda = 1
 };
 
-// The parameters at lambda between from (0) and to (1); everything but the interpolated values
-// is to's.
+// The parameters at lambda between from (0) and to (1): every registry parameter of the walker
+// (model_registry.h) where the two differ; everything else is to's.
 WalkerParameters interpolateParameters(const WalkerParameters& from, const WalkerParameters& to,
                                        double lambda);
 

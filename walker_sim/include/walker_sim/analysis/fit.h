@@ -23,20 +23,21 @@
 namespace walker_sim {
 namespace analysis {
 // ------------------------------------------------------------------ the parameters
-// One model parameter that can be fitted: its name (the model option's where there is one), its
-// unit, and how it is read from and written to a model.
-struct ModelParameter {
+// One model parameter that can be fitted: a registry row (model_registry.h) under its option's
+// name ("hip-damping"), its unit, and how it is read from and written to a model.
+struct FitParameter {
   std::string name;
   std::string unit;
-  std::function<double(const GaitModel&)> get;
-  std::function<void(GaitModel*, double)> set;
+  std::function<double(const ModelValues&)> get;
+  std::function<void(ModelValues*, double)> set;
 };
-// Every fittable parameter: the joint and condition options (k, gamma, hip-damping,
-// rotor-inertia, knee-offset-deg, ...) and each link's mass, centre of mass, inertia and length
-// (thigh-mass for both legs, inner-thigh-mass, outer-shank-com, ...). A both-legs parameter is
-// the inner leg's value; where the legs differ, setting it moves the outer's by the same factor.
-const std::vector<ModelParameter>& modelParameters();
-const ModelParameter* findModelParameter(const std::string& name);  // nullptr when unknown
+// Every registry parameter (k, knee-damping, hip-damping, rotor-inertia, knee-offset-deg, ...,
+// each link's mass, centre of mass, inertia and length: thigh-mass for both legs,
+// inner-thigh-mass, outer-shank-com, ...). A both-legs parameter is the inner leg's value; where
+// the legs differ, setting it moves the outer's by the same factor.
+const std::vector<FitParameter>& fitParameters();
+// By any of the registry's names (an alias, '-' or '_'); nullptr when unknown.
+const FitParameter* findFitParameter(const std::string& name);
 
 struct FreeParameter {
   std::string name;

@@ -1,6 +1,6 @@
-// The model a subcommand analyses: which walker (Table 1's uniform model, the robot of Table 2
-// from walker.urdf, or any URDF of the same tree), the controller, and the overrides every
-// subcommand accepts (--k, --gamma, --slope-deg, --restitution, --knee-offset-deg, --theta3).
+// The model a subcommand analyses: which walker (Table 1's uniform model from walker_uniform.urdf,
+// the robot of Table 2 from walker.urdf, or any URDF of the same tree), the controller, and the
+// registry's parameters every subcommand accepts (model_registry.h: --k, --knee-damping, ...).
 // Also the link-parameter changes of the parameter studies (Section 4.3).
 #pragma once
 
@@ -10,38 +10,30 @@
 
 #include <walker_control/self_excitation_law.h>
 
+#include "walker_sim/model_registry.h"
 #include "walker_sim/parameters.h"
 
 namespace walker_sim {
 namespace analysis {
 struct ModelSpec {
-  std::string model = "uniform";  // "uniform" (Table 1) or "robot" (walker.urdf, Table 2)
-  std::string urdf_path;          // when set, the model comes from this URDF instead
-  // NaN: the model's default (uniform: k = 6, true theta3; robot: k = 3, the eq.-10 estimate).
-  double k = std::numeric_limits<double>::quiet_NaN();
-  double gamma_nms = std::numeric_limits<double>::quiet_NaN();  // both knee dampers
-  double slope_deg = std::numeric_limits<double>::quiet_NaN();
-  double restitution = std::numeric_limits<double>::quiet_NaN();      // heel-strike factor (0.94)
-  double knee_offset_deg = std::numeric_limits<double>::quiet_NaN();  // both knee stoppers
-  // One leg's knee (after gamma_nms and knee_offset_deg), the hip (docs/model.md); NaN: unchanged.
-  double inner_knee_offset_deg = std::numeric_limits<double>::quiet_NaN();
-  double outer_knee_offset_deg = std::numeric_limits<double>::quiet_NaN();
-  double inner_knee_damping_nms = std::numeric_limits<double>::quiet_NaN();
-  double outer_knee_damping_nms = std::numeric_limits<double>::quiet_NaN();
-  double hip_damping_nms = std::numeric_limits<double>::quiet_NaN();
-  double hip_friction_nm = std::numeric_limits<double>::quiet_NaN();
-  double hip_friction_rate_scale_radps = std::numeric_limits<double>::quiet_NaN();
-  double rotor_inertia_kgm2 = std::numeric_limits<double>::quiet_NaN();  // J_r, the rotor's own
-  double gear_ratio = std::numeric_limits<double>::quiet_NaN();
-  // Table 1's I1 for the stance leg only (0.21; NaN: from its links, 0.2133 for the bars).
-  double support_leg_inertia_kgm2 = std::numeric_limits<double>::quiet_NaN();
+  std::string model =
+      "uniform";          // "uniform" (walker_uniform.urdf, Table 1) or "robot" (walker.urdf)
+  std::string urdf_path;  // when set, the model comes from this URDF instead
+  // The registry's parameters given (model_registry.h), applied in registry order after the link
+  // changes below; k unset: the model's (uniform: 6, true theta3; robot: 3, the eq.-10 estimate).
+  std::vector<ParameterSetting> settings;
   std::string theta3;  // "", "true" or "estimate"
-  double max_torque_nm = 20.0;
   // Section 4.3's link changes (NaN: unchanged); the legs become uniform bars when one is set.
   double leg_length_m = std::numeric_limits<double>::quiet_NaN();
   double shank_length_ratio = std::numeric_limits<double>::quiet_NaN();
   double shank_mass_ratio = std::numeric_limits<double>::quiet_NaN();
   std::string mass_scaling = "constant";  // for leg_length_m: "constant" or "square"
+
+  // Sets a registry parameter (by its name or an alias), replacing an earlier setting of it;
+  // std::logic_error for a name the registry lacks.
+  void set(const std::string& name, double value);
+  // The value set for a parameter (by any of its names); NaN when not set.
+  double value(const std::string& name) const;
 };
 
 enum class MassScaling {
@@ -49,10 +41,10 @@ enum class MassScaling {
   kSquare,    // Fig. 11: the leg's mass grows with the square of its length (2 kg at 0.4 m)
 };
 
-struct GaitModel {
+struct GaitModel : ModelValues {
   std::string name;  // what was loaded, for the reports
-  WalkerParameters parameters;
-  walker_control::SelfExcitationConfig control;
+  // Where each registry row's value came from (modelParameters() order).
+  std::vector<ParameterSource> sources;
 };
 
 // Throws std::invalid_argument with a message that names the option and its allowed values.

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "walker_sim/model_registry.h"
 #include "walker_sim/parameters.h"
 
 namespace walker_sim {
@@ -39,12 +40,9 @@ struct SimNodeOptions {
   double max_speed = 0.0;  // lockstep: at most this many sim seconds per wall second (0: no limit)
   double initial_step_length_m = 0.22;
   Leg initial_stance = Leg::kInner;
-  double slope_deg = 0.0;
-  double heel_strike_velocity_factor = 1.0;
-  // The hip motor's rotor at the motor (the hip sees the model's hip_gear_ratio^2 times it) and
-  // the hip friction's tanh rate scale: WalkerParameters' own defaults (no rotor, 0.01 rad/s).
-  double rotor_inertia_kgm2 = 0.0;
-  double hip_friction_rate_scale_radps = 0.01;
+  // The registry's rows that are not in the URDF (model_registry.h: the slope, the heel-strike
+  // factor, the hip motor's rotor and gear, ...), as read; empty: the URDF's walker unchanged.
+  std::vector<ParameterSetting> model;
   bool auto_reset = false;
   double auto_reset_delay_s = 1.0;  // sim time after a fall
   double duration_s = 0.0;          // sim time; 0 = run until shut down
@@ -76,8 +74,8 @@ const walker_ros_utils::ParamTable& simParams();
 bool loadSimNodeOptions(const ros::NodeHandle& private_nh, SimNodeOptions* options,
                         std::string* error);
 
-// What the options set in the walker of the URDF: the floor (slope, heel-strike factor), the hip
-// rotor (at the motor, through parameters->hip_gear_ratio) and the hip friction's rate scale.
+// What the options set in the walker of the URDF: the registry's rows of `model` (the floor, the
+// heel-strike factor, the hip rotor at the motor and its gear, ...).
 void applyModelOptions(const SimNodeOptions& options, WalkerParameters* parameters);
 
 }  // namespace walker_sim

@@ -63,14 +63,6 @@ double secondsSince(std::chrono::steady_clock::time_point t0);
 // Shared option tables and their readers (options.cpp).
 void addModelOptions(OptionParser& p);
 ModelSpec modelSpec(const OptionParser& p);
-// The model options that --continue-from can start from: their names, fields and ranges (the
-// same as the options').
-struct ContinuableOption {
-  const char* name;
-  double ModelSpec::*field;
-  double lo, hi;
-};
-const std::vector<ContinuableOption>& continuableOptions();
 void addOutputOptions(OptionParser& p);
 void addParallelOptions(OptionParser& p, bool shards);
 size_t threadsOf(const OptionParser& p);

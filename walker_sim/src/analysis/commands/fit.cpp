@@ -36,7 +36,7 @@ std::vector<std::pair<std::string, std::string>> items(const OptionParser& p,
 std::vector<FreeParameter> freeParameters(const OptionParser& p, const GaitModel& model) {
   std::vector<FreeParameter> free;
   for (const auto& [name, range] : items(p, "free", "NAME=MIN:MAX|P%|-A%:+B%[,NAME=MIN:MAX..]")) {
-    const ModelParameter* parameter = findModelParameter(name);
+    const FitParameter* parameter = findFitParameter(name);
     if (!parameter)
       throw UsageError("--free: unknown parameter '" + name +
                        "' (walker_analysis fit --help lists them)");
@@ -103,8 +103,8 @@ Table parameterTable(const FitOptions& o, const FitResult& f) {
                          "determined", "identified"});
   for (size_t j = 0; j < o.free.size(); ++j) {
     const bool have = j < f.identity.standard_error.size();
-    t.add({o.free[j].name, findModelParameter(o.free[j].name)->unit, o.free[j].lower,
-           o.free[j].upper, f.start[j], j < f.values.size() ? f.values[j] : kNotANumber,
+    t.add({o.free[j].name, findFitParameter(o.free[j].name)->unit, o.free[j].lower, o.free[j].upper,
+           f.start[j], j < f.values.size() ? f.values[j] : kNotANumber,
            have ? f.identity.standard_error[j] : kNotANumber,
            have ? Value(static_cast<bool>(f.identity.determined[j])) : Value(),
            have ? Value(static_cast<bool>(f.identity.identified[j])) : Value()});
@@ -187,7 +187,7 @@ void fitOptions(OptionParser& p) {
   addModelOptions(p);
   p.section("fit");
   std::string names;
-  for (const ModelParameter& q : modelParameters()) names += (names.empty() ? "" : ", ") + q.name;
+  for (const FitParameter& q : fitParameters()) names += (names.empty() ? "" : ", ") + q.name;
   p.add("free", "NAME=MIN:MAX[,..]",
         "the free parameters and their bounds, absolute (MIN:MAX) or around the start model's "
         "value (P%: v (1 -+ P/100); -A%:+B%): " +

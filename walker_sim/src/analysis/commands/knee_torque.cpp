@@ -69,7 +69,7 @@ Report kneeTorque(const OptionParser& p) {
   // The paper's reading: the motion of the offset-free gait, the torques of a stopper with the
   // offset.
   ModelSpec base_spec = spec;
-  base_spec.knee_offset_deg = 0.0;
+  base_spec.set("knee_offset_deg", 0.0);
   const GaitModel base = buildModel(base_spec);
   GaitSystem base_system(base.parameters, base.control);
   const LimitCycle c0 = findLimitCycle(base_system, LimitCycleOptions());
@@ -77,7 +77,7 @@ Report kneeTorque(const OptionParser& p) {
   const std::vector<Sample> base_samples = sampleStep(base_system, c0, period);
   Value per = Value::array();
   for (double off : offsets) {
-    spec.knee_offset_deg = off;
+    spec.set("knee_offset_deg", off);
     const GaitModel model = buildModel(spec);
     WalkerModel m(model.parameters);
     Value v = Value::object();

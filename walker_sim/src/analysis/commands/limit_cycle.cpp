@@ -10,8 +10,9 @@
 namespace walker_sim {
 namespace analysis {
 namespace command {
-// --continue-from NAME=VALUE[,..]: the model the continuation starts from. Values are decimal
-// only and held to the option's own range, as --NAME VALUE is.
+// --continue-from NAME=VALUE[,..]: the model the continuation starts from. NAME is any registry
+// parameter (model_registry.h) under any of its names; values are decimal only and held to its
+// range, as --NAME VALUE is.
 ModelSpec continuationStart(const OptionParser& p) {
   ModelSpec from = modelSpec(p);
   std::stringstream in(p.text("continue-from"));
@@ -21,34 +22,20 @@ ModelSpec continuationStart(const OptionParser& p) {
     if (eq == std::string::npos)
       throw UsageError("--continue-from: expected NAME=VALUE[,NAME=VALUE..], got '" + item + "'");
     const std::string name = item.substr(0, eq), text = item.substr(eq + 1);
-    const auto& options = continuableOptions();
-    const auto o = std::find_if(options.begin(), options.end(),
-                                [&](const ContinuableOption& c) { return name == c.name; });
-    if (o == options.end())
+    const ModelParameter* parameter = findModelParameter(name);
+    if (!parameter || name.empty())
       throw UsageError("--continue-from: " + name +
-                       " cannot be continued (k, knee-offset-deg, slope-deg, "
-                       "restitution, gamma)");
-    double value = 0.0;
-    const NumberParse parsed = parseDecimal(text, &value);
-    if (parsed == NumberParse::kMalformed)
-      throw UsageError("--continue-from " + name +
-                       ": expected a decimal number (like 6, -0.5 or 2.5e-3), got '" + text + "'");
-    if (parsed == NumberParse::kOutOfRange || value < o->lo || value > o->hi) {
-      std::ostringstream m;
-      m << "--continue-from " << name << ": " << text << " is out of range [" << o->lo << ", "
-        << o->hi << "]";
-      throw UsageError(m.str());
-    }
-    from.*o->field = value;
+                       " cannot be continued: not a model parameter (walker_analysis limit-cycle "
+                       "--help lists them)");
+    from.set(name, decimalInRange("--continue-from " + name, text, parameter->min, parameter->max));
   }
   return from;
 }
 
 void addContinuationOptions(OptionParser& p) {
   p.add("continue-from", "NAME=V[,..]",
-        "continue the gait from these values of k, knee-offset-deg, slope-deg, restitution, "
-        "gamma to the "
-        "requested model");
+        "continue the gait from these values of model parameters (k, knee-offset-deg, slope-deg, "
+        "heel-strike-velocity-factor, knee-damping, ...) to the requested model");
   p.add("continuation-steps", "N", "steps of that continuation (halved on failure)", "20");
 }
 

@@ -68,77 +68,63 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+namespace {
+std::string metavar(const std::string& unit) {
+  static const std::pair<const char*, const char*> names[] = {{"deg", "DEG"},
+                                                              {"N m/rad", "NM_PER_RAD"},
+                                                              {"N m s/rad", "NMS_PER_RAD"},
+                                                              {"N m", "NM"},
+                                                              {"rad/s", "RADPS"},
+                                                              {"kg m^2", "KGM2"},
+                                                              {"kg", "KG"},
+                                                              {"m", "M"},
+                                                              {"", "FACTOR"}};
+  for (const auto& n : names)
+    if (unit == n.first) return n.second;
+  return "VALUE";
+}
+}  // namespace
+
 void addModelOptions(OptionParser& p) {
   p.section("model");
-  p.add("model", "uniform|robot", "Table 1's uniform walker or the robot (walker.urdf, Table 2)",
+  p.add("model", "uniform|robot",
+        "Table 1's uniform walker (walker_uniform.urdf) or the robot (walker.urdf, Table 2)",
         "uniform");
   p.add("urdf", "PATH", "load the walker from this URDF instead of --model");
-  p.add("k", "NM_PER_RAD", "feedback gain of T2 = -k theta3", "6 uniform, 3 robot");
-  p.add("gamma", "NMS_PER_RAD", "knee damping gamma3 of both knees", "0.15");
-  p.add("slope-deg", "DEG", "floor inclination, > 0 downhill", "0");
-  p.add("restitution", "FACTOR", "heel-strike velocity factor in (0, 1] (the paper's 0.94)", "1");
-  p.add("knee-offset-deg", "DEG", "knee stopper offset phi_off of both knees",
-        "0 uniform, 2 robot");
-  p.add("inner-knee-offset-deg", "DEG", "knee stopper offset of the inner leg only");
-  p.add("outer-knee-offset-deg", "DEG", "knee stopper offset of the outer pair only");
-  p.add("inner-knee-damping", "NMS_PER_RAD", "knee damping of the inner leg only");
-  p.add("outer-knee-damping", "NMS_PER_RAD", "knee damping of the outer pair only");
-  p.add("hip-damping", "NMS_PER_RAD", "viscous damping on the relative hip rate", "0 (URDF)");
-  p.add("hip-friction", "NM", "Coulomb friction of the hip's gear train (tanh-smoothed)",
-        "0 (URDF)");
-  p.add("hip-friction-rate-scale", "RADPS", "relative hip rate of the friction's tanh", "0.01");
-  p.add("rotor-inertia", "KGM2", "hip motor rotor inertia J_r (the hip sees gear-ratio^2 J_r)",
-        "0");
-  p.add("gear-ratio", "N", "hip gear ratio n: rotor turns per hip turn", "10");
-  p.add("support-leg-inertia", "KGM2",
-        "the stance leg's inertia about its centre (Table 1's I1: 0.21); the swing leg's unchanged",
-        "from its links (0.2133 uniform)");
   p.add("theta3", "true|estimate", "theta3 fed back: the true shank angle or eq. (10)",
         "true uniform, estimate robot");
-  p.add("max-torque", "NM", "saturation of |T2|", "20");
   p.add("leg-length", "M", "both legs: uniform bars, thigh = shank = half of it (Section 4.3)");
   p.add("shank-length-ratio", "R", "both legs: l3 / (l2 + l3), leg length kept");
   p.add("shank-mass-ratio", "R", "both legs: m3 / (m2 + m3), leg mass kept");
   p.add("leg-mass-scaling", "constant|square", "with --leg-length: leg mass constant or ~ length^2",
         "constant");
-}
-
-namespace {
-// The per-leg and hip options of the joints (each NaN when absent: the model's value).
-void readJointOptions(const OptionParser& p, ModelSpec* s) {
-  s->inner_knee_offset_deg = p.number("inner-knee-offset-deg", kNotANumber, -20.0, 20.0);
-  s->outer_knee_offset_deg = p.number("outer-knee-offset-deg", kNotANumber, -20.0, 20.0);
-  s->inner_knee_damping_nms = p.number("inner-knee-damping", kNotANumber, 0.0, 100.0);
-  s->outer_knee_damping_nms = p.number("outer-knee-damping", kNotANumber, 0.0, 100.0);
-  s->hip_damping_nms = p.number("hip-damping", kNotANumber, 0.0, 100.0);
-  s->hip_friction_nm = p.number("hip-friction", kNotANumber, 0.0, 100.0);
-  s->hip_friction_rate_scale_radps = p.number("hip-friction-rate-scale", kNotANumber, 1e-6, 100.0);
-  s->rotor_inertia_kgm2 = p.number("rotor-inertia", kNotANumber, 0.0, 1.0);
-  s->gear_ratio = p.number("gear-ratio", kNotANumber, 1e-3, 1000.0);
-  s->support_leg_inertia_kgm2 = p.number("support-leg-inertia", kNotANumber, 1e-6, 100.0);
-}
-}  // namespace
-
-const std::vector<ContinuableOption>& continuableOptions() {
-  static const std::vector<ContinuableOption> options = {
-      {"k", &ModelSpec::k, -200.0, 200.0},
-      {"gamma", &ModelSpec::gamma_nms, 0.0, 100.0},
-      {"slope-deg", &ModelSpec::slope_deg, -15.0, 15.0},
-      {"restitution", &ModelSpec::restitution, 1e-6, 1.0},
-      {"knee-offset-deg", &ModelSpec::knee_offset_deg, -20.0, 20.0},
-  };
-  return options;
+  p.section("model parameters (the registry, docs/model.md; after the link changes above)");
+  for (const ModelParameter& r : modelParameters()) {
+    const std::string option = ModelParameter::optionName(r.name);
+    p.add(option, metavar(r.unit), r.meaning + ", " + r.rangeText(), r.default_text);
+    for (const std::string& alias : r.aliases)
+      p.add(ModelParameter::optionName(alias), metavar(r.unit), "the same as --" + option);
+  }
 }
 
 ModelSpec modelSpec(const OptionParser& p) {
   ModelSpec s;
   s.model = p.choice("model", "uniform", {"uniform", "robot"});
   s.urdf_path = p.text("urdf");
-  for (const ContinuableOption& o : continuableOptions())
-    s.*o.field = p.number(o.name, s.*o.field, o.lo, o.hi);
-  readJointOptions(p, &s);
+  for (const ModelParameter& r : modelParameters()) {
+    std::vector<std::string> names = {r.name};
+    names.insert(names.end(), r.aliases.begin(), r.aliases.end());
+    std::string given;
+    for (const std::string& name : names) {
+      const std::string option = ModelParameter::optionName(name);
+      if (!p.has(option)) continue;
+      if (!given.empty())
+        throw UsageError("--" + option + ": " + given + " sets the same parameter: give one");
+      given = "--" + option;
+      s.settings.push_back({&r, p.number(option, 0.0, r.min, r.max), given});
+    }
+  }
   if (p.has("theta3")) s.theta3 = p.choice("theta3", "true", {"true", "estimate"});
-  s.max_torque_nm = p.number("max-torque", 20.0, 1e-6, 1e6);
   s.leg_length_m = p.number("leg-length", s.leg_length_m, 0.05, 5.0);
   s.shank_length_ratio = p.number("shank-length-ratio", s.shank_length_ratio, 1e-3, 0.999);
   s.shank_mass_ratio = p.number("shank-mass-ratio", s.shank_mass_ratio, 1e-3, 0.999);

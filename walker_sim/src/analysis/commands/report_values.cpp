@@ -23,8 +23,9 @@ Value modelSummary(const GaitModel& m) {
   v.set("shank_length_ratio", leg.shank.length_m / leg.length_m());
   v.set("shank_mass_ratio", leg.shank.mass_kg / leg.mass_kg());
   v.set("leg_mass_kg", leg.mass_kg());
-  // Every joint parameter of both legs and the hip, under its option's name, and each leg's link
-  // lengths (what walker_bag_report's stick figure draws from the URDF).
+  // Every joint parameter of both legs and the hip under its earlier names, and each leg's link
+  // lengths (what walker_bag_report's stick figure draws from the URDF); "parameters" below has
+  // them all under the registry's names.
   for (const Leg l : {Leg::kInner, Leg::kOuter}) {
     const std::string side = l == Leg::kInner ? "inner" : "outer";
     v.set(side + "_knee_damping_nms", m.parameters.leg(l).knee_damping_nms);
@@ -37,6 +38,19 @@ Value modelSummary(const GaitModel& m) {
   v.set("hip_friction_rate_scale_radps", m.parameters.hip_friction_rate_scale_radps);
   v.set("rotor_inertia_kgm2", m.parameters.rotor_inertia_kgm2);
   v.set("gear_ratio", m.parameters.hip_gear_ratio);
+  // The registry's every parameter of the walker, its legs and its controller (each leg's own
+  // row; a both-legs row is its legs'), with its unit and where it came from.
+  Value parameters = Value::object();
+  const auto& rows = modelParameters();
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].group == ParameterGroup::kBothLegs) continue;
+    Value row = Value::object();
+    row.set("value", rows[i].get(m));
+    row.set("unit", rows[i].unit);
+    row.set("source", i < m.sources.size() ? sourceName(m.sources[i]) : "model");
+    parameters.set(rows[i].name, row);
+  }
+  v.set("parameters", parameters);
   return v;
 }
 
