@@ -409,7 +409,15 @@ TEST(Section5Core, RefusesHostileNumbersNamingTheOption) {
       {{"--heel-factor", "1e999"},
        "walker_section5_core: --heel-factor: 1e999 is out of range [1e-06, 1]\n"},
       {{"--rotor-inertia", "-1"},
-       "walker_section5_core: --rotor-inertia: -1 is out of range [0, 1]\n"},
+       "walker_section5_core: --rotor-inertia: -1 is out of range [0, 0.1]\n"},
+      // Every parameter of the model registry is an option, with the registry's range.
+      {{"--hip-damping", "nan"},
+       "walker_section5_core: --hip-damping: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+       "got 'nan'\n"},
+      {{"--outer-shank-mass", "1e9"},
+       "walker_section5_core: --outer-shank-mass: 1e9 is out of range [0.001, 1000]\n"},
+      {{"--restitution", "2"},
+       "walker_section5_core: --restitution: 2 is out of range [1e-06, 1]\n"},
       {{"--k"},
        "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got ''\n"},
       {{"--knee-locked-below", "0.03"},

@@ -13,9 +13,11 @@
 // --urdf defaults to walker_description's urdf/walker.urdf, found in the source, devel or install
 // space (walker_sim/package_files.h).
 //
-// --rotor-inertia is the hip motor rotor's at the motor (the hip sees --gear-ratio^2 times it)
-// and --hip-friction-rate-scale the tanh scale of the URDF's hip friction: the emulator's
-// rotor_inertia, gear_ratio and hip_friction_rate_scale (the URDF has no place for them);
+// Every parameter of the model registry (walker_sim/model_registry.h, docs/model.md) is an option
+// --NAME VALUE with the registry's range, as in walker_analysis (--heel-factor is an alias of
+// --heel-strike-velocity-factor); --rotor-inertia is the hip motor rotor's at the motor (the hip
+// sees --gear-ratio^2 times it) and --hip-friction-rate-scale the tanh scale of the URDF's hip
+// friction: the emulator's rotor_inertia, gear_ratio and hip_friction_rate_scale;
 // --knee-free-above and --knee-locked-below are walker_control's knee_free_above and
 // knee_locked_below (the hardware controller's phase detection). --steps N (default 60) is the
 // steps each start may walk: at most 1240, so that the 672 starts take at most 10^10 RK4 steps
@@ -39,6 +41,7 @@
 #include "walker_sim/analysis/cli.h"
 #include "walker_sim/closed_loop.h"
 #include "walker_sim/constants.h"
+#include "walker_sim/model_registry.h"
 #include "walker_sim/package_files.h"
 #include "walker_sim/simulator.h"
 #include "walker_sim/urdf_loader.h"
@@ -142,10 +145,20 @@ bool findRobotUrdf(std::string* urdf) {
   return false;
 }
 
+// Section 5.3's experiment: k = 7 on the 0.8 deg slope, the heel strike's 0.94.
+std::vector<walker_sim::ParameterSetting> section5Defaults() {
+  std::vector<walker_sim::ParameterSetting> model;
+  walker_sim::setParameter(&model, "k", 7.0);
+  walker_sim::setParameter(&model, "slope_deg", 0.8);
+  walker_sim::setParameter(&model, "heel_strike_velocity_factor", 0.94);
+  return model;
+}
+
 struct Options {
   std::string urdf;  // empty: walker_description's walker.urdf
-  double k = 7.0, slope_deg = 0.8, heel = 0.94;
-  double rotor_inertia = 0.0, gear_ratio = 10.0, friction_rate_scale = 0.01;
+  // Every parameter of the model registry (walker_sim/model_registry.h), as walker_analysis's
+  // --NAME VALUE, on top of the URDF's.
+  std::vector<walker_sim::ParameterSetting> model = section5Defaults();
   walker_control::PhaseEstimatorConfig phase;  // the knee thresholds (walker_control's defaults)
   bool hardware = true, verbose = false;
   int max_steps = 60;
@@ -173,54 +186,39 @@ bool parseSteps(const char* text, int* steps) {
   return true;
 }
 
-// A number option: decimal only (no nan, inf, hex or trailing characters) within its range, as
+// A number, decimal only (no nan, inf, hex or trailing characters) within [lo, hi], as
 // walker_analysis reads its options; false after one line naming the option.
-struct NumberOption {
-  const char* name;
-  double* value;
-  double lo, hi;
-};
-bool parseNumber(const NumberOption& option, const char* text) {
-  double x = 0.0;
-  const walker_sim::analysis::NumberParse parsed = walker_sim::analysis::parseDecimal(text, &x);
-  if (parsed == walker_sim::analysis::NumberParse::kMalformed) {
-    std::fprintf(stderr,
-                 "walker_section5_core: %s: expected a decimal number (like 6, -0.5 or 2.5e-3), "
-                 "got '%s'\n",
-                 option.name, text);
+bool parseNumber(const std::string& name, const char* text, double lo, double hi, double* value) {
+  try {
+    *value = walker_sim::analysis::decimalInRange(name, text, lo, hi);
+    return true;
+  } catch (const walker_sim::analysis::UsageError& e) {
+    std::fprintf(stderr, "walker_section5_core: %s\n", e.what());
     return false;
   }
-  if (parsed == walker_sim::analysis::NumberParse::kOutOfRange || x < option.lo || x > option.hi) {
-    std::fprintf(stderr, "walker_section5_core: %s: %s is out of range [%g, %g]\n", option.name,
-                 text, option.lo, option.hi);
-    return false;
-  }
-  *option.value = x;
-  return true;
+}
+
+// The registry's row of an option "--NAME" (by its name or an alias), or nullptr.
+const walker_sim::ModelParameter* registryOption(const std::string& a) {
+  if (a.rfind("--", 0) != 0) return nullptr;
+  return walker_sim::findModelParameter(a.substr(2));
 }
 
 // False on an unknown argument (after the usage line) or a refused value (after its reason).
-// The ranges are walker_analysis's (--k, --slope-deg, --restitution, --rotor-inertia,
-// --gear-ratio, --hip-friction-rate-scale) and the controller's (~knee_free_above,
+// The model's ranges are the registry's; the knee thresholds' the controller's (~knee_free_above,
 // ~knee_locked_below).
 bool parseOptions(int argc, char** argv, Options* o) {
-  const std::vector<NumberOption> numbers = {
-      {"--k", &o->k, -200.0, 200.0},
-      {"--slope-deg", &o->slope_deg, -15.0, 15.0},
-      {"--heel-factor", &o->heel, 1e-6, 1.0},
-      {"--rotor-inertia", &o->rotor_inertia, 0.0, 1.0},
-      {"--gear-ratio", &o->gear_ratio, 1e-3, 1000.0},
-      {"--hip-friction-rate-scale", &o->friction_rate_scale, 1e-6, 100.0},
-      {"--knee-free-above", &o->phase.free_above_rad, 0.0, 0.5},
-      {"--knee-locked-below", &o->phase.locked_below_rad, 0.0, 0.5},
-  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : ""; };
-    const auto number = std::find_if(numbers.begin(), numbers.end(),
-                                     [&](const NumberOption& n) { return a == n.name; });
-    if (number != numbers.end()) {
-      if (!parseNumber(*number, next())) return false;
+    if (const walker_sim::ModelParameter* row = registryOption(a)) {
+      double v = 0.0;
+      if (!parseNumber(a, next(), row->min, row->max, &v)) return false;
+      walker_sim::setParameter(&o->model, row->name, v);
+    } else if (a == "--knee-free-above" || a == "--knee-locked-below") {
+      double* field =
+          a == "--knee-free-above" ? &o->phase.free_above_rad : &o->phase.locked_below_rad;
+      if (!parseNumber(a, next(), 0.0, 0.5, field)) return false;
     } else if (a == "--urdf")
       o->urdf = next();
     else if (a == "--controller") {
@@ -240,6 +238,7 @@ bool parseOptions(int argc, char** argv, Options* o) {
       std::printf(
           "usage: %s [--urdf FILE] [--k K] [--slope-deg DEG] [--heel-factor F] "
           "[--rotor-inertia KGM2] [--gear-ratio N] [--hip-friction-rate-scale RADPS] "
+          "[--NAME VALUE: any parameter of the model registry, docs/model.md] "
           "[--knee-free-above RAD] [--knee-locked-below RAD] "
           "[--controller hardware|ideal] [--steps N] [--verbose]\n",
           argv[0]);
@@ -256,15 +255,15 @@ bool parseOptions(int argc, char** argv, Options* o) {
   return true;
 }
 
-// The URDF's walker on the floor asked for, with the hip's rotor, gear and friction rate scale;
-// false (with the core's reason) if the core refuses it.
-bool walkerFor(const Options& o, walker_sim::WalkerParameters* p) {
-  *p = walker_sim::loadWalkerFromUrdfFile(o.urdf);
-  p->slope_rad = o.slope_deg * kRadPerDeg;
-  p->heel_strike_velocity_factor = o.heel;
-  p->rotor_inertia_kgm2 = o.rotor_inertia;
-  p->hip_gear_ratio = o.gear_ratio;
-  p->hip_friction_rate_scale_radps = o.friction_rate_scale;
+// The URDF's walker with the registry's settings (the floor, the heel strike, the hip's rotor,
+// gear and friction rate scale, ...) and the gain k; false (with the core's reason) if the core
+// refuses it.
+bool walkerFor(const Options& o, walker_sim::WalkerParameters* p, double* k) {
+  walker_sim::ModelValues values;
+  values.parameters = walker_sim::loadWalkerFromUrdfFile(o.urdf);
+  walker_sim::applySettings(o.model, &values);
+  *p = values.parameters;
+  *k = values.control.gain_nm_per_rad;
   const std::string invalid = walker_sim::validate(*p);
   if (!invalid.empty()) std::fprintf(stderr, "walker_section5_core: %s\n", invalid.c_str());
   return invalid.empty();
@@ -277,11 +276,12 @@ int main(int argc, char** argv) {
   if (!parseOptions(argc, argv, &options)) return 2;
   if (options.urdf.empty() && !findRobotUrdf(&options.urdf)) return 1;
   const std::string& urdf = options.urdf;
-  const double k = options.k, slope_deg = options.slope_deg, heel = options.heel;
   const bool hardware = options.hardware, verbose = options.verbose;
   const int max_steps = options.max_steps;
   walker_sim::WalkerParameters p;
-  if (!walkerFor(options, &p)) return 2;
+  double k = 0.0;
+  if (!walkerFor(options, &p, &k)) return 2;
+  const double slope_deg = p.slope_rad / kRadPerDeg, heel = p.heel_strike_velocity_factor;
   const walker_sim::WalkerModel model(p);
   std::printf(
       "%s: k = %.2f N m/rad, slope %.2f deg, heel-strike factor %.2f, knee offsets %.2f / "
