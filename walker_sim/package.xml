@@ -24,8 +24,10 @@
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>roslaunch</depend>
-  <!-- walker_analysis: reading JSON back (report.cpp); header-only -->
+  <!-- walker_analysis: writing and reading JSON (report.cpp), its option parser (cli.cpp);
+       header-only -->
   <build_depend>nlohmann-json-dev</build_depend>
+  <build_depend>cli11</build_depend>
   <!-- walker_analysis fit: the least-squares stage -->
   <depend>libceres-dev</depend>
   <!-- walker_sim.launch: walker_control's common.launch (robot_description from walker_description)

@@ -4,6 +4,7 @@
 find_package(Threads REQUIRED)
 # Debian 12: nlohmann-json3-dev (/usr/share/cmake/nlohmann_json), libcli11-dev (/usr/share/cmake/CLI11).
 find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
 # libceres-dev (/usr/lib/cmake/Ceres): the least-squares stage of `fit`.
 find_package(Ceres REQUIRED)
 
@@ -34,7 +35,7 @@ add_library(walker_sim_analysis
 target_include_directories(walker_sim_analysis PUBLIC include)
 target_include_directories(walker_sim_analysis PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_sim_analysis walker_sim_gait walker_sim_closed_loop walker_sim_urdf
-  walker_sim_core Threads::Threads nlohmann_json::nlohmann_json)
+  walker_sim_core Threads::Threads nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(walker_sim_analysis PRIVATE -Wall -Wextra)
 
 # `fit` and the recorded walk it fits (Ceres): a library of its own, so that walker_analysis's

@@ -1,5 +1,7 @@
 #include "walker_sim/analysis/cli.h"
 
+#include <CLI/CLI.hpp>
+
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -89,46 +91,61 @@ const OptionParser::Spec* OptionParser::find(const std::string& name) const {
   return nullptr;
 }
 
+// CLI11 parses (--name value, --name=value, flags, -h/--help, an option given twice); the values
+// are read typed and range-checked by number(), integer(), choice() below, and every error is one
+// UsageError line naming the option.
 void OptionParser::parse(const std::vector<std::string>& args) {
-  for (size_t i = 0; i < args.size(); ++i) {
-    std::string a = args[i];
-    if (a == "--help" || a == "-h") {
-      help_ = true;
-      continue;
+  CLI::App app(summary_, program_ + " " + command_);
+  app.set_help_flag();  // --help is ours (help()), not CLI11's text
+  app.add_flag("-h,--help", help_);
+  app.allow_extras(true);  // unknown options and positionals: ours, with a hint
+  std::vector<std::string> stored(specs_.size());
+  std::vector<CLI::Option*> options(specs_.size(), nullptr);
+  for (size_t i = 0; i < specs_.size(); ++i) {
+    const Spec& s = specs_[i];
+    if (s.heading) continue;
+    if (s.flag) {
+      options[i] = app.add_flag("--" + s.name);
+      options[i]->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+    } else {
+      options[i] = app.add_option("--" + s.name, stored[i]);
+      options[i]->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+      options[i]->allow_extra_args(false);
     }
-    if (a.size() < 3 || a.compare(0, 2, "--") != 0)
-      throw UsageError("unexpected argument '" + a + "' (options start with --; see --help)");
-    std::string value;
-    bool inline_value = false;
-    const size_t eq = a.find('=');
-    if (eq != std::string::npos) {
-      value = a.substr(eq + 1);
-      a = a.substr(0, eq);
-      inline_value = true;
+  }
+  // A flag is given bare: CLI11 would read "--json=0" as a count.
+  for (const std::string& a : args)
+    for (const Spec& s : specs_)
+      if (s.flag && a.rfind("--" + s.name + "=", 0) == 0)
+        throw UsageError("--" + s.name + " takes no value");
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 parses from the back
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ArgumentMismatch& e) {
+    for (size_t i = 0; i < specs_.size(); ++i) {
+      if (!options[i]) continue;
+      if (options[i]->count() > 1) throw UsageError("--" + specs_[i].name + " given twice");
+      if (std::string(e.what()).rfind("--" + specs_[i].name + ":", 0) == 0)
+        throw UsageError("--" + specs_[i].name + " needs a value (" + specs_[i].metavar + ")");
     }
-    const std::string name = a.substr(2);
-    const Spec* spec = find(name);
-    if (!spec) {
-      std::string hint;
-      for (const Spec& s : specs_)
-        if (!s.heading &&
-            (s.name.find(name) != std::string::npos || name.find(s.name) != std::string::npos))
-          hint = " (did you mean --" + s.name + "?)";
-      throw UsageError("unknown option --" + name + hint);
-    }
-    if (spec->flag) {
-      if (inline_value) throw UsageError("--" + name + " takes no value");
-      values_.emplace_back(name, "");
-      continue;
-    }
-    if (!inline_value) {
-      if (i + 1 >= args.size())
-        throw UsageError("--" + name + " needs a value (" + spec->metavar + ")");
-      value = args[++i];
-    }
-    for (auto& kv : values_)
-      if (kv.first == name) throw UsageError("--" + name + " given twice");
-    values_.emplace_back(name, value);
+    throw UsageError(e.what());
+  } catch (const CLI::ParseError& e) {
+    throw UsageError(e.what());
+  }
+  for (const std::string& extra : app.remaining()) {
+    if (extra.size() < 3 || extra.compare(0, 2, "--") != 0)
+      throw UsageError("unexpected argument '" + extra + "' (options start with --; see --help)");
+    const std::string name = extra.substr(2, extra.find('=') - 2);
+    std::string hint;
+    for (const Spec& s : specs_)
+      if (!s.heading &&
+          (s.name.find(name) != std::string::npos || name.find(s.name) != std::string::npos))
+        hint = " (did you mean --" + s.name + "?)";
+    throw UsageError("unknown option --" + name + hint);
+  }
+  for (size_t i = 0; i < specs_.size(); ++i) {
+    if (!options[i] || options[i]->count() == 0) continue;
+    values_.emplace_back(specs_[i].name, specs_[i].flag ? "" : stored[i]);
   }
 }
 

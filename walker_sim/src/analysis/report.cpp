@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 
@@ -116,88 +117,35 @@ std::string formatNumber(double x, int significant) {
 }
 
 namespace {
-void escape(std::ostream& out, const std::string& s) {
-  out << '"';
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out << "\\\"";
-        break;
-      case '\\':
-        out << "\\\\";
-        break;
-      case '\n':
-        out << "\\n";
-        break;
-      case '\t':
-        out << "\\t";
-        break;
-      case '\r':
-        out << "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof(buffer), "\\u%04x", c);
-          out << buffer;
-        } else
-          out << c;
-    }
-  }
-  out << '"';
-}
-
-void writeJson(std::ostream& out, const Value& v, int indent, int depth) {
-  auto newline = [&](int d) {
-    if (indent < 0) return;
-    out << '\n' << std::string(static_cast<size_t>(indent * d), ' ');
-  };
+// A Value as nlohmann-json's (objects in their order; a whole number below 2^53 as an integer, a
+// non-finite one as null, every other number as the shortest text that reads back to it).
+nlohmann::ordered_json toNlohmann(const Value& v) {
   switch (v.type()) {
     case Value::Type::kNull:
-      out << "null";
-      break;
+      return nullptr;
     case Value::Type::kBool:
-      out << (v.asBool() ? "true" : "false");
-      break;
+      return v.asBool();
     case Value::Type::kNumber: {
       const double x = v.asNumber();
-      if (std::isfinite(x))
-        out << formatNumber(x, 12);
-      else
-        out << "null";
-      break;
+      if (!std::isfinite(x)) return nullptr;
+      if (x == std::floor(x) && std::abs(x) < 9007199254740992.0)
+        return static_cast<std::int64_t>(x);
+      return x;
     }
     case Value::Type::kString:
-      escape(out, v.asString());
-      break;
+      return v.asString();
     case Value::Type::kArray: {
-      out << '[';
-      bool first = true;
-      for (const Value& e : v.asArray()) {
-        if (!first) out << ',';
-        first = false;
-        if (e.isArray() || e.isObject()) newline(depth + 1);
-        writeJson(out, e, indent, depth + 1);
-      }
-      out << ']';
-      break;
+      nlohmann::ordered_json a = nlohmann::ordered_json::array();
+      for (const Value& e : v.asArray()) a.push_back(toNlohmann(e));
+      return a;
     }
     case Value::Type::kObject: {
-      out << '{';
-      bool first = true;
-      for (const auto& kv : v.asObject()) {
-        if (!first) out << ',';
-        first = false;
-        newline(depth + 1);
-        escape(out, kv.first);
-        out << (indent < 0 ? ":" : ": ");
-        writeJson(out, kv.second, indent, depth + 1);
-      }
-      if (!first) newline(depth);
-      out << '}';
-      break;
+      nlohmann::ordered_json o = nlohmann::ordered_json::object();
+      for (const auto& kv : v.asObject()) o[kv.first] = toNlohmann(kv.second);
+      return o;
     }
   }
+  return nullptr;
 }
 
 std::string cellText(const Value& v) {
@@ -274,9 +222,9 @@ void writeSummaryText(std::ostream& out, const Value& v, int depth) {
 }  // namespace
 
 std::string toJson(const Value& value, int indent) {
-  std::ostringstream out;
-  writeJson(out, value, indent, 0);
-  return out.str();
+  // Bytes that are not UTF-8 (a path, a URDF's text in an error) are replaced, never thrown on.
+  return toNlohmann(value).dump(indent, ' ', false,
+                                nlohmann::ordered_json::error_handler_t::replace);
 }
 
 std::string renderJson(const Report& report) {

@@ -107,12 +107,13 @@ std::string renderJson(const Report& report);
 std::string renderCsv(const Report& report, bool header = true);
 std::string render(const Report& report, Format format, bool csv_header = true);
 
+// A Value as JSON text, written by nlohmann-json (indent < 0: on one line): numbers as the shortest
+// text that reads back to the same double (a whole number below 2^53 without a fraction), NaN and
+// infinities as null, objects in their order, bytes that are not UTF-8 replaced.
 std::string toJson(const Value& value, int indent = -1);
 // Reads JSON (RFC 8259, nlohmann-json's parser) into a Value: numbers become doubles, objects
 // keep their order (a repeated key: the last value, at the first place). For tests and for
-// reading results back. The writer above stays this file's own: nlohmann's dump() puts every
-// array element on a line of its own and prints shortest round-trip numbers, not the 12
-// significant digits and one-line number arrays the tool has always printed.
+// reading results back.
 Value parseJson(const std::string& text);
 
 class JsonError : public std::runtime_error {
