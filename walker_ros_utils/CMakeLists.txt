@@ -78,6 +78,12 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_stamp_checks PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_stamp_checks ${catkin_LIBRARIES})
 
+  # own_executable.h: the running program's directory (/proc/self/exe), a copy's and a link's.
+  catkin_add_gtest(test_own_executable test/test_own_executable.cpp)
+  target_include_directories(test_own_executable PRIVATE include)
+  target_compile_definitions(test_own_executable PRIVATE
+    WALKER_OWN_EXECUTABLE_TEST="$<TARGET_FILE:test_own_executable>")
+
   # A serialised message checked against its layout before it is built.
   find_package(sensor_msgs REQUIRED)
   find_package(visualization_msgs REQUIRED)

@@ -27,6 +27,7 @@
 #include <unistd.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_ros_utils/callback_queues.h>
+#include <walker_ros_utils/own_executable.h>
 
 #include <array>
 #include <atomic>
@@ -53,6 +54,7 @@ namespace {
 using walker_driver::DeviceLogic;
 using walker_driver::DeviceSample;
 using walker_driver::LatencyWindow;
+using walker_ros_utils::siblingExecutable;
 namespace protocol = walker_driver::protocol;
 
 double now() {
@@ -108,13 +110,6 @@ int freePort() {
   const int port = ntohs(a.sin_port);
   close(s);
   return port;
-}
-
-std::string siblingExecutable(const std::string& name) {
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  std::string dir = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : ".";
-  return dir.substr(0, dir.rfind('/')) + "/" + name;
 }
 
 // utime + stime of a process, seconds.

@@ -64,6 +64,9 @@ target_compile_options(walker_sim_bag PRIVATE -Wall -Wextra)
 # walker_analysis maps neither Ceres nor rosbag: `fit` runs walker_analysis_fit, its sibling
 # (the same tool with fit and the bag reader), through execv.
 add_executable(walker_analysis src/analysis/walker_analysis_main.cpp)
+# (walker_ros_utils' own_executable.h, header-only: where walker_analysis_fit is; catkin_INCLUDE_DIRS
+# has walker_ros_utils' headers.)
+target_include_directories(walker_analysis PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_analysis walker_sim_analysis)
 add_executable(walker_analysis_fit src/analysis/walker_analysis_fit_main.cpp)
 target_link_libraries(walker_analysis_fit walker_sim_fit walker_sim_bag)
@@ -109,7 +112,10 @@ if(benchmark_FOUND)
 endif()
 
 # walker_analysis's start-up against a bare process (no Google Benchmark: whole processes).
+# It links nothing of the suite (its bare process is libc and libstdc++ only): own_executable.h is
+# header-only.
 add_executable(walker_analysis_startup_bench test/analysis/bench_startup.cpp)
+target_include_directories(walker_analysis_startup_bench PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(walker_analysis_startup_bench PRIVATE -Wall -Wextra)
 add_dependencies(walker_analysis_startup_bench walker_analysis walker_analysis_fit)
 set_target_properties(walker_analysis_startup_bench PROPERTIES

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <walker_ros_utils/own_executable.h>
+
 namespace walker_sim {
 namespace {
 constexpr int kMaxCrawlDepth = 4;
@@ -77,10 +79,7 @@ void addSourceSpaces(const std::string& prefix, const std::string& package,
 
 // <prefix> of <prefix>/lib/<pkg>/<exe>; empty when /proc/self/exe cannot be read.
 std::string executablePrefix() {
-  char self[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n <= 0) return "";
-  std::string path(self, static_cast<std::size_t>(n));
+  std::string path = walker_ros_utils::ownExecutablePath();
   for (int level = 0; level < 3; ++level) {
     const std::string::size_type slash = path.rfind('/');
     if (slash == std::string::npos || slash == 0) return "";

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "walker_ros_utils/own_executable.h"  // siblingExecutable
 #include "walker_ros_utils/param_table.h"
 
 namespace walker_ros_utils {
@@ -285,15 +286,6 @@ inline int runCapturing(const std::string& exe, const std::vector<std::string>& 
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// An executable in the directory of the running one (devel/lib/<package>/).
-inline std::string siblingExecutable(const std::string& name) {
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  std::string dir = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : "";
-  dir = dir.substr(0, dir.rfind('/'));
-  return dir + "/" + name;
 }
 
 // Starts `exe` (beside this test's executable) as `node` (a full name, "/table_x") with a bad

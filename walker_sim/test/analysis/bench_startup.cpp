@@ -17,17 +17,11 @@
 #include <string>
 #include <vector>
 
+#include <walker_ros_utils/own_executable.h>
+
 extern char** environ;
 
 namespace {
-std::string ownDirectory() {
-  std::vector<char> buf(4096);
-  const ssize_t n = readlink("/proc/self/exe", buf.data(), buf.size() - 1);
-  if (n <= 0) return {};
-  std::string self(buf.data(), static_cast<std::size_t>(n));
-  return self.substr(0, self.rfind('/') + 1);
-}
-
 // Wall time of one run, ms; -1 when it did not exit 0. Its output goes to /dev/null.
 double runOnce(const std::vector<std::string>& argv) {
   std::vector<char*> args;
@@ -63,7 +57,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: walker_analysis_startup_bench [--runs N]   (N in 1..100000)\n");
     return 2;
   }
-  const std::string dir = ownDirectory();
+  const std::string dir = walker_ros_utils::ownExecutableDirectory();
   const std::string tool = dir + "walker_analysis";
   struct Case {
     const char* label;
