@@ -93,9 +93,10 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(test_walker_analysis PRIVATE ${catkin_INCLUDE_DIRS})
     target_include_directories(test_walker_analysis PRIVATE ${rosbag_INCLUDE_DIRS})
     target_link_libraries(test_walker_analysis walker_sim_fit walker_sim_bag)
-    add_dependencies(test_walker_analysis walker_analysis)
+    add_dependencies(test_walker_analysis walker_analysis walker_analysis_startup_bench)
     target_compile_definitions(test_walker_analysis PRIVATE
       WALKER_ANALYSIS_EXE="$<TARGET_FILE:walker_analysis>"
+      WALKER_ANALYSIS_STARTUP_BENCH_EXE="$<TARGET_FILE:walker_analysis_startup_bench>"
       WALKER_REPO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
   endif()
 endif()

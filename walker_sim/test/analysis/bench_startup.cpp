@@ -4,15 +4,19 @@
 // 2 ms of the bare process.
 //
 //   walker_analysis_startup_bench [--runs N]      (beside walker_analysis: rosrun or make bench)
+//
+// --runs is read as walker_analysis reads an integer: decimal, 1..100000; anything else is one
+// line naming --runs, exit 2. The bench links nothing of the suite (its bare process would load
+// it too), so the few lines of that reading are its own.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -47,17 +51,66 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
+
+constexpr const char* kProgram = "walker_analysis_startup_bench";
+constexpr long kMinRuns = 1, kMaxRuns = 100000;
+
+// --runs N: [+-]digits and nothing else, as walker_analysis reads its integers ("0x10", "1e3",
+// "5x", " 5" and "" are refused), in [kMinRuns, kMaxRuns]; false after one line naming --runs.
+bool parseRuns(const char* text, int* runs) {
+  const std::string t(text);
+  const std::size_t sign = !t.empty() && (t[0] == '+' || t[0] == '-') ? 1 : 0;
+  if (t.size() == sign || t.find_first_not_of("0123456789", sign) != std::string::npos) {
+    std::fprintf(stderr, "%s: --runs: expected a decimal integer (like 50), got '%s'\n", kProgram,
+                 text);
+    return false;
+  }
+  long n = 0;
+  const char* first = t.data() + (t[0] == '+' ? 1 : 0);  // from_chars takes '-' but no '+'
+  const std::from_chars_result r = std::from_chars(first, t.data() + t.size(), n);
+  if (r.ec != std::errc() || n < kMinRuns || n > kMaxRuns) {
+    std::fprintf(stderr, "%s: --runs: %s is out of range [%ld, %ld]\n", kProgram, text, kMinRuns,
+                 kMaxRuns);
+    return false;
+  }
+  *runs = static_cast<int>(n);
+  return true;
+}
 }  // namespace
 
+// Exit status 0 done, 1 a run failed, 2 bad arguments (one line on stderr).
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "--exit") == 0) return 0;
   int runs = 100;
-  if (argc == 3 && std::strcmp(argv[1], "--runs") == 0) runs = std::atoi(argv[2]);
-  if (runs < 1 || runs > 100000 || (argc != 1 && argc != 3)) {
-    std::fprintf(stderr, "usage: walker_analysis_startup_bench [--runs N]   (N in 1..100000)\n");
-    return 2;
+  bool runs_given = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::printf("usage: %s [--runs N]   (N in %ld..%ld, default %d)\n", kProgram, kMinRuns,
+                  kMaxRuns, runs);
+      return 0;
+    }
+    if (std::strcmp(argv[i], "--runs") != 0) {
+      std::fprintf(stderr, "%s: unexpected argument '%s' (usage: %s [--runs N])\n", kProgram,
+                   argv[i], kProgram);
+      return 2;
+    }
+    if (runs_given) {
+      std::fprintf(stderr, "%s: --runs given twice\n", kProgram);
+      return 2;
+    }
+    runs_given = true;
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "%s: --runs needs a value (N in %ld..%ld)\n", kProgram, kMinRuns,
+                   kMaxRuns);
+      return 2;
+    }
+    if (!parseRuns(argv[++i], &runs)) return 2;
   }
   const std::string dir = walker_ros_utils::ownExecutableDirectory();
+  if (dir.empty()) {
+    std::fprintf(stderr, "%s: cannot read /proc/self/exe: where is walker_analysis?\n", kProgram);
+    return 1;
+  }
   const std::string tool = dir + "walker_analysis";
   struct Case {
     const char* label;

@@ -302,12 +302,11 @@ struct ToolRun {
   std::string out, err;
 };
 
-// walker_analysis ARGS, its stdout and stderr.
-ToolRun runTool(const std::string& args) {
+// PROGRAM ARGS (a shell command line), its stdout and stderr.
+ToolRun runProgram(const std::string& program, const std::string& args) {
   TempDir dir;
   const std::string err_path = dir.file("stderr");
-  FILE* pipe =
-      popen((std::string(WALKER_ANALYSIS_EXE) + " " + args + " 2>" + err_path).c_str(), "r");
+  FILE* pipe = popen((program + " " + args + " 2>" + err_path).c_str(), "r");
   ToolRun r;
   if (!pipe) return r;
   char buffer[4096];
@@ -320,6 +319,9 @@ ToolRun runTool(const std::string& args) {
   r.err = text.str();
   return r;
 }
+
+// walker_analysis ARGS.
+ToolRun runTool(const std::string& args) { return runProgram(WALKER_ANALYSIS_EXE, args); }
 
 std::string nestedUrdf(int depth) {
   std::string s = "<robot name=\"w\">";
@@ -685,4 +687,46 @@ TEST(Executable, HandsFitToItsSibling) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_EQ(bad.err.rfind("walker_analysis fit: ", 0), 0u) << bad.err;
 }
+
+#ifdef WALKER_ANALYSIS_STARTUP_BENCH_EXE
+// walker_analysis_startup_bench's --runs: atoi took "x" as 0 (then the usage line) and "5x",
+// "0x10", "1e3" as 5, 0, 1; now it is read as walker_analysis reads an integer, and anything but a
+// decimal integer in 1..100000 is one line naming --runs, exit 2, nothing on stdout.
+TEST(StartupBench, RunsIsADecimalIntegerInItsRange) {
+  const std::string bad_integer =
+      "walker_analysis_startup_bench: --runs: expected a decimal "
+      "integer (like 50), got ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--runs x", bad_integer + "'x'"},
+      {"--runs 5x", bad_integer + "'5x'"},
+      {"--runs 0x10", bad_integer + "'0x10'"},
+      {"--runs 1e3", bad_integer + "'1e3'"},
+      {"--runs 2.5", bad_integer + "'2.5'"},
+      {"--runs ''", bad_integer + "''"},
+      {"--runs ' 5'", bad_integer + "' 5'"},
+      {"--runs 0", "walker_analysis_startup_bench: --runs: 0 is out of range [1, 100000]"},
+      {"--runs -3", "walker_analysis_startup_bench: --runs: -3 is out of range [1, 100000]"},
+      {"--runs 100001",
+       "walker_analysis_startup_bench: --runs: 100001 is out of range [1, 100000]"},
+      {"--runs 99999999999999999999",
+       "walker_analysis_startup_bench: --runs: "
+       "99999999999999999999 is out of range [1, 100000]"},
+      {"--runs", "walker_analysis_startup_bench: --runs needs a value (N in 1..100000)"},
+      {"--runs 2 --runs 3", "walker_analysis_startup_bench: --runs given twice"},
+      {"--run 5",
+       "walker_analysis_startup_bench: unexpected argument '--run' (usage: "
+       "walker_analysis_startup_bench [--runs N])"},
+  };
+  for (const auto& [args, line] : cases) {
+    const ToolRun r = runProgram(WALKER_ANALYSIS_STARTUP_BENCH_EXE, args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.err, line + "\n") << args;
+    EXPECT_EQ(r.out, "") << args;
+  }
+  // A good count is taken as given (each of the five cases run once: a few tens of ms).
+  const ToolRun one = runProgram(WALKER_ANALYSIS_STARTUP_BENCH_EXE, "--runs 1");
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find(", 1 runs each in turn,"), std::string::npos) << one.out;
+}
+#endif
 #endif
