@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -686,6 +687,43 @@ TEST(Executable, HandsFitToItsSibling) {
   const ToolRun bad = runTool("fit --free no-such=0:1 --target period=1.3");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_EQ(bad.err.rfind("walker_analysis fit: ", 0), 0u) << bad.err;
+}
+
+// ... and when the sibling is not there (walker_analysis copied alone, a partial install) or is
+// not a program: one line naming the file and what to do, exit 1, with --json the error object,
+// whatever fit's options (--help too: they are the sibling's). Its other commands still run.
+TEST(Executable, FitWithoutItsSiblingNamesTheMissingProgram) {
+  TempDir dir;
+  const std::string copy = dir.file("walker_analysis");
+  std::filesystem::copy_file(WALKER_ANALYSIS_EXE, copy);
+  std::filesystem::permissions(copy, std::filesystem::perms::owner_all);
+  const std::string fit = dir.file("walker_analysis_fit");
+  const std::string advice =
+      ": walker_analysis fit runs that program, which belongs beside walker_analysis: rebuild "
+      "or reinstall walker_sim";
+  const std::string missing = "cannot run " + fit + " (No such file or directory)" + advice;
+  for (const char* args :
+       {"fit --free hip-damping=0:0.2 --target period=1.3", "fit --help", "fit"}) {
+    const ToolRun r = runProgram(copy, args);
+    EXPECT_EQ(r.exit_code, 1) << args << ": " << r.err;
+    EXPECT_EQ(r.err, "walker_analysis fit: error: " + missing + "\n") << args;
+    EXPECT_EQ(r.out, "") << args;
+  }
+  const ToolRun json = runProgram(copy, "fit --free hip-damping=0:0.2 --json");
+  EXPECT_EQ(json.exit_code, 1) << json.err;
+  const Value v = parseJson(json.out);
+  EXPECT_EQ(v["error"].asString(), missing);
+  EXPECT_EQ(v["exit_code"].asNumber(), 1);
+  EXPECT_EQ(v["command"].asString(), "fit");
+  // A file of that name that is no program (root too needs an execute bit).
+  std::ofstream(fit) << "not a program\n";
+  const ToolRun not_a_program = runProgram(copy, "fit --help");
+  EXPECT_EQ(not_a_program.exit_code, 1);
+  EXPECT_EQ(not_a_program.err, "walker_analysis fit: error: cannot run " + fit +
+                                   " (Permission denied)" + advice + "\n");
+  const ToolRun help = runProgram(copy, "--help");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_NE(help.out.find("limit-cycle"), std::string::npos) << help.out;
 }
 
 #ifdef WALKER_ANALYSIS_STARTUP_BENCH_EXE
