@@ -139,6 +139,19 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "timeout --signal=TERM --kill-after=30 480 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_record_paths.py --gtest_output=xml:${_xml}"
     DEPENDENCIES walker_record walker_sim_node)
 
+  # conventions_match: the joint names, event names and failure set of the C++ code (what
+  # walker_test_conventions_dump prints) are walker_msgs.conventions' (Python unittest, no master).
+  add_executable(walker_test_conventions_dump test/ros/conventions_dump.cpp)
+  target_include_directories(walker_test_conventions_dump PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(walker_test_conventions_dump walker_sim_core)
+  add_dependencies(walker_test_conventions_dump ${catkin_EXPORTED_TARGETS})
+  set_target_properties(walker_test_conventions_dump PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  add_dependencies(tests walker_test_conventions_dump)
+  set(_xml "${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-conventions_match.xml")
+  catkin_run_tests_target(rosunit conventions_match rosunit-conventions_match.xml
+    COMMAND "timeout --signal=TERM --kill-after=30 120 ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/test_conventions_match.py --dump=${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/walker_test_conventions_dump --gtest_output=xml:${_xml}"
+    DEPENDENCIES walker_test_conventions_dump)
+
   # bad_model and master_restart, which start the hardware launch too, are walker_launch's tests.
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
   # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s),

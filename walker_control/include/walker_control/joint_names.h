@@ -1,5 +1,6 @@
 // The walker's joints as the URDF names them and /joint_states carries them, in the suite's order
-// (docs/conventions.md): the one C++ source of these names (Python: walker_msgs.conventions).
+// (docs/conventions.md): the one C++ source of these names (Python: walker_msgs.conventions;
+// walker_sim's test conventions_match fails when the two differ).
 #pragma once
 
 #include <array>

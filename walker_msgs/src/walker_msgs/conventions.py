@@ -11,7 +11,8 @@ list that scripts and tests import instead of writing their own.
 
 Every set is written in terms of walker_msgs/GaitEvent's constants; test/test_conventions.py fails
 when GaitEvent.msg gains a constant that is not named and classified here (the C++ side:
-walker_sim/ros/gait_event.h static_asserts the core's EventType against the same constants).
+walker_sim/ros/gait_event.h static_asserts the core's EventType against the same constants), and
+walker_sim's test/ros/test_conventions_match.py when these lists differ from the C++ ones.
 """
 
 from walker_msgs.msg import GaitEvent as _E

@@ -1,7 +1,8 @@
 // The walker's event types: the core's mirror of walker_msgs/GaitEvent's constants (the one
 // source; walker_sim/ros/gait_event.h static_asserts that every value here equals its constant),
 // and which of them are failures: the walker stops until reset. Python has the same sets,
-// defined on GaitEvent's constants, in walker_msgs.conventions.
+// defined on GaitEvent's constants, in walker_msgs.conventions (test/ros/test_conventions_match.py
+// fails when the two differ).
 #pragma once
 
 namespace walker_sim {

@@ -28,7 +28,8 @@ static_assert(same(EventType::kSwingKneeReload, M::SWING_KNEE_RELOAD), "EventTyp
 static_assert(same(EventType::kIntegrationFailed, M::INTEGRATION_FAILED), "EventType != GaitEvent");
 // GaitEvent's last constant is the core's last type (a constant added to GaitEvent.msg after
 // INTEGRATION_FAILED is not caught here: walker_msgs' Python test, test_conventions.py, names
-// every constant the message has).
+// every constant the message has, and walker_sim's test_conventions_match.py holds the core's
+// types, names and failures to those Python lists).
 static_assert(kEventTypeCount == M::INTEGRATION_FAILED + 1, "EventType != GaitEvent");
 }  // namespace gait_event_check
 
