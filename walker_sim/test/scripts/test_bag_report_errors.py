@@ -16,26 +16,24 @@ import importlib.machinery
 import io
 import json
 import os
-import shutil
 import struct
 import subprocess
 import sys
-import tempfile
 import types
-import unittest
 
 import rosbag
 import rospy
 import rosunit
+import bag_report_support
+from bag_report_support import REPORT, BagReportTestCase, run_report, write_bag
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from walker_msgs.conventions import JOINT_NAMES
 from walker_msgs.msg import HipTorque
 
 PKG = 'walker_sim'
-HERE = os.path.dirname(os.path.abspath(__file__))
-# WALKER_BAG_REPORT: another copy of the script to test (e.g. an older one, to see these fail).
-REPORT = os.environ.get('WALKER_BAG_REPORT', os.path.join(HERE, '..', '..', 'scripts', 'walker_bag_report'))
+# REPORT: the script under test (WALKER_BAG_REPORT: another copy, e.g. an older one, to see these
+# fail; bag_report_support.py).
 PYTHON = '/usr/bin/python3'
 # Runs argv[1:] with its output discarded and prints its peak resident memory (KiB).
 PEAK_RSS = r'''
@@ -52,22 +50,8 @@ PNGS = ('joint_angles.png', 'theta3_phase_plane.png', 'hip_torque.png', 'stick_f
 
 
 def joint_state(i, positions=3, frame_id=''):
-    m = JointState()
-    m.header.seq = i
-    m.header.stamp = rospy.Time(1, i * 1000000)
-    m.header.frame_id = frame_id
-    m.name = list(JOINT_NAMES)
-    m.position = [0.1 * i, 0.2, -0.3][:positions]
-    m.velocity = [1.0, 0.0, -1.0]
-    m.effort = [0.5, 0.0, 0.0]
-    return m
-
-
-def write_bag(path, messages):
-    """messages: (topic, message) pairs, 1 ms apart from t = 1 s."""
-    with rosbag.Bag(path, 'w') as bag:
-        for k, (topic, msg) in enumerate(messages):
-            bag.write(topic, msg, rospy.Time(1, k * 1000000))
+    return bag_report_support.joint_state(i, [0.1 * i, 0.2, -0.3][:positions], [1.0, 0.0, -1.0],
+                                          [0.5, 0.0, 0.0], frame_id)
 
 
 def good_messages(n=2000, frame_id=lambda i: ''):
@@ -80,25 +64,17 @@ def good_messages(n=2000, frame_id=lambda i: ''):
     return out
 
 
-class BagReportErrors(unittest.TestCase):
+class BagReportErrors(BagReportTestCase):
+    TEMP_PREFIX = 'walker_bag_report_test_'
+
     @classmethod
     def setUpClass(cls):
-        cls.dir = tempfile.mkdtemp(prefix='walker_bag_report_test_')
+        super().setUpClass()
         cls.good = os.path.join(cls.dir, 'good.bag')
         write_bag(cls.good, good_messages())
 
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.dir, ignore_errors=True)
-
-    def path(self, name):
-        return os.path.join(self.dir, name)
-
     def run_report(self, *args, timeout=120):
-        p = subprocess.run([REPORT] + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           universal_newlines=True, timeout=timeout)
-        print('$ walker_bag_report %s -> %d\n%s%s' % (' '.join(args), p.returncode, p.stderr, p.stdout[:400]))
-        return p
+        return run_report(args, timeout=timeout)
 
     def assert_fails(self, bag, *words, out_args=None, file=None):
         """The report on bag fails as one line naming file (default: bag) and each of words, both

@@ -9,24 +9,11 @@ failure "type 11" and did not list it as a fall)."""
 
 import json
 import os
-import shutil
-import subprocess
-import tempfile
-import unittest
 
-import rosbag
-import rospy
 import rosunit
-from sensor_msgs.msg import JointState
+from bag_report_support import BagReportTestCase, joint_state, run_report, stamp, write_bag
 from walker_msgs import conventions
 from walker_msgs.msg import GaitEvent
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPORT = os.environ.get('WALKER_BAG_REPORT', os.path.join(HERE, '..', '..', 'scripts', 'walker_bag_report'))
-
-
-def stamp(ms):
-    return rospy.Time(1, ms * 1000000)
 
 
 def event(ms, event_type, description):
@@ -38,35 +25,31 @@ def event(ms, event_type, description):
     return e
 
 
-class BagReportEvents(unittest.TestCase):
+class BagReportEvents(BagReportTestCase):
+    TEMP_PREFIX = 'walker_bag_report_events_'
+
     @classmethod
     def setUpClass(cls):
-        cls.dir = tempfile.mkdtemp(prefix='walker_bag_report_events_')
+        super().setUpClass()
         cls.bag = os.path.join(cls.dir, 'events.bag')
         # One event of each type, 10 ms apart after two heel strikes, in the order of the values.
         cls.constants = sorted(conventions.gait_event_constants().items(), key=lambda kv: kv[1])
         events = [(100, GaitEvent.HEEL_STRIKE, 'heel strike 0'), (500, GaitEvent.HEEL_STRIKE, 'heel strike 1')]
         events += [(600 + 10 * k, value, 'a %s here' % name) for k, (name, value) in enumerate(cls.constants)]
         cls.events = events
-        with rosbag.Bag(cls.bag, 'w') as bag:
-            for i in range(1000):
-                j = JointState(name=list(conventions.JOINT_NAMES), position=[0.1, 0.0, 0.2],
-                               velocity=[0.0, 0.0, 0.0], effort=[0.5, 0.0, 0.0])
-                j.header.seq = i
-                j.header.stamp = stamp(i)
-                bag.write('/joint_states', j, stamp(i))
-                for ms, event_type, description in events:
-                    if ms == i:
-                        bag.write('/walker/gait_event', event(ms, event_type, description), stamp(i))
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.dir, ignore_errors=True)
+        # 1 s of /joint_states at 1 kHz, each event after the joint state of its millisecond.
+        messages, times = [], []
+        for i in range(1000):
+            messages.append(('/joint_states', joint_state(i, [0.1, 0.0, 0.2], [0.0, 0.0, 0.0], [0.5, 0.0, 0.0])))
+            times.append(stamp(i))
+            for ms, event_type, description in events:
+                if ms == i:
+                    messages.append(('/walker/gait_event', event(ms, event_type, description)))
+                    times.append(stamp(i))
+        write_bag(cls.bag, messages, times)
 
     def run_report(self, *args):
-        p = subprocess.run([REPORT, self.bag, '--no-plots', '--skip-steps', '0'] + list(args),
-                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
-        print('$ walker_bag_report %s -> %d\n%s%s' % (' '.join(args), p.returncode, p.stderr, p.stdout))
+        p = run_report([self.bag, '--no-plots', '--skip-steps', '0'] + list(args), shown=None)
         self.assertEqual(p.returncode, 0, p.stderr)
         return p.stdout
 
