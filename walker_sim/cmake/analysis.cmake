@@ -18,6 +18,7 @@ add_library(walker_sim_analysis
   src/analysis/gait_statistics.cpp
   src/analysis/cli.cpp
   src/analysis/commands.cpp
+  src/analysis/commands/model.cpp
   src/analysis/commands/options.cpp
   src/analysis/commands/report_values.cpp
   src/analysis/commands/swing_linear.cpp

@@ -155,11 +155,13 @@ if(CATKIN_ENABLE_TESTING)
   # bad_model and master_restart, which start the hardware launch too, are walker_launch's tests.
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
   # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s),
-  # bag_report_events (every GaitEvent type named, every failure a fall; ~2 s; the two share
-  # test/scripts/bag_report_support.py: the script's run, the bags they write),
+  # bag_report_events (every GaitEvent type named, every failure a fall; ~2 s),
+  # bag_report_geometry (the stick figure's link lengths from `walker_analysis model`; ~5 s; the
+  # three share test/scripts/bag_report_support.py: the script's run, the bags they write),
   # demo_environment (walker_demo refusing IPv6 addresses; ~1 s), network_namespace_skips
   # (walker_ros_utils' walker_firewall and demo_netns where `ip netns add` is refused; ~3 s).
-  foreach(_test bag_report_errors:360 bag_report_events:120 demo_environment:120 network_namespace_skips:120)
+  foreach(_test bag_report_errors:360 bag_report_events:120 bag_report_geometry:120 demo_environment:120
+      network_namespace_skips:120)
     string(REPLACE ":" ";" _test "${_test}")
     list(GET _test 0 _name)
     list(GET _test 1 _limit)

@@ -36,6 +36,10 @@ Report fitHook(const OptionParser& p) { return fitHandlers().run(p); }
 const std::vector<Command>& table() {
   using namespace command;
   static const std::vector<Command> t = {
+      {{"model",
+        "the model block only (link lengths, joint parameters, k) of the model options: no gait"},
+       modelOptions,
+       model},
       {{"swing-linear",
         "Section 2's linear analysis: critical gains, frequencies, undamped range, modal ratio"},
        swingLinearOptions,

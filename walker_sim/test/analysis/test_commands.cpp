@@ -83,6 +83,27 @@ TEST(Commands, TheModelBlockShowsBothLegsLinkLengths) {
   EXPECT_DOUBLE_EQ(u["outer_shank_length_m"].asNumber(), 0.3);
 }
 
+// `model`: the model block alone, the same block limit-cycle reports for the same options, and no
+// gait (no key of a limit cycle); a bad model option is refused as in any command.
+TEST(Commands, ModelPrintsTheModelBlockAlone) {
+  const std::vector<std::string> options = {
+      "--model", "robot", "--hip-damping", "0.05", "--outer-knee-offset-deg", "1.5", "--k", "4"};
+  const Value v = runJson("model", options);
+  ASSERT_TRUE(v.isObject());
+  ASSERT_EQ(v.asObject().size(), 1u) << toJson(v, 2);
+  EXPECT_EQ(v.asObject()[0].first, "model");
+  EXPECT_EQ(toJson(v["model"], 2), toJson(runJson("limit-cycle", options)["model"], 2));
+  EXPECT_DOUBLE_EQ(v["model"]["k"].asNumber(), 4.0);
+  EXPECT_DOUBLE_EQ(v["model"]["outer_knee_offset_deg"].asNumber(), 1.5);
+  EXPECT_DOUBLE_EQ(v["model"]["inner_thigh_length_m"].asNumber(), 0.4);
+  const Value u = runJson("model", {"--leg-length", "1.2", "--shank-length-ratio", "0.25"});
+  EXPECT_DOUBLE_EQ(u["model"]["outer_thigh_length_m"].asNumber(), 0.9);
+  EXPECT_DOUBLE_EQ(u["model"]["inner_shank_length_m"].asNumber(), 0.3);
+  EXPECT_THROW(runCommand("model", {"--restitution", "1.5"}), std::invalid_argument);
+  EXPECT_THROW(runCommand("model", {"--urdf", "/nonexistent.urdf"}), std::invalid_argument);
+  EXPECT_THROW(runCommand("model", {"--method", "fd"}), UsageError);  // limit-cycle's, not its
+}
+
 TEST(Commands, SwingSimJson) {
   const Value v = runJson("swing-sim", {"--case", "fig4"});
   EXPECT_GT(v["fig4"]["knee_strikes"].asNumber(), 4);
@@ -552,6 +573,27 @@ TEST(Commands, NumbersAreDecimalOnly) {
   EXPECT_THROW(parseShard("0x1/4"), std::invalid_argument);
   EXPECT_THROW(parseShard(" 1/4"), std::invalid_argument);
   EXPECT_THROW(parseShard("1/+4x"), std::invalid_argument);
+}
+
+// `walker_analysis model` as walker_bag_report runs it: --urdf FILE --json, one object, exit 0;
+// a URDF it refuses: exit 2, one line naming the file, the error object.
+TEST(Executable, ModelReadsAUrdfAndPrintsItsBlock) {
+  const std::string urdf = findDescriptionUrdf("walker.urdf");
+  ASSERT_FALSE(urdf.empty());
+  ToolRun r = runTool("model --urdf " + urdf + " --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const Value v = parseJson(r.out);
+  EXPECT_NEAR(v["model"]["inner_knee_offset_deg"].asNumber(), 2.0, 1e-8);
+  EXPECT_DOUBLE_EQ(v["model"]["outer_shank_length_m"].asNumber(), 0.4);
+  r = runTool("model --urdf /nonexistent.urdf --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "walker_analysis model: --urdf /nonexistent.urdf: No such file or directory\n");
+  EXPECT_EQ(parseJson(r.out)["command"].asString(), "model");
+  r = runTool("model");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("outer_thigh_length_m"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("period_s"), std::string::npos) << r.out;
 }
 
 // --json: one JSON object on stdout whatever fails (the old tool printed nothing there).

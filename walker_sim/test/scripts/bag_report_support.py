@@ -43,11 +43,11 @@ def write_bag(path, messages, times=None):
             bag.write(topic, msg, stamp(k) if times is None else times[k])
 
 
-def run_report(args, timeout=120, shown=400):
-    """walker_bag_report ARGS, its output captured (printed, stdout's first `shown` characters:
-    all of it for None); the CompletedProcess."""
+def run_report(args, timeout=120, shown=400, env=None):
+    """walker_bag_report ARGS (in env: default this process's), its output captured (printed,
+    stdout's first `shown` characters: all of it for None); the CompletedProcess."""
     p = subprocess.run([REPORT] + list(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                       universal_newlines=True, timeout=timeout)
+                       universal_newlines=True, timeout=timeout, env=env)
     print('$ walker_bag_report %s -> %d\n%s%s' % (' '.join(args), p.returncode, p.stderr, p.stdout[:shown]))
     return p
 

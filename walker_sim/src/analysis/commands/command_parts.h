@@ -92,6 +92,8 @@ void sampleOneStep(GaitSystem& system, const LimitCycle& c, double period,
                    const std::function<void(const HybridState&, const SampleExtras&)>& sample);
 
 // The subcommands, one file each.
+void modelOptions(OptionParser& p);
+Report model(const OptionParser& p);
 void swingLinearOptions(OptionParser& p);
 Report swingLinear(const OptionParser& p);
 void swingSimOptions(OptionParser& p);
