@@ -2,13 +2,14 @@
 <package format="3">
   <name>walker_launch</name>
   <version>0.1.0</version>
-  <description>The walker suite's top: hardware.launch (walker_driver's hardware launch, under the name users start), and the system tests that start several packages' launch files (a model:= that is not a walker model in every launch file that takes it; the nodes registering again after a master restart, in simulation and on the emulated hardware). No package depends on this one.</description>
+  <description>The walker suite's top: hardware.launch (walker_driver's hardware launch, or with emulated:=true walker_emulator's, under the name users start), and the system tests that start several packages' launch files (a model:= that is not a walker model in every launch file that takes it; the nodes registering again after a master restart, in simulation and on the emulated hardware). No package depends on this one.</description>
   <maintainer email="walker@example.org">walker developers</maintainer>
   <license>BSD</license>
 
   <buildtool_depend>catkin</buildtool_depend>
 
   <exec_depend>walker_driver</exec_depend>
+  <exec_depend>walker_emulator</exec_depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>

@@ -5,8 +5,10 @@
 
 Edges: every dependency one of the workspace's packages declares on another (build, buildtool,
 build_export, exec and test depends): a cycle through any of them, at build, run or test time,
-is an error. Every *.launch file outside a test/ directory must be under a directory that its
-package's CMake files give to roslaunch_add_file_check (or be given by name). Prints each
+is an error. Some packages must not reach others at all (NOT_REACHING: walker_driver, which runs
+on the robot, depends on no simulator: no walker_sim, walker_emulator or walker_analysis by any
+path of those edges). Every *.launch file outside a test/ directory must be under a directory that
+its package's CMake files give to roslaunch_add_file_check (or be given by name). Prints each
 problem on a line of its own and exits 1 if there is one."""
 import os
 import re
@@ -15,6 +17,10 @@ import sys
 from catkin_pkg.packages import find_packages
 
 DEPENDS = ('build_depends', 'buildtool_depends', 'build_export_depends', 'exec_depends', 'test_depends')
+# package -> the packages it must not depend on, directly or through others (issue 17).
+NOT_REACHING = {
+    'walker_driver': ('walker_sim', 'walker_emulator', 'walker_analysis'),
+}
 
 
 def dependency_graph(packages):
@@ -57,6 +63,32 @@ def find_cycle(graph):
     return None
 
 
+def forbidden_paths(graph):
+    """One line per package of NOT_REACHING that reaches a package it must not: the path."""
+    problems = []
+    for name, forbidden in sorted(NOT_REACHING.items()):
+        if name not in graph:
+            continue
+        came_from = {name: None}
+        queue = [name]
+        while queue:  # breadth first: the shortest path to each package
+            here = queue.pop(0)
+            for dep in sorted(graph[here]):
+                if dep not in came_from:
+                    came_from[dep] = here
+                    queue.append(dep)
+        for target in forbidden:
+            if target not in came_from:
+                continue
+            path = [target]
+            while came_from[path[-1]] is not None:
+                path.append(came_from[path[-1]])
+            path.reverse()
+            steps = ['%s -(%s)-> %s' % (a, '/'.join(graph[a][b]), b) for a, b in zip(path, path[1:])]
+            problems.append('%s must not depend on %s: %s' % (name, target, ', '.join(steps)))
+    return problems
+
+
 def unchecked_launch_files(root, packages):
     problems = []
     for rel, pkg in sorted(packages.items()):
@@ -90,12 +122,14 @@ def main(argv):
     if cycle:
         steps = ['%s -(%s)-> %s' % (a, '/'.join(graph[a][b]), b) for a, b in zip(cycle, cycle[1:])]
         problems.append('dependency cycle: ' + ', '.join(steps))
+    problems += forbidden_paths(graph)
     problems += unchecked_launch_files(root, packages)
     for p in problems:
         print(p)
     if not problems:
-        print('%d packages, no dependency cycle (build, buildtool, build_export, exec, test); every launch '
-              'file roslaunch-checked' % len(packages))
+        print('%d packages, no dependency cycle (build, buildtool, build_export, exec, test); %s; every '
+              'launch file roslaunch-checked' % (len(packages), '; '.join(
+                  '%s reaches none of %s' % (n, ', '.join(f)) for n, f in sorted(NOT_REACHING.items()))))
     return 1 if problems else 0
 
 

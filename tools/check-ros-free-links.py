@@ -19,10 +19,18 @@ For each library of LIBRARIES (a Makefile-generated catkin build tree):
      its package variable by design, and only its libraries' parts 1 and 2 are checked.
 Forbidden: roscpp, nodelet, rosbag, tf2 (their lib*.so, e.g. libroscpp_serialization,
 librosbag_storage, libtf2_ros), and for the simulation's core, URDF, closed-loop and gait
-libraries and the analysis library (walker_analysis without `fit`) Ceres too; walker_sim_fit
-(the fit, Ceres) is held to no ROS. The simulation nodelet (a ROS library) is held to no Ceres,
-no walker_sim_analysis and no walker_sim_fit. Prints one line per problem, naming the library, where it was found and the
-offending dependency, and exits 1 if there is one."""
+libraries, the analysis library (walker_analysis without `fit`) and the emulated robot
+(walker_emulator_robot) Ceres too; walker_sim_fit (the fit, Ceres) is held to no ROS; the emulated
+device (walker_emulator_device, the firmware's side of the protocol) to no ROS, no Ceres and no
+walker_sim. The simulation nodelet (a ROS library) is held to no Ceres, no walker_sim_analysis and
+no walker_sim_fit.
+
+Then, for each binary of LOADED (the driver node, the simulation nodelet), every shared library
+the loader maps for it (ldd: the indirect ones too) against its forbidden names: the driver node
+needs no simulator (no libwalker_sim*, nothing of walker_emulator or walker_analysis) and no
+Ceres (nor glog, SuiteSparse, BLAS, which Ceres brings); the simulation nodelet no Ceres either.
+Prints one line per problem, naming the library, where it was found and the offending
+dependency, and exits 1 if there is one."""
 import os
 import re
 import subprocess
@@ -44,6 +52,17 @@ LIBRARIES = {
     'walker_message_bounds': ('walker_ros_utils', ROS),
     # The simulator plugin: ROS, but no Ceres and not the analysis (issue 17).
     'walker_sim_nodelet': ('walker_sim', ('ceres', 'walker_sim_analysis', 'walker_sim_fit')),
+    # The emulated robot (issue 17): the device on the protocol alone, the robot on walker_sim's
+    # core.
+    'walker_emulator_device': ('walker_emulator', NO_ROS_NO_CERES + ('walker_sim',)),
+    'walker_emulator_robot': ('walker_emulator', NO_ROS_NO_CERES),
+}
+CERES = ('ceres', 'glog', 'cholmod', 'suitesparse', 'blas', 'cblas')
+# binary (relative to <build>/devel/lib) -> forbidden library name prefixes anywhere in its ldd
+LOADED = {
+    # The robot's PC runs the driver: no simulator, no Ceres (issue 17).
+    'walker_driver/walker_driver_node': ('walker_sim', 'walker_emulator', 'walker_analysis') + CERES,
+    'libwalker_sim_nodelet.so': CERES,
 }
 
 
@@ -63,6 +82,13 @@ def needed(path):
     out = subprocess.run(['readelf', '-d', path], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                          universal_newlines=True, check=True).stdout
     return re.findall(r'\(NEEDED\)\s+Shared library: \[([^\]]+)\]', out)
+
+
+def loaded(path):
+    """Every shared library ldd lists for path (the file names before ' => ')."""
+    out = subprocess.run(['ldd', path], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         universal_newlines=True, check=True).stdout
+    return [line.split()[0] for line in out.splitlines() if line.strip()]
 
 
 def link_line_libraries(link_txt):
@@ -132,6 +158,19 @@ def main(argv):
                             % (lib, dep, os.path.relpath(link_txt, build_dir)))
         checked += 1
 
+    for binary, forbidden in sorted(LOADED.items()):
+        path = os.path.join(build_dir, 'devel', 'lib', binary)
+        if not os.path.exists(path):
+            problems.append('%s: %s not built' % (binary, path))
+            continue
+        libs = loaded(path)
+        found = offending(libs, forbidden)
+        for dep in found:
+            problems.append('%s: loads %s (ldd: %d shared libraries)' % (binary, dep, len(libs)))
+        if not found:
+            print('%s: %d shared libraries (ldd), none of %s' % (binary, len(libs), ', '.join(forbidden)))
+        checked += 1
+
     packages = sorted({p for p, _ in LIBRARIES.values()})
     try:
         exported = exported_libraries(build_dir, packages)
@@ -154,7 +193,7 @@ def main(argv):
                             % (', '.join(own), package, dep, package, package))
     for p in problems:
         print(p)
-    print('%d libraries checked, %d problems' % (checked, len(problems)))
+    print('%d libraries and binaries checked, %d problems' % (checked, len(problems)))
     return 1 if problems else 0
 
 

@@ -7,7 +7,9 @@
 #                   dependency cycle, every launch file roslaunch-checked), hostname_check
 #                   (a rostest under an unresolvable hostname: tools/hostname-check.sh),
 #                   ros_free_links (the ROS-free libraries' binaries, link lines and exported
-#                   config carry no roscpp, nodelet, rosbag, tf2; tools/check-ros-free-links.py),
+#                   config carry no roscpp, nodelet, rosbag, tf2; the driver node loads no
+#                   simulator and no Ceres, the simulation nodelet no Ceres (ldd);
+#                   tools/check-ros-free-links.py),
 #                   install_test (make install into a temporary prefix, then the install space
 #                   alone: tools/install-test.sh)
 #   <package>/      the packages' catkin tests (gtest, rosunit, roslaunch-check, rostest)
@@ -88,7 +90,8 @@ echo "== package_graph"
 
 echo "== ros_free_links"
 # The ROS-free libraries link no ROS (readelf -d, their link lines, the exported config); the
-# simulation nodelet no Ceres. Needs every package.
+# simulation nodelet no Ceres; the driver node loads no simulator and no Ceres (ldd). Needs every
+# package.
 if [[ ${#skip_packages[@]} -eq 0 ]]; then
   "${junit[@]}" "$checks/ros_free_links.xml" walker_checks ros_free_links -- \
     /usr/bin/python3 tools/check-ros-free-links.py "$build_dir"

@@ -27,9 +27,9 @@ find_package(catkin REQUIRED COMPONENTS
   walker_msgs
   walker_ros_utils
 )
-# walker_sim (the simulator's core and its message library) on its own, so that catkin_LIBRARIES
-# (the driver node's) does not carry it: only the emulator and the tools that run the core link it.
-find_package(walker_sim REQUIRED)
+# No simulator: the emulated robot, its device and what runs the driver against it (the
+# hardware-in-the-loop rostests, the latency benchmark) are walker_emulator's, which depends on
+# this package (test/test_node_links.cpp holds the driver node to no walker_sim and no Ceres).
 find_package(benchmark QUIET)
 find_package(Threads REQUIRED)
 
@@ -63,10 +63,9 @@ else()
   message(STATUS "${PROJECT_NAME}: Google Benchmark not found, ${PROJECT_NAME}_protocol_bench not built")
 endif()
 
-# walker_driver_core: the host's safety state machine and conversions (DriverCore), the device
-# side of the protocol (DeviceLogic: the emulator's firmware), the serial port and the pty.
+# walker_driver_core: the host's safety state machine and conversions (DriverCore), the serial
+# port, the pty and the I/O loop's link (SerialLink: the driver's, and walker_emulator's device end).
 add_library(${PROJECT_NAME}_core
-  src/device_logic.cpp
   src/driver_config.cpp
   src/driver_core.cpp
   src/driver_diagnostics.cpp
@@ -85,49 +84,20 @@ target_include_directories(${PROJECT_NAME}_core PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core ${PROJECT_NAME}_protocol ${WALKER_CONTROL_LAW_LIBRARY})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 
-# walker_driver_emulation: the robot behind the emulated device (walker_sim's core + encoders).
-add_library(${PROJECT_NAME}_emulation src/emulated_robot.cpp)
-target_include_directories(${PROJECT_NAME}_emulation PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_emulation ${PROJECT_NAME}_core ${walker_sim_LIBRARIES})
-target_compile_options(${PROJECT_NAME}_emulation PRIVATE -Wall -Wextra -Wshadow)
-
-# The nodes: thin roscpp wrappers.
+# The node: a thin roscpp wrapper.
 add_executable(${PROJECT_NAME}_node src/ros/driver_diagnostics.cpp src/ros/driver_io.cpp
   src/ros/driver_node.cpp src/ros/driver_options.cpp)
 target_include_directories(${PROJECT_NAME}_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${catkin_LIBRARIES} Threads::Threads)
 target_compile_options(${PROJECT_NAME}_node PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
-
-add_executable(walker_emulator src/ros/emulator_node.cpp src/ros/emulator_options.cpp)
-target_include_directories(walker_emulator PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
-target_link_libraries(walker_emulator ${PROJECT_NAME}_emulation ${walker_sim_LIBRARIES} ${catkin_LIBRARIES} Threads::Threads)
-target_compile_options(walker_emulator PRIVATE -Wall -Wextra)
-add_dependencies(walker_emulator ${catkin_EXPORTED_TARGETS})
 # ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed binaries name
 # no path of the machine that built them (tools/install-test.sh checks).
-foreach(_target ${PROJECT_NAME}_node walker_emulator)
-  target_compile_options(${_target} PRIVATE
-    -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
-    -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
-endforeach()
+target_compile_options(${PROJECT_NAME}_node PRIVATE
+  -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
+  -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
 
-# Section 5 on the core alone (no ROS): does the robot walk at k = 7 on 0.8 deg with the 0.94
-# heel-strike factor and the eq.-(10) estimate, and from which starts.
-add_executable(walker_section5_core tools/section5_core.cpp)
-target_include_directories(walker_section5_core PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
-target_link_libraries(walker_section5_core ${walker_sim_LIBRARIES})
-
-# The latency and CPU figures at 1 kHz over a pty (a master of its own, the driver node, a fake
-# device and a controller stand-in): `make bench` runs it.
-add_executable(${PROJECT_NAME}_latency_bench bench/driver_latency_bench.cpp)
-target_include_directories(${PROJECT_NAME}_latency_bench PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_latency_bench ${PROJECT_NAME}_core ${catkin_LIBRARIES}
-  Threads::Threads)
-add_dependencies(${PROJECT_NAME}_latency_bench ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_node)
-
-install(TARGETS ${PROJECT_NAME}_latency_bench ${PROJECT_NAME}_node walker_emulator
-  walker_section5_core
+install(TARGETS ${PROJECT_NAME}_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(PROGRAMS scripts/rt_exec
@@ -137,7 +107,7 @@ install(DIRECTORY config launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_emulation ${PROJECT_NAME}_protocol
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_protocol
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -178,50 +148,28 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(${PROJECT_NAME}_state_machine_test PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_state_machine_test ${PROJECT_NAME}_core)
 
-  # The device side (the emulator's firmware), the pty and the serial port.
-  catkin_add_gtest(${PROJECT_NAME}_device_test test/gtest_main.cpp test/test_device_logic.cpp
+  # The serial port (termios, raw) on a pty and SerialLink (the I/O loop's waiting, reading and
+  # reopening) over pseudo-terminals and a socketpair.
+  catkin_add_gtest(${PROJECT_NAME}_serial_link_test test/gtest_main.cpp test/test_serial_link.cpp
     test/test_serial_pty.cpp)
-  target_link_libraries(${PROJECT_NAME}_device_test ${PROJECT_NAME}_core)
-
-  # SerialLink (the I/O loop's waiting, reading and reopening) over pseudo-terminals and a socketpair.
-  catkin_add_gtest(${PROJECT_NAME}_serial_link_test test/gtest_main.cpp test/test_serial_link.cpp)
   target_link_libraries(${PROJECT_NAME}_serial_link_test ${PROJECT_NAME}_core Threads::Threads)
 
-  # Driver core + device + emulated robot in one process, no ROS: the whole chain.
-  catkin_add_gtest(${PROJECT_NAME}_emulation_test test/gtest_main.cpp test/test_emulation_chain.cpp)
-  target_include_directories(${PROJECT_NAME}_emulation_test PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS})
-  target_link_libraries(${PROJECT_NAME}_emulation_test ${PROJECT_NAME}_emulation)
-  add_dependencies(${PROJECT_NAME}_emulation_test walker_section5_core)  # run by its test
-  target_compile_definitions(${PROJECT_NAME}_emulation_test PRIVATE
-    WALKER_URDF_DIR="${PROJECT_SOURCE_DIR}/../walker_description/urdf")
-
-  # The nodes' parameter tables against config/*.yaml and README.md (no ROS).
+  # The node's parameter table against config/driver.yaml and README.md (no ROS).
   catkin_add_gtest(${PROJECT_NAME}_param_tables_test test/gtest_main.cpp test/test_param_tables.cpp)
-  target_include_directories(${PROJECT_NAME}_param_tables_test PRIVATE ${catkin_INCLUDE_DIRS}
-    ${walker_sim_INCLUDE_DIRS})
+  target_include_directories(${PROJECT_NAME}_param_tables_test PRIVATE ${catkin_INCLUDE_DIRS})
   target_compile_definitions(${PROJECT_NAME}_param_tables_test PRIVATE
     WALKER_DRIVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # The emulator's table holds the model registry's rows (walker_sim_closed_loop).
-  target_link_libraries(${PROJECT_NAME}_param_tables_test ${walker_sim_LIBRARIES})
+
+  # The driver node links no simulator: no walker_sim library, no Ceres (ldd of the binary).
+  catkin_add_gtest(${PROJECT_NAME}_node_links_test test/gtest_main.cpp test/test_node_links.cpp)
+  add_dependencies(${PROJECT_NAME}_node_links_test ${PROJECT_NAME}_node)
+  target_compile_definitions(${PROJECT_NAME}_node_links_test PRIVATE
+    WALKER_DRIVER_NODE_EXE="$<TARGET_FILE:${PROJECT_NAME}_node>")
 
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
-
-  # Hardware in the loop: emulator + driver + the unchanged controller (rostest, one .test per
-  # behaviour, each with its time limit).
-  find_package(rostest REQUIRED)
-  add_executable(${PROJECT_NAME}_hil_test test/hil/hil_test.cpp test/hil/hil_test_commands.cpp)
-  target_include_directories(${PROJECT_NAME}_hil_test PRIVATE ${catkin_INCLUDE_DIRS} ${walker_sim_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
-  # (walker_sim_closed_loop: the emulator's parameter table holds the model registry's rows.)
-  target_link_libraries(${PROJECT_NAME}_hil_test ${catkin_LIBRARIES} ${GTEST_LIBRARIES} Threads::Threads
-    ${walker_sim_LIBRARIES})
-  add_dependencies(${PROJECT_NAME}_hil_test ${catkin_EXPORTED_TARGETS})
-  add_dependencies(tests ${PROJECT_NAME}_hil_test)
-  foreach(t hil_walk hil_corrupt_bytes hil_disconnect hil_services
-      hil_bad_parameters hil_controller_killed hil_section5 hil_section5_k7 hil_identified_k7
-      hil_hostile_stamp hil_second_publisher hil_estop_release hil_encoder_fault)
-    add_rostest(test/hil/${t}.test DEPENDENCIES ${PROJECT_NAME}_node walker_emulator ${PROJECT_NAME}_hil_test)
-  endforeach()
+  # (The hardware-in-the-loop rostests run this package's node against the emulated robot:
+  # walker_emulator's test/hil/.)
 
   # libFuzzer target for the decoder. It needs clang (-fsanitize=fuzzer,address,undefined), so it
   # is built by scripts/fuzz_decoder.sh with clang++ directly, not by this project's compiler.

@@ -5,10 +5,10 @@
   <description>
     The hardware side of the walker: the serial link protocol to the robot's microcontroller
     bridge (ROS-free library walker_driver_protocol, documented in doc/protocol.md for firmware
-    authors), the driver's safety core (ROS-free library walker_driver_core), the driver node
-    walker_driver_node (/joint_states and walker/hip_torque like the simulator), the device
-    emulator walker_emulator (a pseudo-terminal and walker_sim's core), their tests, the
-    hardware-in-the-loop rostests, a fuzzer and benchmarks.
+    authors), the driver's safety core and serial link (ROS-free library walker_driver_core), the
+    driver node walker_driver_node (/joint_states and walker/hip_torque like the simulator),
+    hardware.launch, their tests, fuzzers and a benchmark. It depends on no simulator: the
+    emulated robot and the hardware-in-the-loop rostests are walker_emulator's.
   </description>
   <maintainer email="walker@example.org">walker developers</maintainer>
   <license>BSD</license>
@@ -26,7 +26,6 @@
   <build_depend>geometry_msgs</build_depend>
   <build_depend>tf2_ros</build_depend>
   <build_depend>walker_msgs</build_depend>
-  <build_depend>walker_sim</build_depend>
   <build_depend>walker_control</build_depend>
   <build_depend>walker_ros_utils</build_depend>
   <exec_depend>roscpp</exec_depend>
@@ -38,7 +37,6 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>walker_msgs</exec_depend>
-  <exec_depend>walker_sim</exec_depend>
   <exec_depend>walker_control</exec_depend>
   <exec_depend>walker_ros_utils</exec_depend>
   <!-- launch/hardware.launch: walker_control's common.launch (robot_description, robot_state_publisher) -->
@@ -50,6 +48,5 @@
        libclang-rt-dev) for the fuzz test. Neither has a rosdep key checked here. -->
   <test_depend>gtest</test_depend>
   <test_depend>rosunit</test_depend>
-  <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
 </package>

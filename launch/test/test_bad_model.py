@@ -17,6 +17,7 @@ LAUNCH_FILES = [
     ('walker_control', 'common.launch'),
     ('walker_launch', 'hardware.launch'),
     ('walker_driver', 'hardware.launch'),
+    ('walker_emulator', 'hardware.launch'),
     ('walker_description', 'load.launch'),
     ('walker_description', 'display.launch'),
 ]

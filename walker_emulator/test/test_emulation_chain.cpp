@@ -1,0 +1,448 @@
+// The whole hardware chain in one process without ROS or real time: EmulatedRobot (the core,
+// encoders, motor) <- DeviceLogic (firmware) <- bytes -> DriverCore (host) <- the controller's
+// law (walker_control's SelfExcitationLaw + GaitPhaseEstimator, eq. 10, as walker_control runs
+// it). Checks what the rostests check in real time, fast and deterministically.
+#include <gtest/gtest.h>
+#include <walker_ros_utils/param_table_checks.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "walker_control/knee_stoppers.h"
+#include "walker_control/self_excitation_law.h"
+#include "walker_driver/driver_core.h"
+#include "walker_emulator/device_logic.h"
+#include "walker_emulator/emulated_robot.h"
+#include "walker_sim/closed_loop.h"
+#include "walker_sim/urdf_loader.h"
+
+namespace walker_emulator {
+namespace {
+
+using walker_driver::DriverConfig;
+using walker_driver::DriverCore;
+using walker_driver::DriverCounters;
+using walker_driver::DriverState;
+using walker_driver::JointSample;
+using walker_driver::kHip;
+using walker_driver::kInnerKnee;
+using walker_driver::kOuterKnee;
+
+struct ChainOptions {
+  std::string urdf = "walker_uniform.urdf";
+  double k = 5.0;  // the eq.-(10) gait of the uniform model is robust at 4.8 .. 5.0 (k = 6: its
+                   // basin's edge)
+  double duration_s = 30.0;
+  double corrupt_byte_rate = 0.0;
+  double controller_stops_at_s = -1.0;  // the controller goes silent then
+  double slope_deg = 0.0;
+  double heel_strike_factor = 1.0;
+  double initial_step_length_m = 0.22;
+  double initial_omega_ratio = 7.53;
+  walker_sim::Leg initial_stance = walker_sim::Leg::kInner;
+};
+
+struct ChainResult {
+  int heel_strikes = 0;
+  bool fell = false;
+  double zero_after_stop_s = -1.0;  // device current zero this long after the last command
+  std::uint64_t host_rejected = 0;
+  std::uint64_t device_rejected = 0;
+  DriverState final_state = DriverState::kDisconnected;
+  std::uint64_t command_timeouts = 0;
+  std::uint64_t implausible_readings = 0;  // State frames the driver judged implausible
+};
+
+walker_sim::WalkerParameters chainWalker(const ChainOptions& o) {
+  walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/" + o.urdf);
+  p.slope_rad = o.slope_deg * 3.14159265358979 / 180.0;
+  p.heel_strike_velocity_factor = o.heel_strike_factor;
+  return p;
+}
+
+EmulatedRobotOptions chainRobotOptions(const ChainOptions& o) {
+  EmulatedRobotOptions ro;
+  ro.initial_step_length_m = o.initial_step_length_m;
+  ro.initial_omega_ratio = o.initial_omega_ratio;
+  ro.initial_stance = o.initial_stance;
+  return ro;
+}
+
+// The driver's plausibility limits: the URDF's joint limits, as the node reads them.
+walker_control::JointPlausibility urdfPlausibility(const std::string& urdf_file) {
+  std::ifstream in(std::string(WALKER_URDF_DIR) + "/" + urdf_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  walker_control::WalkerJointLimits limits;
+  EXPECT_EQ(walker_control::jointLimitsFromUrdf(text.str(), &limits), "") << urdf_file;
+  return walker_control::JointPlausibility(limits, walker_control::PlausibilityMargins{});
+}
+
+DriverConfig chainDriverConfig(const walker_sim::WalkerParameters& p, const ChainOptions& o) {
+  DriverConfig dc;
+  dc.auto_enable = true;
+  dc.plausibility = urdfPlausibility(o.urdf);
+  dc.calibration.pose_rad = {{0.0, -p.leg(walker_sim::Leg::kInner).knee_offset_rad,
+                              -p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
+  return dc;
+}
+
+walker_control::SelfExcitationConfig chainLawConfig(const ChainOptions& o) {
+  walker_control::SelfExcitationConfig lc;
+  lc.gain_nm_per_rad = o.k;
+  lc.theta3_source = walker_control::Theta3Source::kEstimate;
+  return lc;
+}
+
+walker_control::PhaseEstimatorConfig chainPhaseConfig(const DriverConfig& dc) {
+  walker_control::PhaseEstimatorConfig pc;
+  pc.inner_stopper_rad = dc.calibration.pose_rad[kInnerKnee];
+  pc.outer_stopper_rad = dc.calibration.pose_rad[kOuterKnee];
+  return pc;
+}
+
+// The chain, stepped on a 1 ms tick: the robot and the device, the State frame to the driver, the
+// controller's answer (0.3 ms later) and the driver's timer wake-ups every 0.25 ms.
+class Chain {
+ public:
+  explicit Chain(const ChainOptions& o)
+      : o_(o),
+        p_(chainWalker(o)),
+        robot_(p_, chainRobotOptions(o)),
+        dc_(chainDriverConfig(p_, o)),
+        driver_(dc_),
+        law_(chainLawConfig(o)),
+        phase_(chainPhaseConfig(dc_)) {}
+
+  ChainResult run() {
+    robot_.simulator().onEvent([this](const walker_sim::GaitEventRecord& e) {
+      if (e.type == walker_sim::EventType::kHeelStrike) ++r_.heel_strikes;
+    });
+    driver_.onPortOpened(0.0);
+    const double tick = 0.001;
+    for (int i = 1; i * tick <= o_.duration_s; ++i) {
+      if (!step(i * tick)) break;
+    }
+    r_.host_rejected = driver_.linkStats().rejected();
+    r_.device_rejected = device_.rxStats().rejected();
+    r_.final_state = driver_.state();
+    r_.command_timeouts = driver_.counters().command_timeouts;
+    const DriverCounters& c = driver_.counters();
+    r_.implausible_readings = c.implausible_count_jumps + c.implausible_angles +
+                              c.implausible_rates + c.implausible_currents;
+    return r_;
+  }
+
+ private:
+  // One tick at time t; false once the robot has fallen.
+  bool step(double t) {
+    robot_.advanceTo(t, device_.appliedCurrentMa());
+    device_.tick(static_cast<std::uint32_t>(t * 1e6));
+    if (controller_dead_ && r_.zero_after_stop_s < 0.0 && device_.appliedCurrentMa() == 0) {
+      r_.zero_after_stop_s = t - last_command_s_;
+    }
+    JointSample js;
+    const bool got = deviceToHost(t, &js);
+    // The controller dies right after a non-zero command (a kill mid-swing).
+    if (o_.controller_stops_at_s >= 0.0 && t >= o_.controller_stops_at_s && last_torque_ != 0.0) {
+      controller_dead_ = true;
+    }
+    const bool controller_alive = !controller_dead_;
+    if (got && controller_alive) {
+      answer(js, t + 0.0003);  // the controller answers 0.3 ms later
+    } else {
+      hostToDevice(t);
+    }
+    for (int sub = 1; sub < 4; ++sub) hostToDevice(t + sub * 0.00025);  // timer wake-ups
+    if (robot_.fallen()) {
+      r_.fell = true;
+      std::printf("fell at %.3f s after %d heel strikes: %s\n", t, r_.heel_strikes,
+                  walker_sim::eventName(robot_.simulator().stopReason()));
+      return false;
+    }
+    return true;
+  }
+
+  // The device's State frame of time t through the (corrupting) link into the driver; whether
+  // it gave a joint sample (*js).
+  bool deviceToHost(double t, JointSample* js) {
+    const std::uint32_t us = static_cast<std::uint32_t>(t * 1e6);
+    const std::size_t n =
+        device_.makeState(us, robot_.sample(device_.appliedCurrentMa(), t), buf_, sizeof(buf_));
+    corrupt(buf_, n);
+    bool got = false;
+    driver_.onBytes(buf_, n, t, [&](const JointSample& s) {
+      got = true;
+      *js = s;
+    });
+    return got;
+  }
+
+  // The controller's law on the sample; its command reaches the driver at time t.
+  void answer(const JointSample& js, double t) {
+    walker_control::JointAngles q;
+    q.hip_rad = js.position_rad[kHip];
+    q.inner_knee_rad = js.position_rad[kInnerKnee];
+    q.outer_knee_rad = js.position_rad[kOuterKnee];
+    phase_.update(q);
+    const double torque = law_.hipMotorTorque(q, phase_.swingLeg(), phase_.swingKneeFree(), 0.0);
+    driver_.onCommand(torque, t);
+    last_command_s_ = t;
+    last_torque_ = torque;
+    hostToDevice(t);
+  }
+
+  // The driver's output at time t to the device, the device's acks back.
+  void hostToDevice(double t) {
+    const std::size_t n = driver_.poll(t, buf_, sizeof(buf_));
+    corrupt(buf_, n);
+    device_.onBytes(buf_, n, static_cast<std::uint32_t>(t * 1e6));
+    std::uint8_t acks[DeviceLogic::kAckQueue * protocol::kMaxWireFrameSize + 1];
+    const std::size_t k = device_.takeAcks(acks, sizeof(acks));
+    corrupt(acks, k);
+    driver_.onBytes(acks, k, t, [](const JointSample&) {});
+  }
+
+  void corrupt(std::uint8_t* d, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (u_(rng_) < o_.corrupt_byte_rate) d[i] ^= static_cast<std::uint8_t>(1 + rng_() % 255);
+    }
+  }
+
+  const ChainOptions& o_;
+  walker_sim::WalkerParameters p_;
+  EmulatedRobot robot_;
+  DeviceLogic device_;
+  DriverConfig dc_;
+  DriverCore driver_;
+  walker_control::SelfExcitationLaw law_;
+  walker_control::GaitPhaseEstimator phase_;
+  std::mt19937 rng_{3};
+  std::uniform_real_distribution<double> u_{0.0, 1.0};
+  ChainResult r_;
+  double last_command_s_ = -1.0;
+  double last_torque_ = 0.0;
+  bool controller_dead_ = false;
+  std::uint8_t buf_[4 * protocol::kMaxWireFrameSize];
+};
+
+ChainResult runChain(const ChainOptions& o) { return Chain(o).run(); }
+
+// The emulated model's drive train is the options': the rotor (at the motor) reflected through
+// gear_ratio (n^2 J_r at the hip), the gear, the friction's rate scale; the defaults add nothing.
+TEST(EmulatedRobot, TheModelGetsTheRotorThroughTheGear) {
+  const walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker.urdf");
+  const EmulatedRobot plain(p, EmulatedRobotOptions());
+  EXPECT_EQ(plain.model().parameters().reflectedRotorInertia(), 0.0);
+  EXPECT_EQ(plain.model().parameters().hip_friction_rate_scale_radps, 0.01);
+  EmulatedRobotOptions o;
+  o.rotor_inertia_kgm2 = 2e-5;
+  o.gear_ratio = 12.0;
+  o.hip_friction_rate_scale_radps = 0.05;
+  const EmulatedRobot robot(p, o);
+  const walker_sim::WalkerParameters& m = robot.model().parameters();
+  EXPECT_DOUBLE_EQ(m.hip_gear_ratio, 12.0);
+  EXPECT_DOUBLE_EQ(m.reflectedRotorInertia(), 12.0 * 12.0 * 2e-5);
+  EXPECT_DOUBLE_EQ(m.hip_friction_rate_scale_radps, 0.05);
+  // A relative hip rate of 1 rad/s (theta2' - theta1') stores 1/2 n^2 J_r in the rotor.
+  EXPECT_DOUBLE_EQ(robot.model().rotorKineticEnergy(walker_sim::Vector3(0.0, 1.0, 0.0)),
+                   0.5 * 144.0 * 2e-5);
+}
+
+// ~reset carries the walker back (reset_duration): its encoders move to the start's counts at
+// rates the driver accepts, where a reset at once makes a count jump (a broken encoder's fault).
+TEST(EmulatedRobot, AResetCarriesTheWalkerBackWithoutACountJump) {
+  const walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker_uniform.urdf");
+  const walker_control::JointPlausibility check = urdfPlausibility("walker_uniform.urdf");
+  EmulatedRobot robot(p, EmulatedRobotOptions());
+  const DeviceSample start = robot.sample(0, 0.0);
+  robot.advanceTo(2.0, 0);  // unpowered: it falls and lies there
+  ASSERT_TRUE(robot.fallen());
+  const double rad_per_count[3] = {2 * protocol::kPi / 1e5, 2 * protocol::kPi / 4000,
+                                   2 * protocol::kPi / 4000};
+  auto jump = [&](const DeviceSample& a, const DeviceSample& b, double dt_s) {
+    const std::int32_t d[3] = {b.motor_counts - a.motor_counts,
+                               b.inner_knee_counts - a.inner_knee_counts,
+                               b.outer_knee_counts - a.outer_knee_counts};
+    walker_control::PlausibilityFinding f;
+    for (int j = 0; j < 3 && !f.found(); ++j) f = check.step(j, d[j] * rad_per_count[j], dt_s);
+    return f;
+  };
+  DeviceSample previous = robot.sample(0, 2.0);
+  EXPECT_TRUE(jump(previous, start, 0.001).found()) << "a reset at once is a count jump";
+  robot.carryBack(2.0, 0.5);
+  for (int i = 1; i <= 600; ++i) {
+    const double t = 2.0 + i * 0.001;
+    robot.advanceTo(t, 0);  // nothing integrates while carried
+    const DeviceSample now = robot.sample(0, t);
+    const walker_control::PlausibilityFinding f = jump(previous, now, 0.001);
+    ASSERT_FALSE(f.found()) << "at " << t << " s: " << walker_control::describe(f);
+    previous = now;
+    if (i == 500) {  // the carry's end: the start's pose, from which it walks on
+      EXPECT_FALSE(robot.carrying(t));
+      EXPECT_EQ(now.motor_counts, start.motor_counts);
+      EXPECT_EQ(now.inner_knee_counts, start.inner_knee_counts);
+      EXPECT_EQ(now.outer_knee_counts, start.outer_knee_counts);
+    }
+  }
+  EXPECT_NE(previous.motor_counts, start.motor_counts);
+}
+
+TEST(EmulationChain, TheDriverReadsTheEmulatedJointsToACount) {
+  const walker_sim::WalkerParameters p =
+      walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker.urdf");
+  EmulatedRobot robot(p, EmulatedRobotOptions());
+  DriverConfig dc;  // the default calibration: powered up in the pose, knees on their stoppers
+  dc.calibration.pose_rad = {{0.0, -p.leg(walker_sim::Leg::kInner).knee_offset_rad,
+                              -p.leg(walker_sim::Leg::kOuter).knee_offset_rad}};
+  DriverCore driver(dc);
+  const DeviceSample s = robot.sample(0, 0.0);
+  const walker_control::JointAngles q =
+      walker_sim::jointAngles(robot.model(), robot.state().stance, robot.state().theta_rad);
+  EXPECT_NEAR(driver.jointAngle(kHip, s.motor_counts), q.hip_rad, 2 * 3.1416 / 1e5);
+  EXPECT_NEAR(driver.jointAngle(kInnerKnee, s.inner_knee_counts), q.inner_knee_rad,
+              2 * 3.1416 / 4000);
+  EXPECT_NEAR(driver.jointAngle(kOuterKnee, s.outer_knee_counts), q.outer_knee_rad,
+              2 * 3.1416 / 4000);
+  EXPECT_NEAR(q.inner_knee_rad, -0.0349, 1e-3);  // the stance knee on its 2 deg stopper
+}
+
+TEST(EmulationChain, TheUniformModelWalksThroughTheDriver) {
+  ChainOptions o;
+  const ChainResult r = runChain(o);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GE(r.heel_strikes, 20);
+  EXPECT_EQ(r.host_rejected, 0u);
+  EXPECT_EQ(r.final_state, DriverState::kEnabled);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
+}
+
+TEST(EmulationChain, OnePercentCorruptedBytesAreDroppedAndTheWalkGoesOn) {
+  ChainOptions o;
+  o.corrupt_byte_rate = 0.01;
+  const ChainResult r = runChain(o);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GE(r.heel_strikes, 20);
+  EXPECT_GT(r.host_rejected, 100u);
+  EXPECT_GT(r.device_rejected, 10u);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
+}
+
+TEST(EmulationChain, Section5RobotWalksAtK3) {
+  ChainOptions o;
+  o.urdf = "walker.urdf";
+  o.k = 3.0;
+  o.slope_deg = 0.8;
+  o.heel_strike_factor = 0.94;
+  o.initial_step_length_m = 0.18;
+  o.initial_omega_ratio = 4.5;
+  o.initial_stance = walker_sim::Leg::kOuter;
+  o.duration_s = 40.0;
+  const ChainResult r = runChain(o);
+  EXPECT_FALSE(r.fell);
+  EXPECT_GE(r.heel_strikes, 40);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
+}
+
+TEST(EmulationChain, Section5RobotFallsAtK7) {
+  ChainOptions o;
+  o.urdf = "walker.urdf";
+  o.k = 7.0;
+  o.slope_deg = 0.8;
+  o.heel_strike_factor = 0.94;
+  const ChainResult r = runChain(o);
+  EXPECT_TRUE(r.fell);
+  EXPECT_LT(r.heel_strikes, 20);
+  EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
+}
+
+TEST(EmulationChain, ASilentControllerMeansZeroCurrentWithin20Ms) {
+  ChainOptions o;
+  o.duration_s = 6.0;
+  o.controller_stops_at_s = 3.0;
+  const ChainResult r = runChain(o);
+  ASSERT_GT(r.zero_after_stop_s, 0.0);
+  EXPECT_LE(r.zero_after_stop_s, 0.020);
+  EXPECT_EQ(r.command_timeouts, 1u);
+}
+
+// walker_section5_core's --steps: the old tool took any count (atoi: "--steps 100000000" would
+// have walked its 672 starts for years, "x" none at all); now a count whose run could pass the
+// RK4-step cap, or one that is not an integer >= 1, is one line naming it and exit 2.
+TEST(Section5Core, RefusesAStepCountPastItsCap) {
+  const struct {
+    const char *steps, *expected;
+  } cases[] = {
+      {"2000",
+       "walker_section5_core: --steps 2000 x 672 starts x 3 s (a step's time limit) / 0.00025 s "
+       "= 1.61e+10 RK4 steps: at most 1e+10 a run: use fewer --steps\n"},
+      {"100000000",
+       "walker_section5_core: --steps 100000000 x 672 starts x 3 s (a step's time limit) / "
+       "0.00025 s = 8.06e+14 RK4 steps: at most 1e+10 a run: use fewer --steps\n"},
+      {"x", "walker_section5_core: --steps: expected an integer >= 1, got 'x'\n"},
+      {"0", "walker_section5_core: --steps: expected an integer >= 1, got '0'\n"},
+  };
+  for (const auto& c : cases) {
+    std::string out;
+    const int code = walker_ros_utils::runCapturing(
+        walker_ros_utils::siblingExecutable("walker_section5_core"), {"--steps", c.steps}, &out);
+    EXPECT_EQ(code, 2) << c.steps << ": " << out;
+    EXPECT_EQ(out, c.expected);
+  }
+}
+
+// Its numbers: atof read "nan", "inf", "0x10" and garbage ("fast" as 0); now decimal only within
+// walker_analysis's and the controller's ranges, one line naming the option, exit 2.
+TEST(Section5Core, RefusesHostileNumbersNamingTheOption) {
+  const struct {
+    std::vector<std::string> args;
+    const char* expected;
+  } cases[] = {
+      {{"--k", "nan"},
+       "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got "
+       "'nan'\n"},
+      {{"--k", "fast"},
+       "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got "
+       "'fast'\n"},
+      {{"--slope-deg", "inf"},
+       "walker_section5_core: --slope-deg: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+       "got 'inf'\n"},
+      {{"--gear-ratio", "0x10"},
+       "walker_section5_core: --gear-ratio: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+       "got '0x10'\n"},
+      {{"--heel-factor", "1e999"},
+       "walker_section5_core: --heel-factor: 1e999 is out of range [1e-06, 1]\n"},
+      {{"--rotor-inertia", "-1"},
+       "walker_section5_core: --rotor-inertia: -1 is out of range [0, 0.1]\n"},
+      // Every parameter of the model registry is an option, with the registry's range.
+      {{"--hip-damping", "nan"},
+       "walker_section5_core: --hip-damping: expected a decimal number (like 6, -0.5 or 2.5e-3), "
+       "got 'nan'\n"},
+      {{"--outer-shank-mass", "1e9"},
+       "walker_section5_core: --outer-shank-mass: 1e9 is out of range [0.001, 1000]\n"},
+      {{"--restitution", "2"},
+       "walker_section5_core: --restitution: 2 is out of range [1e-06, 1]\n"},
+      {{"--k"},
+       "walker_section5_core: --k: expected a decimal number (like 6, -0.5 or 2.5e-3), got ''\n"},
+      {{"--knee-locked-below", "0.03"},
+       "walker_section5_core: --knee-locked-below 0.03 must be below --knee-free-above (0.02 "
+       "rad)\n"},
+      {{"--controller", "ideel"},
+       "walker_section5_core: --controller: expected hardware or ideal, got 'ideel'\n"},
+  };
+  for (const auto& c : cases) {
+    std::string out;
+    const int code = walker_ros_utils::runCapturing(
+        walker_ros_utils::siblingExecutable("walker_section5_core"), c.args, &out);
+    EXPECT_EQ(code, 2) << c.args[0] << ": " << out;
+    EXPECT_EQ(out, c.expected);
+  }
+}
+
+}  // namespace
+}  // namespace walker_emulator
