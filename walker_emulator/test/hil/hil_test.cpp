@@ -1,10 +1,10 @@
-// walker_driver_hil_test: the test node of the hardware-in-the-loop rostests (test/hil/*.test,
+// walker_emulator_hil_test: the test node of the hardware-in-the-loop rostests (test/hil/*.test,
 // one .test per behaviour, each picking its case with --gtest_filter and carrying its own time
-// limit). The system under test is launch/hardware.launch emulated:=true: the emulator
-// on a pseudo-terminal, the driver, and the unchanged controller. The test observes the
-// emulator's ground truth (~ground_truth, ~gait_event: the device's view, which the driver never
-// uses), /joint_states, walker/hip_torque and /diagnostics, and calls the services. Every wait
-// is on a condition with a deadline; nothing sleeps to synchronise.
+// limit). The system under test is launch/hardware.launch (test/hil/hil_system.launch): the
+// emulator on a pseudo-terminal, walker_driver's driver, and the unchanged controller. The test
+// observes the emulator's ground truth (~ground_truth, ~gait_event: the device's view, which the
+// driver never uses), /joint_states, walker/hip_torque and /diagnostics, and calls the services.
+// Every wait is on a condition with a deadline; nothing sleeps to synchronise.
 #include "hil_fixture.h"
 
 namespace walker_driver_hil {
@@ -485,7 +485,7 @@ TEST_F(Hil, EncoderFault) {
 
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "walker_driver_hil_test");
+  ros::init(argc, argv, "walker_emulator_hil_test");
   ros::NodeHandle nh;
   return RUN_ALL_TESTS();
 }
