@@ -5,6 +5,7 @@
 # directory, ROS_HOME and ROS_LOG_DIR of their own, ROS_IP=127.0.0.1):
 #   1. no installed file (text or binary) names the source tree or the build directory, and
 #      neither does the environment setup.bash makes, and no test support header is installed;
+#      the installed driver node loads no walker_sim or walker_emulator library and no Ceres (ldd);
 #   2. rosrun walker_sim walker_analysis limit-cycle --json: the uniform model's stable limit
 #      cycle with its keys; --model robot (--theta3 true --k 6: a stable cycle) reads walker.urdf
 #      from DIR/share/walker_description;
@@ -26,7 +27,7 @@ while [[ $# -gt 0 ]]; do
   case $1 in
     --prefix) prefix=$(cd "$2" && pwd) || exit 1; shift 2 ;;
     --keep) keep=1; shift ;;
-    *) sed -n '2,19p' "$0" | sed 's/^# \?//' >&2; exit 2 ;;
+    *) sed -n '2,20p' "$0" | sed 's/^# \?//' >&2; exit 2 ;;
   esac
 done
 
@@ -141,6 +142,15 @@ if [[ -n $env_hits ]]; then fail "the install space's environment names the tree
 # Test support is the workspace's, not installed API.
 support=$(find "$prefix/include" \( -name param_table_checks.h -o -name temp_dir.h \) 2>/dev/null)
 if [[ -n $support ]]; then fail "test support installed as API: $support"; else pass "no test support header installed (param_table_checks.h, temp_dir.h)"; fi
+# The robot's PC runs the driver: no simulator (walker_emulator has the emulated robot), no Ceres.
+driver_node=$prefix/lib/walker_driver/walker_driver_node
+if ! loaded=$(in_install_space 0 "ldd '$driver_node'" 2>&1); then
+  fail "ldd $driver_node: $loaded"
+elif sim=$(grep -oE 'lib(walker_sim|walker_emulator|ceres|glog)[^ ]*' <<<"$loaded"); then
+  fail "the installed driver node loads $(paste -sd' ' <<<"$sim")"
+else
+  pass "the installed driver node loads $(grep -c . <<<"$loaded") shared libraries (ldd), none of walker_sim, walker_emulator, Ceres, glog"
+fi
 
 echo "== 2. walker_analysis limit-cycle --json"
 check_json='
