@@ -24,7 +24,7 @@ using namespace walker_sim;
 using namespace walker_sim::analysis;
 
 namespace {
-// The robot's encoders (walker_driver's emulator): 100000 counts per hip turn, 4000 per knee.
+// The robot's encoders (walker_emulator's): 100000 counts per hip turn, 4000 per knee.
 constexpr double kHipCount = 2.0 * kPi / 100000.0, kKneeCount = 2.0 * kPi / 4000.0;
 
 double quantized(double x, double count) { return std::round(x / count) * count; }
