@@ -15,8 +15,8 @@
     length (m)                        0.80       0.40       0.40
     inertia (kg m^2)                  0.21       0.027      0.027
     offset of mass centre (m)         0.40       0.20       0.20
-  Here: inner thigh and shank 2.0 kg, I = 0.026666666666666672, outer ones 1.0 kg, 0.013333333333333336
-  (m l^2 / 12 to a double's last bit: the model read is WalkerParameters::paperUniform() bit for bit).
+  Here: inner thigh and shank 2.0 kg, I = 0.0266666667; each outer thigh and shank 1.0 kg,
+  I = 0.0133333333.
 -->
 <robot name="walker_uniform">
 
@@ -49,7 +49,7 @@
     <inertial>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="1.0"/>
-      <inertia ixx="0.013333333333333336" ixy="0" ixz="0" iyy="0.013333333333333336" iyz="0" izz="0.000608333333"/>
+      <inertia ixx="0.0133333333" ixy="0" ixz="0" iyy="0.0133333333" iyz="0" izz="0.000608333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
@@ -69,7 +69,7 @@
     <inertial>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="1.0"/>
-      <inertia ixx="0.013333333333333336" ixy="0" ixz="0" iyy="0.013333333333333336" iyz="0" izz="0.000608333333"/>
+      <inertia ixx="0.0133333333" ixy="0" ixz="0" iyy="0.0133333333" iyz="0" izz="0.000608333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
@@ -108,7 +108,7 @@
     <inertial>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="1.0"/>
-      <inertia ixx="0.013333333333333336" ixy="0" ixz="0" iyy="0.013333333333333336" iyz="0" izz="0.000608333333"/>
+      <inertia ixx="0.0133333333" ixy="0" ixz="0" iyy="0.0133333333" iyz="0" izz="0.000608333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
@@ -128,7 +128,7 @@
     <inertial>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="1.0"/>
-      <inertia ixx="0.013333333333333336" ixy="0" ixz="0" iyy="0.013333333333333336" iyz="0" izz="0.000608333333"/>
+      <inertia ixx="0.0133333333" ixy="0" ixz="0" iyy="0.0133333333" iyz="0" izz="0.000608333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
@@ -169,7 +169,7 @@
     <inertial>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="2.0"/>
-      <inertia ixx="0.026666666666666672" ixy="0" ixz="0" iyy="0.026666666666666672" iyz="0" izz="0.00133333333"/>
+      <inertia ixx="0.0266666667" ixy="0" ixz="0" iyy="0.0266666667" iyz="0" izz="0.00133333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
@@ -193,7 +193,7 @@
     <inertial>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>
       <mass value="2.0"/>
-      <inertia ixx="0.026666666666666672" ixy="0" ixz="0" iyy="0.026666666666666672" iyz="0" izz="0.00133333333"/>
+      <inertia ixx="0.0266666667" ixy="0" ixz="0" iyy="0.0266666667" iyz="0" izz="0.00133333333"/>
     </inertial>
     <visual>
       <origin xyz="0 0 -0.2" rpy="0 0 0"/>

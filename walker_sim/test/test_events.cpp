@@ -17,28 +17,26 @@ struct Located {
   double time_s;
 };
 
-// paperInitialState(0.22), 20 steps, then the events of 2 more steps (recorded with
-// walker_uniform.urdf's inertias at a double's precision, m l^2 / 12: they moved by ~1e-9 s from
-// the 10-digit ones).
+// HEAD fe65563: paperInitialState(0.22), 20 steps, then the events of 2 more steps.
 const std::vector<Located> kHeadAdaptive = {
-    {EventType::kStanceKneeUnload, 13.018215587319991},
-    {EventType::kStanceKneeReload, 13.07365846471018},
-    {EventType::kKneeStrike, 13.425227876117448},
-    {EventType::kHeelStrike, 13.673394725286455},
-    {EventType::kStanceKneeUnload, 13.673394725286455},
-    {EventType::kStanceKneeReload, 13.728816854568651},
-    {EventType::kKneeStrike, 14.080391964500643},
-    {EventType::kHeelStrike, 14.328407089132421},
+    {EventType::kStanceKneeUnload, 13.018215586199505},
+    {EventType::kStanceKneeReload, 13.073658463669984},
+    {EventType::kKneeStrike, 13.425227874851021},
+    {EventType::kHeelStrike, 13.673394724666881},
+    {EventType::kStanceKneeUnload, 13.673394724666881},
+    {EventType::kStanceKneeReload, 13.728816853869866},
+    {EventType::kKneeStrike, 14.080391963919418},
+    {EventType::kHeelStrike, 14.328407087954995},
 };
 const std::vector<Located> kHeadFixedStep = {
-    {EventType::kStanceKneeUnload, 13.018215587831039},
-    {EventType::kStanceKneeReload, 13.073658465220376},
-    {EventType::kKneeStrike, 13.42522787662606},
-    {EventType::kHeelStrike, 13.673394725818561},
-    {EventType::kStanceKneeUnload, 13.673394725818561},
-    {EventType::kStanceKneeReload, 13.728816855101288},
-    {EventType::kKneeStrike, 14.080391965030802},
-    {EventType::kHeelStrike, 14.328407089693554},
+    {EventType::kStanceKneeUnload, 13.018215586709163},
+    {EventType::kStanceKneeReload, 13.073658464178918},
+    {EventType::kKneeStrike, 13.425227875358226},
+    {EventType::kHeelStrike, 13.673394725199044},
+    {EventType::kStanceKneeUnload, 13.673394725199044},
+    {EventType::kStanceKneeReload, 13.728816854402293},
+    {EventType::kKneeStrike, 14.080391964449495},
+    {EventType::kHeelStrike, 14.328407088514213},
 };
 
 std::vector<GaitEventRecord> gaitEvents(const WalkerModel& model, SelfExcitationTorque* law,

@@ -223,8 +223,7 @@ std::string hostile(const std::string& anchor, const std::string& from, const st
   return edit(readFile(urdfPath("walker_uniform.urdf")), anchor, from, to);
 }
 const std::string kInnerThigh = "<link name=\"inner_thigh\">";
-const std::string kThighInertia =
-    "ixx=\"0.026666666666666672\" ixy=\"0\" ixz=\"0\" iyy=\"0.026666666666666672\"";
+const std::string kThighInertia = "ixx=\"0.0266666667\" ixy=\"0\" ixz=\"0\" iyy=\"0.0266666667\"";
 }  // namespace
 
 // Hostile numbers (issue 16): the old loader took a mass of 1e300 or 1e-300, an inertia of 1e300,

@@ -80,7 +80,10 @@ GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
     m.name = spec.urdf_path;
     *robot_like = true;
   } else if (spec.model == "uniform") {
-    m.parameters = loadWalkerFromUrdfFile(descriptionUrdf("uniform", "walker_uniform.urdf"));
+    // Table 1 as stated (walker_uniform.urdf holds the same to its printed 10 digits; reading
+    // that file instead moves the bars' inertias by 1.25e-9 relative, enough to move a Newton
+    // search onto another gait where two lie close: ModelRegistry.TheUniformUrdfIsTable1).
+    m.parameters = WalkerParameters::paperUniform();
     m.name = "uniform (Table 1)";
   } else if (spec.model == "robot") {
     const std::string path = descriptionUrdf("robot", "walker.urdf");
@@ -132,8 +135,8 @@ void setControl(const ModelSpec& spec, bool robot_like,
 }
 
 // A row's source: set (directly, or through its both-legs row or one of its legs' rows), else
-// from the URDF where a URDF holds it, else the default.
-std::vector<ParameterSource> sourcesOf(const ModelSpec& spec) {
+// from the URDF where a URDF holds it and one was read, else the default.
+std::vector<ParameterSource> sourcesOf(const ModelSpec& spec, bool from_urdf) {
   const auto given = [&](const ModelParameter& p) {
     for (const ParameterSetting& s : spec.settings) {
       const ModelParameter& q = *s.parameter;
@@ -145,8 +148,9 @@ std::vector<ParameterSource> sourcesOf(const ModelSpec& spec) {
   };
   std::vector<ParameterSource> sources;
   for (const ModelParameter& p : modelParameters())
-    sources.push_back(given(p) ? ParameterSource::kOption
-                               : (p.inUrdf() ? ParameterSource::kUrdf : ParameterSource::kDefault));
+    sources.push_back(
+        given(p) ? ParameterSource::kOption
+                 : (p.inUrdf() && from_urdf ? ParameterSource::kUrdf : ParameterSource::kDefault));
   return sources;
 }
 }  // namespace
@@ -157,7 +161,7 @@ GaitModel buildModel(const ModelSpec& spec) {
   applyLinkChanges(spec, &m.parameters);
   setControl(spec, robot_like, &m.control);
   applySettings(spec.settings, &m);
-  m.sources = sourcesOf(spec);
+  m.sources = sourcesOf(spec, !spec.urdf_path.empty() || spec.model != "uniform");
   const std::string error = validate(m.parameters);
   if (!error.empty()) throw std::invalid_argument("model parameters: " + error);
   const std::string control_error = walker_control::SelfExcitationLaw::validate(m.control);

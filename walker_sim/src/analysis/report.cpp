@@ -199,6 +199,14 @@ void writeSummaryText(std::ostream& out, const Value& v, int depth) {
   for (const auto& kv : v.asObject()) {
     out << std::string(static_cast<size_t>(2 * depth), ' ') << kv.first
         << std::string(width - kv.first.size() + 2, ' ');
+    // A quantity ({value, unit, source}: the model block's parameters) on one line.
+    if (kv.second.isObject() && kv.second.size() == 3 && kv.second.has("value") &&
+        kv.second.has("unit") && kv.second.has("source")) {
+      const std::string unit = kv.second["unit"].asString();
+      out << cellText(kv.second["value"]) << (unit.empty() ? "" : " " + unit) << " ("
+          << kv.second["source"].asString() << ")\n";
+      continue;
+    }
     if (kv.second.isObject()) {
       out << '\n';
       writeSummaryText(out, kv.second, depth + 1);

@@ -418,7 +418,7 @@ TEST(Executable, RefusesAUrdfWithHostileNumbersNamingTheLinkAndTheValue) {
   const struct {
     std::string name, urdf, expected;
   } cases[] = {
-      {"inertia", edited(thigh, "ixx=\"0.026666666666666672\"", "ixx=\"1e300\""),
+      {"inertia", edited(thigh, "ixx=\"0.0266666667\"", "ixx=\"1e300\""),
        "link 'inner_thigh': inertia ixx 1e+300 kg m^2 is out of range: allowed [-100000, 100000] "
        "kg m^2"},
       {"thigh", edited(knee, "xyz=\"0 0 -0.40\"", "xyz=\"0 0 -1e200\""),

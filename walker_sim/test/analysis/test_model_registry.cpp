@@ -3,6 +3,7 @@
 // of the JSON model block, with no per-row code in any of them; docs/model.md holds its table.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -69,14 +70,21 @@ TEST(ModelRegistry, NamesAreUniqueAcrossNamesAndAliases) {
   EXPECT_EQ(findModelParameter("no_such"), nullptr);
 }
 
-// --model uniform reads walker_uniform.urdf: Table 1 as paperUniform() states it, bit for bit.
-TEST(ModelRegistry, TheUniformUrdfIsTable1BitForBit) {
-  const WalkerParameters urdf = buildModel(ModelSpec()).parameters;
-  const WalkerParameters table1 = WalkerParameters::paperUniform();
+// --model uniform is Table 1 as paperUniform() states it; walker_uniform.urdf holds the same to
+// its printed digits (10: the bars' inertias 0.0266666667 and 0.0133333333, 1.25e-9 relative).
+TEST(ModelRegistry, TheUniformUrdfIsTable1ToItsPrintedDigits) {
+  const WalkerParameters table1 = buildModel(ModelSpec()).parameters;
+  ModelSpec from_urdf;
+  from_urdf.urdf_path = findDescriptionUrdf("walker_uniform.urdf");
+  ASSERT_FALSE(from_urdf.urdf_path.empty());
+  const WalkerParameters urdf = buildModel(from_urdf).parameters;
   ModelValues a, b;
   a.parameters = urdf;
   b.parameters = table1;
-  for (const ModelParameter& r : modelParameters()) EXPECT_EQ(r.get(a), r.get(b)) << r.name;
+  for (const ModelParameter& r : modelParameters()) {
+    if (r.group == ParameterGroup::kController) continue;
+    EXPECT_NEAR(r.get(a), r.get(b), 2e-9 * std::max(1.0, std::abs(r.get(b)))) << r.name;
+  }
   EXPECT_EQ(urdf.gravity_mps2, table1.gravity_mps2);
 }
 

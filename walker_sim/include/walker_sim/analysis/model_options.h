@@ -1,5 +1,5 @@
-// The model a subcommand analyses: which walker (Table 1's uniform model from walker_uniform.urdf,
-// the robot of Table 2 from walker.urdf, or any URDF of the same tree), the controller, and the
+// The model a subcommand analyses: which walker (Table 1's uniform model, the robot of Table 2
+// from walker.urdf, or any URDF of the same tree), the controller, and the
 // registry's parameters every subcommand accepts (model_registry.h: --k, --knee-damping, ...).
 // Also the link-parameter changes of the parameter studies (Section 4.3).
 #pragma once

@@ -87,8 +87,7 @@ std::string metavar(const std::string& unit) {
 
 void addModelOptions(OptionParser& p) {
   p.section("model");
-  p.add("model", "uniform|robot",
-        "Table 1's uniform walker (walker_uniform.urdf) or the robot (walker.urdf, Table 2)",
+  p.add("model", "uniform|robot", "Table 1's uniform walker or the robot (walker.urdf, Table 2)",
         "uniform");
   p.add("urdf", "PATH", "load the walker from this URDF instead of --model");
   p.add("theta3", "true|estimate", "theta3 fed back: the true shank angle or eq. (10)",
