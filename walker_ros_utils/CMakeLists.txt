@@ -97,6 +97,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_callback_queues PRIVATE include ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_callback_queues ${catkin_LIBRARIES})
 
+  # A parameter table whose rows carry their fields, read into the options struct (no ROS).
+  catkin_add_gtest(test_param_bindings test/test_param_bindings.cpp test/gtest_main.cpp)
+  target_include_directories(test_param_bindings PRIVATE include)
+
   # libwalker_bind.so and walker_bound; walker_firewall in network namespaces of its own (root and
   # namespaces that can be made, test/network_namespaces.py: skipped with one line otherwise,
   # failed under CI=true). rosunit writes the JUnit results.

@@ -69,6 +69,30 @@ inline std::string checkParamTable(const ParamTable& table) {
   return problems;
 }
 
+// "" or one line per problem of the table's bindings: a row neither bound to a field of Options
+// (ParamSpec::to, ParamSpec::set: readTable() reads it) nor in `special`, the node's explicit list
+// of the rows it reads itself; a special row that is bound; a special name not in the table. So a
+// row added to a node's table without a binding (or a reason) fails the node's table test.
+template <class Options>
+std::string checkBindings(const ParamTable& table, const std::set<std::string>& special) {
+  std::string problems;
+  std::set<std::string> names;
+  for (const ParamSpec& s : table) {
+    const std::string name = s.name;
+    names.insert(name);
+    const bool is_special = special.count(name) > 0;
+    if (s.bound() && !s.boundTo<Options>())
+      problems += name + ": bound to a field of another struct than the node's options\n";
+    if (!s.bound() && !is_special)
+      problems += name + ": neither bound to a field of the node's options nor a special row\n";
+    if (s.bound() && is_special) problems += name + ": a special row, yet bound\n";
+  }
+  for (const auto& name : special) {
+    if (!names.count(name)) problems += name + ": a special row that is not in the table\n";
+  }
+  return problems;
+}
+
 // A YAML file of scalars, as the walker's config files are: "key: value  # comment", and one level
 // of nesting ("calibration:" then indented keys, read as "calibration/key"). Quoted strings lose
 // their quotes.
