@@ -32,6 +32,35 @@ inline walker_ros_utils::ParamTable withRegistryParams(walker_ros_utils::ParamTa
   return table;
 }
 
+// The same, each registry entry bound (ParamSpec::set): readTable() puts its value into
+// options.*settings as the setting of its row, under its ROS name ("~slope_deg"), in the
+// registry's order (a setting read again replaces its first reading).
+template <class Options>
+walker_ros_utils::ParamTable withRegistryParams(walker_ros_utils::ParamTable table,
+                                                const char* before,
+                                                std::vector<ParameterSetting> Options::*settings) {
+  auto specs = registryParamSpecs();
+  const auto registry = plantParameters();
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const ModelParameter* r = registry[i];
+    specs[i] = specs[i].set<Options>([r, settings](double x, Options* o) {
+      std::vector<ParameterSetting>& read = o->*settings;
+      const ParameterSetting setting{r, x, "~" + r->name};
+      for (ParameterSetting& s : read) {
+        if (s.parameter == r) {
+          s = setting;
+          return;
+        }
+      }
+      read.push_back(setting);
+    });
+  }
+  const auto at = std::find_if(table.begin(), table.end(),
+                               [before](const auto& s) { return std::string(s.name) == before; });
+  table.insert(at, specs.begin(), specs.end());
+  return table;
+}
+
 // Every registry entry of `table`, read and range-checked (each a setting, under its ROS name).
 inline std::vector<ParameterSetting> readRegistryParams(walker_ros_utils::ParamChecker& p,
                                                         const walker_ros_utils::ParamTable& table) {

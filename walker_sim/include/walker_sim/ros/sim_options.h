@@ -7,6 +7,7 @@
 #include <ros/node_handle.h>
 #include <walker_ros_utils/param_table.h>
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -65,9 +66,13 @@ struct SimNodeOptions {
   long long periodNs() const;
 };
 
-// The node's parameters (name, default: SimNodeOptions' own, range, unit, what it does): the
-// table loadSimNodeOptions reads and checks them from; config/sim.yaml holds the same values.
+// The node's parameters (name, default: SimNodeOptions' own, range, unit, what it does, the field
+// of SimNodeOptions it goes to): the table loadSimNodeOptions reads and checks them from
+// (walker_ros_utils::readTable); config/sim.yaml holds the same values.
 const walker_ros_utils::ParamTable& simParams();
+// The rows of simParams() that loadSimNodeOptions reads itself, not bound to a field (the table
+// test holds every other row bound): none.
+const std::set<std::string>& simSpecialParams();
 
 // Reads and checks the private parameters of nh; false and one line per bad parameter in
 // *error.
