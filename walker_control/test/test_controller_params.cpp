@@ -1,8 +1,9 @@
 // rostest node: walker_control's parameter table (controllerParams(), controller_params.h). Each
 // entry has a range and a default inside it; config/controller.yaml names only the table's
 // parameters, each equal to the table's default; walker_control/README.md holds the table as it
-// prints it; and walker_control_node, started with a bad value for every entry at once (among them
-// ~max_stamp_ahead), exits with 1 and names each with its full name and its range.
+// prints it; every entry is bound to its field of ControllerNodeOptions (or is one the nodelet
+// reads itself); and walker_control_node, started with a bad value for every entry at once (among
+// them ~max_stamp_ahead), exits with 1 and names each with its full name and its range.
 #include <gtest/gtest.h>
 #include <walker_ros_utils/param_table_checks.h>
 
@@ -27,6 +28,13 @@ TEST(ControllerParams, TheReadmeDocumentsEveryParameter) {
   EXPECT_EQ(
       walker_ros_utils::checkDocumented(controllerParams(), readme, "walker_control/README.md"),
       "");
+}
+
+// So a row added without its field fails here (readTable would refuse to read it).
+TEST(ControllerParams, EveryEntryIsBoundToItsFieldOrReadByTheNodeItself) {
+  EXPECT_EQ(walker_ros_utils::checkBindings<walker_control::ControllerNodeOptions>(
+                controllerParams(), walker_control::controllerSpecialParams()),
+            "");
 }
 
 TEST(ControllerParams, EveryEntryIsRefusedOutOfItsRange) {

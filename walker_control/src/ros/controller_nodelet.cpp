@@ -24,40 +24,38 @@ ControllerNodelet::~ControllerNodelet() {
 
 bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* error) {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  const walker_ros_utils::ParamTable& table = controllerParams();
-  auto spec = [&table](const char* name) -> const walker_ros_utils::ParamSpec& {
-    return walker_ros_utils::findParam(table, name);
-  };
   walker_ros_utils::ParamChecker p(pnh);
-  options->law.gain_nm_per_rad = SelfExcitationLaw::unsignedZero(p.number(spec("k")));
-  options->law.max_torque_nm = p.number(spec("max_torque"));
-  options->law.theta3_source = p.choice(spec("theta3_source")) == "ground_truth"
-                                   ? Theta3Source::kGroundTruth
-                                   : Theta3Source::kEstimate;
-  state_timeout_s_ = p.number(spec("state_timeout"));
-  options->stamp_window.max_ahead_s = p.number(spec("max_stamp_ahead"));
+  ControllerNodeOptions read;  // every row of the table goes to its field
+  read.logic = *options;
   // No age limit: a lockstep simulator without /clock (sim_time:=false) stamps its states from
   // 1 s while this clock reads the wall time; an old stamp harms nobody downstream.
-  options->stamp_window.max_age_s = std::numeric_limits<double>::infinity();
-  options->phase.free_above_rad = p.number(spec("knee_free_above"));
-  options->phase.locked_below_rad = p.number(spec("knee_locked_below"));
-  if (p.ok() && !(options->phase.locked_below_rad < options->phase.free_above_rad))
-    p.fail("knee_locked_below", "must be below ~knee_free_above (" +
-                                    std::to_string(options->phase.free_above_rad) + " rad)");
-  const std::string sources = p.text(spec("state_source"));
-  try {
-    state_sources_ = walker_ros_utils::resolveNodeNames(getNodeHandle(), sources);
-  } catch (const ros::InvalidNameException& e) {
-    p.fail("state_source",
-           "'" + sources + "' names something that is not a node name: " + e.what());
-  }
-  // In a nodelet manager a publisher of this process carries the manager's name.
-  if (!state_sources_.empty() && ros::this_node::getName() != getName())
-    state_sources_.push_back(ros::this_node::getName());
-  PlausibilityMargins margins;
-  margins.angle_margin_rad = p.number(spec("joint_angle_margin"));
-  margins.velocity_factor = p.number(spec("joint_velocity_factor"));
-  const std::string description_param = p.text(spec("robot_description_param"));
+  read.logic.stamp_window.max_age_s = std::numeric_limits<double>::infinity();
+  // Each check right after its row, as the errors come in the table's order (the hysteresis is
+  // judged only when every row before it is good).
+  const walker_ros_utils::ParamHooks checks = {
+      {"knee_locked_below",
+       [&] {
+         const PhaseEstimatorConfig& phase = read.logic.phase;
+         if (p.ok() && !(phase.locked_below_rad < phase.free_above_rad))
+           p.fail("knee_locked_below", "must be below ~knee_free_above (" +
+                                           std::to_string(phase.free_above_rad) + " rad)");
+       }},
+      {"state_source",
+       [&] {
+         try {
+           state_sources_ = walker_ros_utils::resolveNodeNames(getNodeHandle(), read.state_source);
+         } catch (const ros::InvalidNameException& e) {
+           p.fail("state_source", "'" + read.state_source +
+                                      "' names something that is not a node name: " + e.what());
+         }
+         // In a nodelet manager a publisher of this process carries the manager's name.
+         if (!state_sources_.empty() && ros::this_node::getName() != getName())
+           state_sources_.push_back(ros::this_node::getName());
+       }},
+  };
+  walker_ros_utils::readTable(p, controllerParams(), &read, checks);
+  state_timeout_s_ = read.state_timeout_s;
+  const std::string& description_param = read.robot_description_param;
   // Named as the public handle resolves it: the URDF lives there.
   const std::string description = getNodeHandle().resolveName(
       description_param.empty() ? "robot_description" : description_param);
@@ -68,19 +66,20 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
            "walker_control common.launch loads it");
   else {
     // resolveName through the public handle, as the URDF lives there.
-    std::string why = kneeStoppersFromUrdf(urdf, &options->phase.inner_stopper_rad,
-                                           &options->phase.outer_stopper_rad);
+    std::string why = kneeStoppersFromUrdf(urdf, &read.logic.phase.inner_stopper_rad,
+                                           &read.logic.phase.outer_stopper_rad);
     WalkerJointLimits limits;
     if (why.empty()) why = jointLimitsFromUrdf(urdf, &limits);
     if (!why.empty())
       p.fail(description, "is not a usable walker URDF: " + why);
     else
-      options->plausibility = JointPlausibility(limits, margins);
+      read.logic.plausibility = JointPlausibility(limits, read.margins);
   }
-  const std::string law_error = SelfExcitationLaw::validate(options->law);
+  const std::string law_error = SelfExcitationLaw::validate(read.logic.law);
   if (p.ok() && !law_error.empty()) p.fail("k", law_error);
   for (const auto& name : p.unknownParameters())
     NODELET_WARN("unknown parameter %s (ignored; typo?)", name.c_str());
+  *options = read.logic;
   *error = p.errorText();
   return p.ok();
 }

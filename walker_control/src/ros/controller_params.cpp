@@ -10,41 +10,62 @@ const walker_ros_utils::ParamTable& controllerParams() {
   using walker_ros_utils::textParam;
   constexpr walker_ros_utils::ParamBound kOpen = walker_ros_utils::ParamBound::kOpen;
   constexpr walker_ros_utils::ParamBound kClosed = walker_ros_utils::ParamBound::kClosed;
+  using O = ControllerNodeOptions;  // each row's field
   static const walker_ros_utils::ParamTable table = {
       numberParam("k", 6.0, kMinGainNmPerRad, kMaxGainNmPerRad, "N m/rad",
-                  "the self-excitation gain of T2 = -k theta3 (live: dynamic_reconfigure)"),
+                  "the self-excitation gain of T2 = -k theta3 (live: dynamic_reconfigure)")
+          .set<O>([](double k, O* o) {
+            o->logic.law.gain_nm_per_rad = SelfExcitationLaw::unsignedZero(k);
+          }),
       numberParam("max_torque", 20.0, kMinMaxTorqueNm, kMaxMaxTorqueNm, "N m",
-                  "saturation of the hip command (live: dynamic_reconfigure)", kOpen),
+                  "saturation of the hip command (live: dynamic_reconfigure)", kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.law.max_torque_nm; }),
       choiceParam("theta3_source", "estimate", "estimate|ground_truth",
                   "estimate: eq. (10) from the joint angles, as the robot must; ground_truth: "
-                  "walker/state"),
+                  "walker/state")
+          .to<O>([](auto& o) -> auto& { return o.logic.law.theta3_source; },
+                 {{"estimate", Theta3Source::kEstimate},
+                  {"ground_truth", Theta3Source::kGroundTruth}}),
       numberParam("state_timeout", 0.05, 0.0, 10.0, "s",
-                  "(wall) no joint state for this long -> one zero command and a warning", kOpen),
+                  "(wall) no joint state for this long -> one zero command and a warning", kOpen)
+          .to(&O::state_timeout_s),
       numberParam("max_stamp_ahead", 10.0, 0.0, 3600.0, "s",
                   "a joint state stamped further ahead of the clock (or of the source's last "
                   "state, when that is later) is rejected (counted)",
-                  kOpen),
+                  kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.stamp_window.max_ahead_s; }),
       numberParam("knee_free_above", 0.02, 0.0, 0.5, "rad",
-                  "above the stopper: the swing knee counts as free (hysteresis)", kOpen),
+                  "above the stopper: the swing knee counts as free (hysteresis)", kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.phase.free_above_rad; }),
       numberParam("knee_locked_below", 0.005, 0.0, 0.5, "rad",
                   "above the stopper: the swing knee counts as locked again (below "
                   "knee_free_above)",
-                  kClosed, kOpen),
+                  kClosed, kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.phase.locked_below_rad; }),
       numberParam("joint_angle_margin", kDefaultJointAngleMarginRad, 0.0, 0.5, "rad",
                   "a joint state with an angle this far outside the URDF's range is rejected "
-                  "(counted)"),
+                  "(counted)")
+          .to<O>([](auto& o) -> auto& { return o.margins.angle_margin_rad; }),
       numberParam("joint_velocity_factor", kDefaultJointVelocityFactor, 1.0, 10.0,
                   "x the URDF's velocity limit",
                   "a joint state with a rate beyond the URDF's limit times this is rejected "
-                  "(counted)"),
+                  "(counted)")
+          .to<O>([](auto& o) -> auto& { return o.margins.velocity_factor; }),
       textParam("state_source", "walker_sim walker_driver",
                 "node names (space/comma-separated, resolved in the node's namespace) whose "
                 "joint_states and walker/state are read, no other publisher is connected (in a "
-                "nodelet manager the manager is added); '': every publisher (unsafe)"),
+                "nodelet manager the manager is added); '': every publisher (unsafe)")
+          .to(&O::state_source),
       textParam("robot_description_param", "robot_description",
                 "the parameter holding the URDF (the knee stoppers: its knee lower limits; the "
-                "joints' ranges and velocity limits)"),
+                "joints' ranges and velocity limits)")
+          .to(&O::robot_description_param),
   };
   return table;
+}
+
+const std::set<std::string>& controllerSpecialParams() {
+  static const std::set<std::string> none;
+  return none;
 }
 }  // namespace walker_control
