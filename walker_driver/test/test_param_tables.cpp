@@ -31,4 +31,13 @@ TEST(ParamTables, TheReadmeDocumentsEveryParameter) {
   EXPECT_EQ(checkDocumented(walker_driver::driverParams(), readme, "walker_driver/README.md"), "");
 }
 
+// Every entry of the driver's table goes to its field of NodeOptions (walker_ros_utils::readTable),
+// or is one the node reads itself (driverSpecialParams: a string or a list; a default from the
+// URDF): a row added without its field fails here.
+TEST(ParamTables, EveryDriverEntryIsBoundToItsFieldOrReadByTheNodeItself) {
+  EXPECT_EQ(walker_ros_utils::checkBindings<walker_driver::NodeOptions>(
+                walker_driver::driverParams(), walker_driver::driverSpecialParams()),
+            "");
+}
+
 }  // namespace

@@ -38,6 +38,7 @@
 #include <thread>
 #include <vector>
 
+#include "driver_params.h"  // NodeOptions
 #include "walker_driver/driver_core.h"
 #include "walker_driver/latency_window.h"
 #include "walker_driver/serial_link.h"
@@ -48,22 +49,9 @@ inline double steadyNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-struct NodeOptions {
-  std::string port;
-  int baud = protocol::kDefaultBaudRate;
-  double reconnect_period_s = 0.5;
-  bool publish_outer_knee_right = true;
-  // The caller ids obeyed on walker/hip_torque; empty: every publisher (unsafe).
-  std::vector<std::string> command_sources;
-  walker_ros_utils::StampWindow command_stamp_window;
-  // joint_angle_margin, joint_velocity_factor: with the URDF's limits, core.plausibility.
-  walker_control::PlausibilityMargins joint_margins;
-  DriverConfig core;
-};
-
-// Reads and checks every private parameter from the table of driver_params.h
-// (walker_ros_utils::ParamChecker: the resolved name, the value and the allowed range for each
-// bad one). False: *error has one line per problem. driver_options.cpp.
+// Reads and checks every private parameter from the table of driver_params.h into NodeOptions
+// (defined there; walker_ros_utils::ParamChecker: the resolved name, the value and the allowed
+// range for each bad one). False: *error has one line per problem. driver_options.cpp.
 bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std::string* error);
 
 class DriverNode {

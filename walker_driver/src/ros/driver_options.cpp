@@ -1,12 +1,12 @@
 // walker_driver_node's parameters: every entry of the table (driver_params.h) read in the
-// table's order into its field of NodeOptions, each followed by its cross-parameter check.
+// table's order into its field of NodeOptions (walker_ros_utils::readTable), each followed by its
+// cross-parameter check; the entries that are not bound (driverSpecialParams) read by their own
+// code in their place.
 #include <walker_control/knee_stoppers.h>
 #include <walker_ros_utils/param_checks.h>
 
 #include <functional>
-#include <map>
 #include <sstream>
-#include <variant>
 
 #include "driver_node.h"
 #include "driver_params.h"
@@ -17,68 +17,6 @@ namespace {
 
 using walker_ros_utils::ParamChecker;
 using walker_ros_utils::ParamSpec;
-
-// Where an entry goes, by the entry's type; std::monostate: read by its check (command_source).
-using Target = std::variant<std::monostate, double*, int*, bool*, std::string*>;
-struct Binding {
-  Target target;
-  const double* default_value = nullptr;  // instead of the table's, known only at start
-};
-
-std::map<std::string, Binding> bindings(NodeOptions* o, std::string* description_param,
-                                        const double* pose_defaults) {
-  DriverConfig& c = o->core;
-  JointCalibration& cal = c.calibration;
-  return {
-      {"port", {&o->port}},
-      {"baud", {&o->baud}},
-      {"reconnect_period", {&o->reconnect_period_s}},
-      {"publish_outer_knee_right", {&o->publish_outer_knee_right}},
-      {"command_source", {std::monostate{}}},
-      {"max_command_stamp_age", {&o->command_stamp_window.max_age_s}},
-      {"max_command_stamp_ahead", {&o->command_stamp_window.max_ahead_s}},
-      {"command_timeout", {&c.command_timeout_s}},
-      {"device_timeout", {&c.device_timeout_s}},
-      {"heartbeat_period", {&c.heartbeat_period_s}},
-      {"ack_timeout", {&c.ack_timeout_s}},
-      {"request_attempts", {&c.request_attempts}},
-      {"reject_torque", {&c.reject_torque_nm}},
-      {"max_torque", {&c.max_torque_nm}},
-      {"max_torque_rate", {&c.max_torque_rate_nm_per_s}},
-      {"gear_ratio", {&c.units.gear_ratio}},
-      {"motor_counts_per_rev", {&c.units.motor_counts_per_rev}},
-      {"knee_counts_per_rev", {&c.units.knee_counts_per_rev}},
-      {"torque_constant", {&c.units.torque_constant_nm_per_a}},
-      {"hip_sign", {&c.signs[kHip]}},
-      {"inner_knee_sign", {&c.signs[kInnerKnee]}},
-      {"outer_knee_sign", {&c.signs[kOuterKnee]}},
-      {"current_sign", {&c.current_sign}},
-      {"velocity_cutoff", {&c.velocity_cutoff_hz}},
-      {"joint_angle_margin", {&o->joint_margins.angle_margin_rad}},
-      {"joint_velocity_factor", {&o->joint_margins.velocity_factor}},
-      {"max_motor_current", {&c.max_motor_current_ma}},
-      {"auto_enable", {&c.auto_enable}},
-      {"robot_description_param", {description_param}},
-      {"calibration/hip_counts", {&cal.counts_at_pose[kHip]}},
-      {"calibration/hip_rad", {&cal.pose_rad[kHip], &pose_defaults[kHip]}},
-      {"calibration/inner_knee_counts", {&cal.counts_at_pose[kInnerKnee]}},
-      {"calibration/inner_knee_rad", {&cal.pose_rad[kInnerKnee], &pose_defaults[kInnerKnee]}},
-      {"calibration/outer_knee_counts", {&cal.counts_at_pose[kOuterKnee]}},
-      {"calibration/outer_knee_rad", {&cal.pose_rad[kOuterKnee], &pose_defaults[kOuterKnee]}},
-  };
-}
-
-void readEntry(ParamChecker& p, const ParamSpec& spec, const Binding& b) {
-  if (double* const* x = std::get_if<double*>(&b.target)) {
-    **x = b.default_value != nullptr ? p.number(spec, *b.default_value) : p.number(spec);
-  } else if (int* const* i = std::get_if<int*>(&b.target)) {
-    **i = p.integer(spec);
-  } else if (bool* const* f = std::get_if<bool*>(&b.target)) {
-    **f = p.boolean(spec);
-  } else if (std::string* const* t = std::get_if<std::string*>(&b.target)) {
-    **t = p.text(spec);
-  }
-}
 
 // command_source: a node name, a list of node names (resolved in the driver's namespace, as
 // caller ids are full names), or '' for every publisher. Default: walker_control.
@@ -168,18 +106,18 @@ void requireSign(ParamChecker* p, const char* name, int* sign) {
   }
 }
 
-// What is checked right after an entry is read (so the errors come in the table's order).
+// What is checked right after an entry is read (so the errors come in the table's order), and the
+// reading of the entries without a field (driverSpecialParams()).
 struct UrdfLimits {
   walker_control::WalkerJointLimits limits{};
   bool valid = false;
 };
 
-std::map<std::string, std::function<void()>> checks(const ros::NodeHandle& nh,
-                                                    const ros::NodeHandle& pnh, ParamChecker* p,
-                                                    NodeOptions* o,
-                                                    const std::string* description_param,
-                                                    double* pose_defaults, UrdfLimits* urdf) {
+walker_ros_utils::ParamHooks checks(const ros::NodeHandle& nh, const ros::NodeHandle& pnh,
+                                    ParamChecker* p, NodeOptions* o, double* pose_defaults,
+                                    UrdfLimits* urdf) {
   DriverConfig& c = o->core;
+  JointCalibration& cal = c.calibration;
   return {
       {"port",
        [=] {
@@ -193,6 +131,7 @@ std::map<std::string, std::function<void()>> checks(const ros::NodeHandle& nh,
                                " is not a supported rate: use one of " + supportedBaudList());
          }
        }},
+      // A string or a list: not a row's type.
       {"command_source",
        [&nh, &pnh, p, o] { o->command_sources = loadCommandSources(nh, pnh, p); }},
       {"max_torque",
@@ -220,8 +159,19 @@ std::map<std::string, std::function<void()>> checks(const ros::NodeHandle& nh,
          }
        }},
       {"robot_description_param",
-       [&nh, p, description_param, pose_defaults, urdf] {
-         readUrdf(nh, *description_param, p, pose_defaults, &urdf->limits, &urdf->valid);
+       [&nh, p, o, pose_defaults, urdf] {
+         readUrdf(nh, o->robot_description_param, p, pose_defaults, &urdf->limits, &urdf->valid);
+       }},
+      // The calibration pose's angles default to the URDF's (read with robot_description_param).
+      {"calibration/hip_rad",
+       [=, &cal](const ParamSpec& s) { cal.pose_rad[kHip] = p->number(s, pose_defaults[kHip]); }},
+      {"calibration/inner_knee_rad",
+       [=, &cal](const ParamSpec& s) {
+         cal.pose_rad[kInnerKnee] = p->number(s, pose_defaults[kInnerKnee]);
+       }},
+      {"calibration/outer_knee_rad",
+       [=, &cal](const ParamSpec& s) {
+         cal.pose_rad[kOuterKnee] = p->number(s, pose_defaults[kOuterKnee]);
        }},
   };
 }
@@ -230,18 +180,9 @@ std::map<std::string, std::function<void()>> checks(const ros::NodeHandle& nh,
 
 bool loadOptions(ros::NodeHandle& nh, ros::NodeHandle& pnh, NodeOptions* o, std::string* error) {
   ParamChecker p(pnh);
-  std::string description_param;
   double pose_defaults[kJointCount] = {0.0, 0.0, 0.0};  // set with robot_description_param
   UrdfLimits urdf;                                      // set with robot_description_param
-  const auto targets = bindings(o, &description_param, pose_defaults);
-  const auto after_read = checks(nh, pnh, &p, o, &description_param, pose_defaults, &urdf);
-  for (const ParamSpec& spec : driverParams()) {
-    readEntry(p, spec, targets.at(spec.name));
-    const auto check = after_read.find(spec.name);
-    if (check != after_read.end()) {
-      check->second();
-    }
-  }
+  walker_ros_utils::readTable(p, driverParams(), o, checks(nh, pnh, &p, o, pose_defaults, &urdf));
   if (urdf.valid) {
     o->core.plausibility = walker_control::JointPlausibility(urdf.limits, o->joint_margins);
   }
