@@ -21,29 +21,19 @@ walker_sim::SimulatorOptions simulatorOptions(double step_s) {
 
 }  // namespace
 
-walker_sim::WalkerParameters emulatedWalker(const walker_sim::WalkerParameters& parameters,
-                                            const EmulatedRobotOptions& options) {
-  walker_sim::WalkerParameters p = parameters;
-  p.rotor_inertia_kgm2 = options.rotor_inertia_kgm2;
-  p.hip_gear_ratio = options.gear_ratio;
-  p.hip_friction_rate_scale_radps = options.hip_friction_rate_scale_radps;
-  return p;
-}
-
 EmulatedRobot::EmulatedRobot(const walker_sim::WalkerParameters& parameters,
                              const EmulatedRobotOptions& options)
     : options_(options), rng_(options.seed) {
-  const walker_sim::WalkerParameters walker = emulatedWalker(parameters, options);
-  const std::string error = walker_sim::validate(walker);
+  const std::string error = walker_sim::validate(parameters);
   if (!error.empty()) {
     throw std::invalid_argument(error);
   }
-  if (!(options.integration_step_s > 0.0) || !(options.gear_ratio > 0.0) ||
+  if (!(options.integration_step_s > 0.0) || !(parameters.hip_gear_ratio > 0.0) ||
       !(options.motor_counts_per_rev > 0.0) || !(options.knee_counts_per_rev > 0.0) ||
       !(options.torque_constant_nm_per_a > 0.0) || !(options.motor_peak_torque_nm > 0.0)) {
     throw std::invalid_argument("EmulatedRobotOptions: steps, counts, gear and motor must be > 0");
   }
-  model_ = std::make_unique<walker_sim::WalkerModel>(walker);
+  model_ = std::make_unique<walker_sim::WalkerModel>(parameters);
   sim_ = std::make_unique<walker_sim::Simulator>(*model_,
                                                  simulatorOptions(options.integration_step_s));
   sim_->setTorqueSource(&held_);
@@ -74,7 +64,7 @@ void EmulatedRobot::carryBack(double t_s, double carry_s) {
 double EmulatedRobot::hipTorqueForCurrent(std::int16_t current_ma) const {
   const double motor_nm = std::clamp(current_ma * 1e-3 * options_.torque_constant_nm_per_a,
                                      -options_.motor_peak_torque_nm, options_.motor_peak_torque_nm);
-  return motor_nm * options_.gear_ratio;
+  return motor_nm * model_->parameters().hip_gear_ratio;
 }
 
 void EmulatedRobot::advanceTo(double t_s, std::int16_t applied_current_ma) {
@@ -101,7 +91,8 @@ DeviceSample EmulatedRobot::sample(std::int16_t applied_current_ma, double t_s) 
       from_pose[j] = carry_from_[j] + f * (from_pose[j] - carry_from_[j]);
     }
   }
-  const double hip_counts_per_rad = options_.motor_counts_per_rev * options_.gear_ratio / kTwoPi;
+  const double hip_counts_per_rad =
+      options_.motor_counts_per_rev * model_->parameters().hip_gear_ratio / kTwoPi;
   const double knee_counts_per_rad = options_.knee_counts_per_rev / kTwoPi;
   auto counts = [this](double angle_rad, double per_rad, std::int32_t at_pose) {
     double c = angle_rad * per_rad;

@@ -231,19 +231,20 @@ class Chain {
 
 ChainResult runChain(const ChainOptions& o) { return Chain(o).run(); }
 
-// The emulated model's drive train is the options': the rotor (at the motor) reflected through
-// gear_ratio (n^2 J_r at the hip), the gear, the friction's rate scale; the defaults add nothing.
+// The emulated model's drive train is the walker's: the rotor (at the motor) reflected through
+// the gear (n^2 J_r at the hip), the gear, the friction's rate scale; the defaults add nothing.
+// The motor's torque and its encoder turn through the same gear.
 TEST(EmulatedRobot, TheModelGetsTheRotorThroughTheGear) {
-  const walker_sim::WalkerParameters p =
+  walker_sim::WalkerParameters p =
       walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/walker.urdf");
   const EmulatedRobot plain(p, EmulatedRobotOptions());
   EXPECT_EQ(plain.model().parameters().reflectedRotorInertia(), 0.0);
   EXPECT_EQ(plain.model().parameters().hip_friction_rate_scale_radps, 0.01);
-  EmulatedRobotOptions o;
-  o.rotor_inertia_kgm2 = 2e-5;
-  o.gear_ratio = 12.0;
-  o.hip_friction_rate_scale_radps = 0.05;
-  const EmulatedRobot robot(p, o);
+  const double plain_torque_nm = plain.hipTorqueForCurrent(1000);
+  p.rotor_inertia_kgm2 = 2e-5;
+  p.hip_gear_ratio = 12.0;
+  p.hip_friction_rate_scale_radps = 0.05;
+  const EmulatedRobot robot(p, EmulatedRobotOptions());
   const walker_sim::WalkerParameters& m = robot.model().parameters();
   EXPECT_DOUBLE_EQ(m.hip_gear_ratio, 12.0);
   EXPECT_DOUBLE_EQ(m.reflectedRotorInertia(), 12.0 * 12.0 * 2e-5);
@@ -251,6 +252,8 @@ TEST(EmulatedRobot, TheModelGetsTheRotorThroughTheGear) {
   // A relative hip rate of 1 rad/s (theta2' - theta1') stores 1/2 n^2 J_r in the rotor.
   EXPECT_DOUBLE_EQ(robot.model().rotorKineticEnergy(walker_sim::Vector3(0.0, 1.0, 0.0)),
                    0.5 * 144.0 * 2e-5);
+  // 1 A at the motor is 12/10 of the default gear's hip torque.
+  EXPECT_DOUBLE_EQ(robot.hipTorqueForCurrent(1000), plain_torque_nm * 12.0 / 10.0);
 }
 
 // ~reset carries the walker back (reset_duration): its encoders move to the start's counts at

@@ -1,7 +1,8 @@
 // The emulator's parameter table (src/ros/emulator_params.h), without ROS: each entry has a range
 // and a default inside it; config/emulator.yaml names only the table's parameters, each with a
 // value of its type, in range and equal to the table's default (but its two values of its own);
-// README.md (the package's) holds the table as the table prints it. The node refusing a bad value
+// README.md (the package's) holds the table as the table prints it; every entry is bound to its
+// field of EmulatorOptions (or is one the node reads itself). The node refusing a bad value
 // of each entry: hil_bad_parameters. (The driver's table: walker_driver's test_param_tables.cpp.)
 #include <gtest/gtest.h>
 #include <walker_ros_utils/param_table_checks.h>
@@ -33,6 +34,13 @@ TEST(ParamTables, TheReadmeDocumentsEveryParameter) {
   const std::string readme = readText(kPackage + "/README.md");
   ASSERT_FALSE(readme.empty());
   EXPECT_EQ(checkDocumented(walker_emulator::emulatorParams(), readme, "walker_emulator/README.md"),
+            "");
+}
+
+// So a row added without its field fails here (readTable would refuse to read it).
+TEST(ParamTables, EveryEntryIsBoundToItsFieldOrReadByTheNodeItself) {
+  EXPECT_EQ(walker_ros_utils::checkBindings<walker_emulator::EmulatorOptions>(
+                walker_emulator::emulatorParams(), walker_emulator::emulatorSpecialParams()),
             "");
 }
 

@@ -20,9 +20,9 @@ struct EmulatedRobotOptions {
   double initial_step_length_m = 0.22;  // paperInitialState: in the k = 6 gait's basin
   walker_sim::Leg initial_stance = walker_sim::Leg::kInner;
   double initial_omega_ratio = 7.53;  // paperInitialState's theta1' / theta0
-  // Encoders (protocol.md 8).
+  // Encoders (protocol.md 8). The motor encoder turns with the rotor: the model's
+  // hip_gear_ratio times per hip turn.
   double motor_counts_per_rev = 10000.0;
-  double gear_ratio = 10.0;
   double knee_counts_per_rev = 4000.0;
   // The counts read in the calibration pose (hip 0, knees on their stoppers at -phi_off), for
   // hip, inner_knee, outer_knee: 0 when the robot was powered up in that pose (what the
@@ -31,26 +31,17 @@ struct EmulatedRobotOptions {
   // Motor and amplifier.
   double torque_constant_nm_per_a = 0.30;  // at the motor shaft
   double motor_peak_torque_nm = 0.95;      // at the motor shaft (a 100 W AC servo)
-  // The rotor's inertia at the motor shaft: the model's hip sees gear_ratio^2 times it (the
-  // model's hip_gear_ratio is gear_ratio). The hip friction's tanh rate scale (its torque: the
-  // URDF's hip friction). Both replace the WalkerParameters' values.
-  double rotor_inertia_kgm2 = 0.0;
-  double hip_friction_rate_scale_radps = 0.01;
   // Noise (standard deviations); 0 = none.
   double encoder_noise_counts = 0.0;
   double current_noise_ma = 0.0;
   unsigned seed = 1;
 };
 
-// `parameters` with the drive train of `options`: rotor_inertia_kgm2, hip_gear_ratio (the
-// encoders' and the torque's gear_ratio) and hip_friction_rate_scale_radps.
-walker_sim::WalkerParameters emulatedWalker(const walker_sim::WalkerParameters& parameters,
-                                            const EmulatedRobotOptions& options);
-
 class EmulatedRobot {
  public:
-  // Throws std::invalid_argument for non-physical parameters. The model is `parameters` with the
-  // drive train of `options` (rotor, gear, the hip friction's rate scale: emulatedWalker).
+  // Throws std::invalid_argument for non-physical parameters. The model is `parameters`, with its
+  // drive train (rotor_inertia_kgm2, hip_gear_ratio, hip_friction_rate_scale_radps): the motor's
+  // torque and its encoder go through hip_gear_ratio.
   EmulatedRobot(const walker_sim::WalkerParameters& parameters,
                 const EmulatedRobotOptions& options);
 

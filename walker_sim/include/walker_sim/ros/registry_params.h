@@ -1,10 +1,10 @@
 // The model registry's rows that a node reads as ROS parameters (model_registry.h,
 // plantParameters(): the walker's rows that are not in the URDF), as entries of the node's
-// parameter table and read from it. The simulator and the emulator share them, so a row added to
-// the registry is a parameter of both, with its name, default, range, unit and meaning.
+// parameter table, each bound to the node's list of settings (readTable reads it). The simulator
+// and the emulator share them, so a row added to the registry is a parameter of both, with its
+// name, default, range, unit and meaning.
 #pragma once
 
-#include <walker_ros_utils/param_checks.h>
 #include <walker_ros_utils/param_table.h>
 
 #include <algorithm>
@@ -22,19 +22,10 @@ inline std::vector<walker_ros_utils::ParamSpec> registryParamSpecs() {
   return specs;
 }
 
-// `table` with the registry's entries inserted before the entry named `before`.
-inline walker_ros_utils::ParamTable withRegistryParams(walker_ros_utils::ParamTable table,
-                                                       const char* before) {
-  const auto at = std::find_if(table.begin(), table.end(),
-                               [before](const auto& s) { return std::string(s.name) == before; });
-  const auto specs = registryParamSpecs();
-  table.insert(at, specs.begin(), specs.end());
-  return table;
-}
-
-// The same, each registry entry bound (ParamSpec::set): readTable() puts its value into
-// options.*settings as the setting of its row, under its ROS name ("~slope_deg"), in the
-// registry's order (a setting read again replaces its first reading).
+// `table` with the registry's entries inserted before the entry named `before`, each bound
+// (ParamSpec::set): readTable() puts its value into options.*settings as the setting of its row,
+// under its ROS name ("~slope_deg"), in the registry's order (a setting read again replaces its
+// first reading).
 template <class Options>
 walker_ros_utils::ParamTable withRegistryParams(walker_ros_utils::ParamTable table,
                                                 const char* before,
@@ -59,15 +50,6 @@ walker_ros_utils::ParamTable withRegistryParams(walker_ros_utils::ParamTable tab
                                [before](const auto& s) { return std::string(s.name) == before; });
   table.insert(at, specs.begin(), specs.end());
   return table;
-}
-
-// Every registry entry of `table`, read and range-checked (each a setting, under its ROS name).
-inline std::vector<ParameterSetting> readRegistryParams(walker_ros_utils::ParamChecker& p,
-                                                        const walker_ros_utils::ParamTable& table) {
-  std::vector<ParameterSetting> settings;
-  for (const ModelParameter* r : plantParameters())
-    settings.push_back({r, p.number(walker_ros_utils::findParam(table, r->name)), "~" + r->name});
-  return settings;
 }
 
 }  // namespace walker_sim
