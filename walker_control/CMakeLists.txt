@@ -110,6 +110,14 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
 
+  # libFuzzer (walker_ros_utils' walker_add_fuzz_test): the JointState messages and reconfigure
+  # values the controller accepts, through its checks (controller_logic.h) and the law.
+  walker_add_fuzz_test(NAME inputs FUZZER fuzz/fuzz_controller_inputs.cpp
+    SOURCES src/joint_plausibility.cpp src/self_excitation_law.cpp src/xml_limits.cpp
+      src/ros/controller_logic.cpp src/ros/joint_state_reader.cpp
+    INCLUDES include ${walker_ros_utils_INCLUDE_DIRS}
+    LIBS rostime roscpp_serialization urdfdom_model console_bridge)
+
   catkin_add_gtest(test_self_excitation_law test/test_self_excitation_law.cpp test/gtest_main.cpp)
   target_link_libraries(test_self_excitation_law walker_control_law)
 

@@ -1,9 +1,6 @@
 cmake_minimum_required(VERSION 3.10)
 project(walker_driver)
 
-# scripts/fuzz_decoder.sh builds the fuzzer from this source tree: a developer tool, not installed.
-#catkin_lint: ignore uninstalled_script
-
 if(NOT CMAKE_CXX_STANDARD)
   set(CMAKE_CXX_STANDARD 17)
 endif()
@@ -171,77 +168,9 @@ if(CATKIN_ENABLE_TESTING)
   # (The hardware-in-the-loop rostests run this package's node against the emulated robot:
   # walker_emulator's test/hil/.)
 
-  # libFuzzer target for the decoder. It needs clang (-fsanitize=fuzzer,address,undefined), so it
-  # is built by scripts/fuzz_decoder.sh with clang++ directly, not by this project's compiler.
-  # A brief deterministic run is a test; the script alone runs it longer.
-  find_program(WALKER_DRIVER_CLANGXX NAMES clang++ clang++-16 clang++-15 clang++-14)
-  set(WALKER_DRIVER_HAVE_LIBFUZZER FALSE)
-  if(WALKER_DRIVER_CLANGXX)
-    set(_probe_dir ${PROJECT_BINARY_DIR}/libfuzzer_probe)
-    file(WRITE ${_probe_dir}/probe.cpp
-      "#include <cstddef>\n#include <cstdint>\n"
-      "extern \"C\" int LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }\n")
-    execute_process(
-      COMMAND ${WALKER_DRIVER_CLANGXX} -fsanitize=fuzzer,address,undefined
-              ${_probe_dir}/probe.cpp -o ${_probe_dir}/probe
-      RESULT_VARIABLE _probe_result
-      OUTPUT_QUIET ERROR_QUIET
-    )
-    if(_probe_result EQUAL 0)
-      set(WALKER_DRIVER_HAVE_LIBFUZZER TRUE)
-    endif()
-  endif()
-  if(WALKER_DRIVER_HAVE_LIBFUZZER)
-    message(STATUS "${PROJECT_NAME}: libFuzzer found (${WALKER_DRIVER_CLANGXX}), fuzz test enabled")
-    set(_fuzz_script ${PROJECT_SOURCE_DIR}/scripts/fuzz_decoder.sh)
-    set(_fuzz_dir ${PROJECT_BINARY_DIR}/fuzz_decoder)
-    add_custom_target(${PROJECT_NAME}_fuzz_decoder
-      COMMAND ${_fuzz_script} --build-only --dir ${_fuzz_dir} --cxx ${WALKER_DRIVER_CLANGXX}
-      COMMENT "Building the ${PROJECT_NAME} decoder fuzzer with ${WALKER_DRIVER_CLANGXX}"
-      VERBATIM
-    )
-    add_dependencies(tests ${PROJECT_NAME}_fuzz_decoder)
-    set(_fuzz_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-decoder.xml)
-    catkin_run_tests_target("fuzz" "decoder" "fuzz-decoder.xml"
-      COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus --dir ${_fuzz_dir} --cxx ${WALKER_DRIVER_CLANGXX} --junit ${_fuzz_result}"
-      DEPENDENCIES ${PROJECT_NAME}_fuzz_decoder
-    )
-    # The ROS messages the nodes accept (HipTorque, JointState, Reset, reconfigure values).
-    set(_fuzz_messages_dir ${PROJECT_BINARY_DIR}/fuzz_messages)
-    set(_fuzz_messages_args --target messages --devel-include ${CATKIN_DEVEL_PREFIX}/include
-        --dir ${_fuzz_messages_dir} --cxx ${WALKER_DRIVER_CLANGXX})
-    add_custom_target(${PROJECT_NAME}_fuzz_messages
-      COMMAND ${_fuzz_script} --build-only ${_fuzz_messages_args}
-      COMMENT "Building the ${PROJECT_NAME} message fuzzer with ${WALKER_DRIVER_CLANGXX}"
-      VERBATIM
-    )
-    add_dependencies(${PROJECT_NAME}_fuzz_messages ${catkin_EXPORTED_TARGETS})
-    add_dependencies(tests ${PROJECT_NAME}_fuzz_messages)
-    string(REPLACE ";" " " _fuzz_messages_line "${_fuzz_messages_args}")
-    set(_fuzz_messages_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-messages.xml)
-    catkin_run_tests_target("fuzz" "messages" "fuzz-messages.xml"
-      COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus ${_fuzz_messages_line} --junit ${_fuzz_messages_result}"
-      DEPENDENCIES ${PROJECT_NAME}_fuzz_messages
-    )
-    # The bounds a guarded subscription checks before a message is built: no accepted message
-    # allocates beyond 16 x its size, none beyond 64 MB at all (-malloc_limit_mb).
-    set(_fuzz_bounds_dir ${PROJECT_BINARY_DIR}/fuzz_bounds)
-    set(_fuzz_bounds_args --target bounds --devel-include ${CATKIN_DEVEL_PREFIX}/include
-        --dir ${_fuzz_bounds_dir} --cxx ${WALKER_DRIVER_CLANGXX})
-    add_custom_target(${PROJECT_NAME}_fuzz_bounds
-      COMMAND ${_fuzz_script} --build-only ${_fuzz_bounds_args}
-      COMMENT "Building the ${PROJECT_NAME} message bounds fuzzer with ${WALKER_DRIVER_CLANGXX}"
-      VERBATIM
-    )
-    add_dependencies(${PROJECT_NAME}_fuzz_bounds ${catkin_EXPORTED_TARGETS})
-    add_dependencies(tests ${PROJECT_NAME}_fuzz_bounds)
-    string(REPLACE ";" " " _fuzz_bounds_line "${_fuzz_bounds_args}")
-    set(_fuzz_bounds_result ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz-bounds.xml)
-    catkin_run_tests_target("fuzz" "bounds" "fuzz-bounds.xml"
-      COMMAND "${_fuzz_script} --runs 200000 --seed 1 --fresh-corpus ${_fuzz_bounds_line} --junit ${_fuzz_bounds_result} -- -malloc_limit_mb=64 -rss_limit_mb=1024"
-      DEPENDENCIES ${PROJECT_NAME}_fuzz_bounds
-    )
-  else()
-    message(STATUS "${PROJECT_NAME}: clang++ with libFuzzer not found, fuzz test skipped")
-  endif()
+  # libFuzzer: the protocol decoder (walker_ros_utils' walker_add_fuzz_test: built by clang++
+  # with -fsanitize=fuzzer,address,undefined; a brief deterministic run is the test).
+  walker_add_fuzz_test(NAME decoder FUZZER fuzz/fuzz_decoder.cpp SEEDER fuzz/make_seed_corpus.cpp
+    SOURCES src/cobs.cpp src/crc16.cpp src/decoder.cpp src/protocol.cpp
+    INCLUDES include test MAX_LEN 512)
 endif()

@@ -1,6 +1,10 @@
 cmake_minimum_required(VERSION 3.10)
 project(walker_ros_utils)
 
+# scripts/fuzz_target.sh builds the suite's fuzz targets from the source tree (walker_add_fuzz_test,
+# cmake/walker_fuzz-extras.cmake): a developer tool, not installed.
+#catkin_lint: ignore uninstalled_script
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
@@ -19,6 +23,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES walker_message_bounds walker_ros_utils
   CATKIN_DEPENDS roscpp xmlrpcpp
+  CFG_EXTRAS walker_fuzz-extras.cmake
 )
 
 add_library(walker_message_bounds src/message_bounds.cpp)
@@ -91,6 +96,20 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_message_bounds PRIVATE include ${catkin_INCLUDE_DIRS}
     ${sensor_msgs_INCLUDE_DIRS} ${visualization_msgs_INCLUDE_DIRS})
   target_link_libraries(test_message_bounds walker_message_bounds ${catkin_LIBRARIES})
+
+  # libFuzzer: the bounds every guarded subscription checks before a message is built; no
+  # accepted message allocates beyond 16 x its size, none beyond 64 MB at all (-malloc_limit_mb).
+  # walker_add_fuzz_test (cmake/walker_fuzz-extras.cmake) is exported to the other packages.
+  find_package(walker_msgs REQUIRED)
+  set(walker_ros_utils_SOURCE_PREFIX ${PROJECT_SOURCE_DIR})
+  include(cmake/walker_fuzz-extras.cmake)
+  walker_add_fuzz_test(NAME bounds FUZZER fuzz/fuzz_bounds.cpp
+    SOURCES src/message_bounds.cpp INCLUDES include
+    LIBS rostime roscpp_serialization MAX_LEN 4200
+    FUZZER_ARGS -malloc_limit_mb=64 -rss_limit_mb=1024)
+  if(TARGET walker_ros_utils_fuzz_bounds AND TARGET walker_msgs_generate_messages_cpp)
+    add_dependencies(walker_ros_utils_fuzz_bounds walker_msgs_generate_messages_cpp)
+  endif()
 
   # The inline and polling callback queues of the state -> command loop.
   catkin_add_gtest(test_callback_queues test/test_callback_queues.cpp)

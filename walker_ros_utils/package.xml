@@ -13,4 +13,5 @@
   <test_depend>rosunit</test_depend>
   <test_depend>sensor_msgs</test_depend>  <!-- test_message_bounds -->
   <test_depend>visualization_msgs</test_depend>
+  <test_depend>walker_msgs</test_depend>  <!-- fuzz/fuzz_bounds.cpp -->
 </package>

@@ -82,6 +82,14 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
 
+  # libFuzzer (walker_ros_utils' walker_add_fuzz_test): the HipTorque commands and Reset requests
+  # the node accepts, through its checks (command_checks.h, state_checks.h) and the core.
+  walker_add_fuzz_test(NAME commands FUZZER fuzz/fuzz_sim_commands.cpp
+    SOURCES src/nodes/command_checks.cpp src/parameters.cpp src/walker_model.cpp src/simulator.cpp
+      src/simulator_impacts.cpp src/state_checks.cpp
+    INCLUDES include ${walker_ros_utils_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS}
+    LIBS rostime roscpp_serialization)
+
   # Unit tests of the node-side pieces (no master).
   catkin_add_gtest(test_sim_node_parts test/ros/test_sim_node_parts.cpp)
   target_compile_definitions(test_sim_node_parts PRIVATE

@@ -1,8 +1,8 @@
 // libFuzzer target for walker_ros_utils' message bounds (message_bounds.h): the check that every
 // guarded subscription (the controller, the simulator, the driver, walker_state_publisher, the
 // recorder) and fit --bag's bag reader run on a message's bytes before roscpp builds it
-// (scripts/fuzz_decoder.sh --target bounds builds and runs it). The first byte picks the type, the
-// rest is the serialised message:
+// (walker_add_fuzz_test in CMakeLists.txt; scripts/fuzz_target.sh builds and runs it). The first
+// byte picks the type, the rest is the serialised message:
 //   0 sensor_msgs/JointState  1 walker_msgs/HipTorque  2 walker_msgs/WalkerState
 //   3 walker_msgs/GaitEvent   4 visualization_msgs/MarkerArray
 // Properties checked (abort on violation): the check never crashes or throws; a message it accepts

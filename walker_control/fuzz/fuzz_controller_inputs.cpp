@@ -1,25 +1,17 @@
-// libFuzzer target for the messages the walker's nodes accept from the ROS network, fed through
-// the same ROS-free checks the nodes run (scripts/fuzz_decoder.sh --target messages builds and
-// runs it). The first byte picks the message, the rest is its ROS serialization (a message that
-// does not deserialize is dropped, as roscpp drops it):
-//   0  walker_msgs/HipTorque   -> walker_sim::checkCommand (real time and lockstep rules)
-//   1  sensor_msgs/JointState  -> walker_control::ControllerLogic::onJointState (stamp window,
-//                                 names, sizes, finiteness; an accepted one gives a finite torque,
-//                                 at k = 6 and at k = 0)
-//   2  walker_msgs/Reset request -> walker_sim::whyNotIntegrable; an accepted state is reset into
-//                                 the simulator and integrated 5 ms: the state stays finite
-//   3  two float64 reconfigure values (k, max_torque) -> walker_control::checkTunables; accepted
-//                                 ones give a finite law torque
+// libFuzzer target for the inputs the controller accepts from the ROS network, fed through the
+// same ROS-free checks the node runs (walker_add_fuzz_test in CMakeLists.txt; walker_ros_utils'
+// scripts/fuzz_target.sh builds and runs it). The first byte picks the input, the rest is its
+// bytes (a message that does not deserialize is dropped, as roscpp drops it):
+//   even  sensor_msgs/JointState     -> walker_control::ControllerLogic::onJointState (stamp
+//                                       window, names, sizes, finiteness; an accepted one gives a
+//                                       finite torque, at k = 6 and at k = 0)
+//   odd   two float64 reconfigure values (k, max_torque) -> walker_control::checkTunables;
+//                                       accepted ones give a finite law torque
 // Properties checked (abort on violation): no exception escapes, nothing non-finite comes out of
-// anything the checks accepted.
+// anything the checks accepted. (The simulator's requests: walker_sim's fuzz_sim_commands.)
 #include <ros/serialization.h>
 #include <sensor_msgs/JointState.h>
 #include <walker_control/ros/controller_logic.h>
-#include <walker_msgs/HipTorque.h>
-#include <walker_msgs/Reset.h>
-#include <walker_sim/ros/command_checks.h>
-#include <walker_sim/simulator.h>
-#include <walker_sim/state_checks.h>
 
 #include <cmath>
 #include <cstdint>
@@ -44,33 +36,8 @@ bool deserialize(const std::uint8_t* data, std::size_t size, M* msg) {
 
 void require(bool ok, const char* what) {
   if (!ok) {
-    std::fprintf(stderr, "fuzz_messages: property violated: %s\n", what);
+    std::fprintf(stderr, "fuzz_controller_inputs: property violated: %s\n", what);
     std::abort();
-  }
-}
-
-const walker_sim::WalkerModel& model() {
-  static const walker_sim::WalkerModel m(walker_sim::WalkerParameters::paperUniform());
-  return m;
-}
-
-void hipTorque(const std::uint8_t* data, std::size_t size) {
-  walker_msgs::HipTorque m;
-  if (!deserialize(data, size, &m)) return;
-  walker_ros_utils::CommandSourceGate gate({"/walker_control"});
-  walker_sim::CommandChecks checks;
-  const ros::Time now(1.7e9);
-  for (bool realtime : {true, false}) {
-    checks.check_stamp = realtime;
-    const walker_sim::CommandVerdict v =
-        walker_sim::checkCommand(m, "/walker_control", realtime ? now : ros::Time(), checks, &gate);
-    if (v == walker_sim::CommandVerdict::kAccepted) {
-      require(std::isfinite(m.torque_nm) && std::abs(m.torque_nm) <= checks.reject_above_nm,
-              "an accepted HipTorque has a finite torque within the limit");
-      if (realtime && !m.header.stamp.isZero())
-        require(std::isfinite(walker_ros_utils::secondsBetween(now, m.header.stamp)),
-                "the latency of an accepted command is finite");
-    }
   }
 }
 
@@ -117,30 +84,6 @@ void jointState(const std::uint8_t* data, std::size_t size) {
   }
 }
 
-void resetRequest(const std::uint8_t* data, std::size_t size) {
-  walker_msgs::Reset::Request r;
-  if (!deserialize(data, size, &r)) return;
-  if (r.mode != walker_msgs::Reset::Request::MODE_STATE || r.stance_leg > 1) return;
-  walker_sim::HybridState s;
-  s.stance = r.stance_leg == 1 ? walker_sim::Leg::kOuter : walker_sim::Leg::kInner;
-  for (int i = 0; i < 3; ++i) {
-    s.theta_rad[i] = r.theta_rad[i];
-    s.omega_radps[i] = r.omega_radps[i];
-  }
-  if (!walker_sim::whyNotIntegrable(model(), s).empty()) return;
-  walker_sim::SimulatorOptions so;
-  so.integrator.kind = walker_sim::IntegratorKind::kFixedStep;
-  so.integrator.fixed_step_s = 0.00025;
-  walker_sim::Simulator sim(model(), so);
-  try {
-    sim.reset(s);
-    sim.advanceTo(0.005);
-  } catch (const std::exception&) {
-    return;  // refused by the core (e.g. the knee past its stopper): the node refuses it too
-  }
-  require(walker_sim::isFinite(sim.state()), "an accepted reset state integrates to finite states");
-}
-
 void reconfigure(const std::uint8_t* data, std::size_t size) {
   if (size < 2 * sizeof(double)) return;
   double k, max_torque;
@@ -172,27 +115,15 @@ void writeSeed(const std::string& dir, const char* name, std::uint8_t kind, cons
 
 // WALKER_FUZZ_SEEDS=DIR: write one valid example of each message to DIR and exit.
 void writeSeeds(const std::string& dir) {
-  walker_msgs::HipTorque t;
-  t.header.stamp = ros::Time(1.7e9 - 0.001);
-  t.torque_nm = 2.5;
-  writeSeed(dir, "hip_torque", 0, t);
   sensor_msgs::JointState j;
   j.header.stamp = ros::Time(1.7e9 - 0.001);
   j.name = {"hip", "inner_knee", "outer_knee"};
   j.position = {0.3, 0.0, 0.5};
   j.velocity = {0.1, 0.0, -0.2};
   j.effort = {1.0, 0.0, 0.0};
-  writeSeed(dir, "joint_state", 1, j);
-  walker_msgs::Reset::Request r;
-  r.mode = walker_msgs::Reset::Request::MODE_STATE;
-  const walker_sim::HybridState s = walker_sim::paperInitialState(model(), 0.22);
-  for (int i = 0; i < 3; ++i) {
-    r.theta_rad[i] = s.theta_rad[i];
-    r.omega_radps[i] = s.omega_radps[i];
-  }
-  writeSeed(dir, "reset_state", 2, r);
+  writeSeed(dir, "joint_state", 0, j);
   const double tunables[2] = {6.0, 20.0};
-  std::vector<std::uint8_t> b(1 + sizeof tunables, 3);
+  std::vector<std::uint8_t> b(1 + sizeof tunables, 1);
   std::memcpy(b.data() + 1, tunables, sizeof tunables);
   FILE* f = std::fopen((dir + "/reconfigure").c_str(), "wb");
   if (f) {
@@ -214,18 +145,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const std::uint8_t* body = data + 1;
   const std::size_t n = size - 1;
-  switch (data[0] % 4) {
-    case 0:
-      hipTorque(body, n);
-      break;
-    case 1:
-      jointState(body, n);
-      break;
-    case 2:
-      resetRequest(body, n);
-      break;
-    default:
-      reconfigure(body, n);
-  }
+  if (data[0] % 2 == 0)
+    jointState(body, n);
+  else
+    reconfigure(body, n);
   return 0;
 }
