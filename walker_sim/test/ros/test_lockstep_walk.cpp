@@ -166,7 +166,14 @@ TEST(LockstepWalk, GaitIsTheCoresLimitCycle) {
   ros::Subscriber sub = nh.subscribe("walker/gait_event", 1000, &WalkRecorder::onEvent, &recorder);
   // Also a subscriber of /joint_states, which the lockstep simulator counts before its first state
   // (the .test files raise start_subscribers by one): no gait event goes out before this node
-  // listens. Subscribed after gait_event, so that one is connected first.
+  // listens. Subscribed once gait_event is connected (subscribing first is not enough: the two
+  // connections are made concurrently, and under load /joint_states's could come first, so that
+  // the first heel strikes went out before this node listened).
+  const ros::WallTime connect_until = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (sub.getNumPublishers() == 0 && ros::ok() && ros::WallTime::now() < connect_until)
+    ros::WallDuration(0.01).sleep();
+  ASSERT_GT(sub.getNumPublishers(), 0u)
+      << "walker/gait_event has no connected publisher after " << timeout << " s";
   boost::function<void(const sensor_msgs::JointState::ConstPtr&)> ignore =
       [](const sensor_msgs::JointState::ConstPtr&) {};
   ros::Subscriber states = nh.subscribe<sensor_msgs::JointState>("joint_states", 10, ignore);
