@@ -36,18 +36,18 @@ catkin_package(
 
 # The ROS-free law: shared by the controller node, the simulator's tools and the tests; with the
 # joints' plausibility check (joint_plausibility.h), the controller's and the driver's.
-add_library(walker_control_law src/joint_plausibility.cpp src/self_excitation_law.cpp
-  src/xml_limits.cpp)
+add_library(walker_control_law src/joint_plausibility.cpp src/self_excitation_law.cpp)
 target_include_directories(walker_control_law PUBLIC include)
 target_compile_options(walker_control_law PRIVATE -Wall -Wextra)
 
-# The knee stoppers and the joint limits of a URDF (urdfdom, no ROS): the controller's and the
-# driver's (the calibration pose, the plausibility checks); the transforms its joints make
-# (walker_state_publisher).
-add_library(walker_control_urdf src/knee_stoppers.cpp src/joint_transforms.cpp)
+# The URDF's safe reading (urdfdom, no ROS, no law): the limits on its text before urdfdom parses
+# it (xml_limits.h: also the simulator's URDF reader's), the knee stoppers and the joint limits
+# (the controller's and the driver's: the calibration pose, the plausibility checks), the
+# transforms its joints make (walker_state_publisher).
+add_library(walker_control_urdf src/xml_limits.cpp src/knee_stoppers.cpp src/joint_transforms.cpp)
 target_include_directories(walker_control_urdf PUBLIC include)
 target_include_directories(walker_control_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(walker_control_urdf walker_control_law ${urdfdom_LIBRARIES})
+target_link_libraries(walker_control_urdf ${urdfdom_LIBRARIES})
 target_compile_options(walker_control_urdf PRIVATE -Wall -Wextra)
 
 install(TARGETS walker_control_law walker_control_urdf
@@ -124,7 +124,7 @@ if(CATKIN_ENABLE_TESTING)
   # The limits on URDF text and files before urdfdom parses them.
   catkin_add_gtest(test_xml_limits test/test_xml_limits.cpp test/gtest_main.cpp)
   target_include_directories(test_xml_limits PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_xml_limits walker_control_law)
+  target_link_libraries(test_xml_limits walker_control_urdf)
 
   # walker_state_publisher's transforms against KDL's (robot_state_publisher's) for the URDFs.
   find_package(kdl_parser REQUIRED)

@@ -36,6 +36,13 @@ catkin_package(
 
 include_directories(include ${EIGEN3_INCLUDE_DIRS})
 
+# walker_control's two ROS-free libraries, each alone (walker_control_LIBRARIES holds both): the
+# law, and the URDF's safe reading (its text limits, xml_limits.h).
+set(WALKER_CONTROL_LAW_LIBRARY ${walker_control_LIBRARIES})
+list(FILTER WALKER_CONTROL_LAW_LIBRARY INCLUDE REGEX "walker_control_law")
+set(WALKER_CONTROL_URDF_LIBRARY ${walker_control_LIBRARIES})
+list(FILTER WALKER_CONTROL_URDF_LIBRARY INCLUDE REGEX "walker_control_urdf")
+
 # The ROS-free hybrid-dynamics core: model, integrators, events, metrics. The hip torque is an
 # input (torque_source.h): the core knows no controller and does not see walker_control.
 add_library(walker_sim_core
@@ -53,15 +60,15 @@ target_compile_options(walker_sim_core PRIVATE -Wall -Wextra)
 # headers here and below (walker_control_INCLUDE_DIRS is a part of it).
 add_library(walker_sim_closed_loop src/closed_loop.cpp src/model_registry.cpp)
 target_include_directories(walker_sim_closed_loop PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(walker_sim_closed_loop walker_sim_core ${walker_control_LIBRARIES})
+target_link_libraries(walker_sim_closed_loop walker_sim_core ${WALKER_CONTROL_LAW_LIBRARY})
 target_compile_options(walker_sim_closed_loop PRIVATE -Wall -Wextra)
 
-# Building the model from a URDF, in its own unit (urdfdom).
+# Building the model from a URDF, in its own unit (urdfdom; walker_control_urdf's xml_limits.h
+# checks the text before urdfdom parses it).
 add_library(walker_sim_urdf src/package_files.cpp src/urdf_loader.cpp)
-# (walker_control's xml_limits.h checks the text before urdfdom parses it.)
 target_include_directories(walker_sim_urdf PRIVATE ${catkin_INCLUDE_DIRS}
   ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(walker_sim_urdf walker_sim_core ${walker_control_LIBRARIES}
+target_link_libraries(walker_sim_urdf walker_sim_core ${WALKER_CONTROL_URDF_LIBRARY}
   ${urdfdom_LIBRARIES})
 target_compile_options(walker_sim_urdf PRIVATE -Wall -Wextra)
 

@@ -26,11 +26,6 @@ PlausibilityFinding finding(Implausibility kind, int joint, double value, double
 }
 }  // namespace
 
-const char* walkerJointName(int joint) {
-  static_assert(kWalkerJointNames.size() == kWalkerJointCount, "one name a joint");
-  return joint >= 0 && joint < kWalkerJointCount ? kWalkerJointNames[joint] : "?";
-}
-
 std::string PlausibilityMargins::validate() const {
   std::ostringstream s;
   if (!(std::isfinite(angle_margin_rad) && angle_margin_rad >= 0.0))

@@ -11,11 +11,9 @@
 #include <cstdint>
 #include <string>
 
+#include "walker_control/joint_limits.h"
+
 namespace walker_control {
-// Joint order: hip, inner_knee, outer_knee (docs/conventions.md; the driver's arrays).
-constexpr int kWalkerJointCount = 3;
-// "hip", "inner_knee", "outer_knee"; "?" for another index.
-const char* walkerJointName(int joint);
 
 // The defaults of the driver's and the controller's joint_angle_margin and joint_velocity_factor.
 // 0.1 rad: calibration error, the stoppers' give and a few counts of quantisation. 1.5: the walk
@@ -23,14 +21,6 @@ const char* walkerJointName(int joint);
 // of 20 rad/s; a fall at k = 15: 5.1 and 18.3 rad/s).
 constexpr double kDefaultJointAngleMarginRad = 0.1;
 constexpr double kDefaultJointVelocityFactor = 1.5;
-
-// A joint's <limit lower upper velocity> (rad, rad, rad/s).
-struct JointLimit {
-  double lower_rad = 0.0;
-  double upper_rad = 0.0;
-  double velocity_radps = 0.0;
-};
-using WalkerJointLimits = std::array<JointLimit, kWalkerJointCount>;
 
 struct PlausibilityMargins {
   double angle_margin_rad = kDefaultJointAngleMarginRad;  // >= 0, finite

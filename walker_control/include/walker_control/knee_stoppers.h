@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "walker_control/joint_plausibility.h"
+#include "walker_control/joint_limits.h"
 
 namespace walker_control {
 // How far a knee stopper may hold the knee bent past straight (phi_off, 20 deg; the robot's is
