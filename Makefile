@@ -57,7 +57,7 @@ demo: build
 	    || { tail -n 30 $(DEMO_DIR)/roslaunch.log; exit 1; }; \
 	  grep -h "walker_sim: duration" $(DEMO_DIR)/roslaunch.log | sed 's/.*walker_sim: /  /; s/\x1b\[[0-9;]*m//g'; \
 	  echo "== walker_bag_report $(DEMO_DIR)/walker_demo.bag"; \
-	  rosrun walker_sim walker_bag_report $(DEMO_DIR)/walker_demo.bag --out $(DEMO_DIR); \
+	  rosrun walker_analysis walker_bag_report $(DEMO_DIR)/walker_demo.bag --out $(DEMO_DIR); \
 	  echo; \
 	  echo "Plots (joint angles, the theta3 phase plane, hip torque, a stick figure): $(DEMO_DIR)/*.png"; \
 	  echo "To watch the walker: on a desktop (or ssh -X) run make demo again, or"; \

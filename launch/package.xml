@@ -22,6 +22,8 @@
   <test_depend>walker_sim</test_depend>
   <test_depend>walker_control</test_depend>
   <test_depend>walker_description</test_depend>
+  <!-- test/test_fit_emulated_bag.py: walker_analysis fit on the emulated robot's bag -->
+  <test_depend>walker_analysis</test_depend>
   <!-- test_master_restart: a master of its own, a new subscriber, a service call -->
   <test_depend>rosmaster</test_depend>
   <test_depend>rostopic</test_depend>

@@ -7,7 +7,7 @@ Edges: every dependency one of the workspace's packages declares on another (bui
 build_export, exec and test depends): a cycle through any of them, at build, run or test time,
 is an error. Some packages must not reach others at all (NOT_REACHING: walker_driver, which runs
 on the robot, depends on no simulator: no walker_sim, walker_emulator or walker_analysis by any
-path of those edges). Every *.launch file outside a test/ directory must be under a directory that
+path of those edges; walker_sim, below the analysis, depends on no walker_analysis). Every *.launch file outside a test/ directory must be under a directory that
 its package's CMake files give to roslaunch_add_file_check (or be given by name). Prints each
 problem on a line of its own and exits 1 if there is one."""
 import os
@@ -20,6 +20,7 @@ DEPENDS = ('build_depends', 'buildtool_depends', 'build_export_depends', 'exec_d
 # package -> the packages it must not depend on, directly or through others (issue 17).
 NOT_REACHING = {
     'walker_driver': ('walker_sim', 'walker_emulator', 'walker_analysis'),
+    'walker_sim': ('walker_analysis',),
 }
 
 

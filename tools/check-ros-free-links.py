@@ -19,16 +19,17 @@ For each library of LIBRARIES (a Makefile-generated catkin build tree):
      its package variable by design, and only its libraries' parts 1 and 2 are checked.
 Forbidden: roscpp, nodelet, rosbag, tf2 (their lib*.so, e.g. libroscpp_serialization,
 librosbag_storage, libtf2_ros), and for the simulation's core, URDF, closed-loop and gait
-libraries, the analysis library (walker_analysis without `fit`) and the emulated robot
-(walker_emulator_robot) Ceres too; walker_sim_fit (the fit, Ceres) is held to no ROS; the emulated
-device (walker_emulator_device, the firmware's side of the protocol) to no ROS, no Ceres and no
-walker_sim. The simulation nodelet (a ROS library) is held to no Ceres, no walker_sim_analysis and
-no walker_sim_fit.
+libraries, walker_analysis's studies library (walker_analysis_studies: the tool without `fit`)
+and the emulated robot (walker_emulator_robot) Ceres too; walker_analysis_fitting (the fit, Ceres)
+is held to no ROS; the emulated device (walker_emulator_device, the firmware's side of the
+protocol) to no ROS, no Ceres and no walker_sim. The simulation nodelet (a ROS library) is held to
+no Ceres and no library of walker_analysis.
 
 Then, for each binary of LOADED (the driver node, the simulation nodelet), every shared library
 the loader maps for it (ldd: the indirect ones too) against its forbidden names: the driver node
 needs no simulator (no libwalker_sim*, nothing of walker_emulator or walker_analysis) and no
-Ceres (nor glog, SuiteSparse, BLAS, which Ceres brings); the simulation nodelet no Ceres either.
+Ceres (nor glog, SuiteSparse, BLAS, which Ceres brings); the simulation nodelet no Ceres either,
+and nothing of walker_analysis.
 Prints one line per problem, naming the library, where it was found and the offending
 dependency, and exits 1 if there is one."""
 import os
@@ -45,13 +46,13 @@ LIBRARIES = {
     'walker_sim_urdf': ('walker_sim', NO_ROS_NO_CERES),
     'walker_sim_closed_loop': ('walker_sim', NO_ROS_NO_CERES),
     'walker_sim_gait': ('walker_sim', NO_ROS_NO_CERES),
-    'walker_sim_analysis': ('walker_sim', NO_ROS_NO_CERES),
-    'walker_sim_fit': ('walker_sim', ROS),
+    'walker_analysis_studies': ('walker_analysis', NO_ROS_NO_CERES),
+    'walker_analysis_fitting': ('walker_analysis', ROS),
     'walker_control_law': ('walker_control', ROS),
     'walker_control_urdf': ('walker_control', ROS),
     'walker_message_bounds': ('walker_ros_utils', ROS),
     # The simulator plugin: ROS, but no Ceres and not the analysis (issue 17).
-    'walker_sim_nodelet': ('walker_sim', ('ceres', 'walker_sim_analysis', 'walker_sim_fit')),
+    'walker_sim_nodelet': ('walker_sim', ('ceres', 'walker_analysis')),
     # The emulated robot (issue 17): the device on the protocol alone, the robot on walker_sim's
     # core.
     'walker_emulator_device': ('walker_emulator', NO_ROS_NO_CERES + ('walker_sim',)),
@@ -62,7 +63,7 @@ CERES = ('ceres', 'glog', 'cholmod', 'suitesparse', 'blas', 'cblas')
 LOADED = {
     # The robot's PC runs the driver: no simulator, no Ceres (issue 17).
     'walker_driver/walker_driver_node': ('walker_sim', 'walker_emulator', 'walker_analysis') + CERES,
-    'libwalker_sim_nodelet.so': CERES,
+    'libwalker_sim_nodelet.so': ('walker_analysis',) + CERES,
 }
 
 

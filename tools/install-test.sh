@@ -6,7 +6,7 @@
 #   1. no installed file (text or binary) names the source tree or the build directory, and
 #      neither does the environment setup.bash makes, and no test support header is installed;
 #      the installed driver node loads no walker_sim or walker_emulator library and no Ceres (ldd);
-#   2. rosrun walker_sim walker_analysis limit-cycle --json: the uniform model's stable limit
+#   2. rosrun walker_analysis walker_analysis limit-cycle --json: the uniform model's stable limit
 #      cycle with its keys; --model robot (--theta3 true --k 6: a stable cycle) reads walker.urdf
 #      from DIR/share/walker_description;
 #   3. roslaunch walker_sim walker_sim.launch mode:=lockstep duration:=10: exit 0 after the
@@ -169,7 +169,7 @@ print("%s: period %.4f s, step %.4f m, %.4f m/s, |multipliers| < 1" % (d["model"
 '
 for args in "|uniform (Table 1" "--model robot --theta3 true --k 6|$prefix/share/walker_description/urdf/walker.urdf"; do
   extra=${args%%|*} want=${args#*|} msg=
-  if out=$(in_install_space 0 "timeout 120 rosrun walker_sim walker_analysis limit-cycle --json $extra" 2>"$tmp/analysis.err") &&
+  if out=$(in_install_space 0 "timeout 120 rosrun walker_analysis walker_analysis limit-cycle --json $extra" 2>"$tmp/analysis.err") &&
     msg=$(/usr/bin/python3 -c "$check_json" "$want" <<<"$out" 2>&1); then
     pass "walker_analysis limit-cycle --json $extra: $msg"
   else

@@ -83,21 +83,6 @@ if(TARGET walker_driver_node)  # it runs walker_driver's node (the same workspac
   add_dependencies(walker_driver_latency_bench walker_driver_node)
 endif()
 
-# Section 5 on the core alone (no ROS): does the robot walk at k = 7 on 0.8 deg with the 0.94
-# heel-strike factor and the eq.-(10) estimate, and from which starts. Its source is still
-# walker_driver's tools/section5_core.cpp (walker_analysis takes it over, issue 17); it is built
-# here, beside the emulation test that runs it, since walker_driver links no simulator. Looked
-# for at each configuration: once walker_analysis has it, there is nothing to build here.
-unset(WALKER_SECTION5_CORE_SOURCE CACHE)
-find_file(WALKER_SECTION5_CORE_SOURCE section5_core.cpp
-  PATHS ${PROJECT_SOURCE_DIR}/../walker_driver/tools NO_DEFAULT_PATH)
-if(WALKER_SECTION5_CORE_SOURCE)
-  add_executable(walker_section5_core ${WALKER_SECTION5_CORE_SOURCE})
-  target_include_directories(walker_section5_core PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(walker_section5_core ${walker_sim_LIBRARIES})
-  install(TARGETS walker_section5_core RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
-
 install(TARGETS walker_driver_latency_bench ${PROJECT_NAME}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
@@ -127,9 +112,6 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(${PROJECT_NAME}_emulation_test PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_emulation_test ${PROJECT_NAME}_robot
     ${WALKER_DRIVER_CORE_LIBRARY} ${WALKER_SIM_PLANT_LIBRARIES} ${walker_control_LIBRARIES})
-  if(TARGET walker_section5_core)
-    add_dependencies(${PROJECT_NAME}_emulation_test walker_section5_core)  # run by its test
-  endif()
   target_compile_definitions(${PROJECT_NAME}_emulation_test PRIVATE
     WALKER_URDF_DIR="${WALKER_URDF_DIR}")
 

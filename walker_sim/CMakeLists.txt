@@ -28,7 +28,7 @@ find_package(urdfdom REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES walker_sim_core walker_sim_closed_loop walker_sim_urdf walker_sim_gait
-    walker_sim_analysis walker_sim_ros_messages
+    walker_sim_ros_messages
   CATKIN_DEPENDS walker_control walker_msgs walker_ros_utils roscpp nodelet sensor_msgs geometry_msgs
     visualization_msgs rosgraph_msgs std_srvs tf2_ros diagnostic_updater
   DEPENDS EIGEN3 urdfdom
@@ -67,28 +67,35 @@ target_compile_options(walker_sim_urdf PRIVATE -Wall -Wextra)
 
 # The gait (ROS-free, no Ceres): the step map, the limit cycle (Newton's fixed point) and its
 # Floquet multipliers by central differences and by the variational equations (gait/gait.h). The
-# analysis builds on it, and the simulation nodelet's limit-cycle reset links it alone (not the
-# analysis, its CLI and Ceres).
+# analysis (the walker_analysis package) builds on it, and the simulation nodelet's limit-cycle
+# reset links it alone (not the analysis, its CLI and Ceres).
 add_library(walker_sim_gait src/gait/gait.cpp src/gait/variational.cpp)
 target_include_directories(walker_sim_gait PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_sim_gait walker_sim_closed_loop walker_sim_core)
 target_compile_options(walker_sim_gait PRIVATE -Wall -Wextra)
 
+# The rostests' reference gait (test/ros/limit_cycle_reference.py): a URDF's limit cycle as
+# walker_analysis limit-cycle computes it, as JSON, on the gait library alone.
+add_executable(walker_gait_reference src/gait/gait_reference_main.cpp)
+target_include_directories(walker_gait_reference PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_gait_reference walker_sim_gait walker_sim_urdf walker_sim_closed_loop
+  walker_sim_core ${walker_control_LIBRARIES})
+target_compile_options(walker_gait_reference PRIVATE -Wall -Wextra)
+set_target_properties(walker_gait_reference PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(TARGETS walker_sim_core walker_sim_closed_loop walker_sim_urdf walker_sim_gait
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS walker_gait_reference RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 find_package(benchmark QUIET)
 
-# The ROS nodes (thin wrappers) and the analysis tool live in their own files.
-foreach(part nodes analysis)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cmake/${part}.cmake")
-    include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/${part}.cmake)
-  endif()
-endforeach()
+# The ROS nodes (thin wrappers) live in their own file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/nodes.cmake)
 
 if(benchmark_FOUND)
   add_executable(walker_sim_core_bench test/bench_core.cpp)

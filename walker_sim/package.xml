@@ -2,7 +2,7 @@
 <package format="3">
   <name>walker_sim</name>
   <version>0.1.0</version>
-  <description>Hybrid-dynamics core of the self-excited kneed biped (ROS-free library), its simulation node and the gait-analysis tool.</description>
+  <description>Hybrid-dynamics core of the self-excited kneed biped (ROS-free libraries: the plant, the closed loop, the URDF reader, the gait's limit cycle and its multipliers) and its simulation node. The gait analysis built on it is the walker_analysis package.</description>
   <maintainer email="walker@example.org">walker developers</maintainer>
   <license>BSD</license>
 
@@ -24,19 +24,11 @@
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>roslaunch</depend>
-  <!-- walker_analysis: writing and reading JSON (report.cpp), its option parser (cli.cpp);
-       header-only -->
-  <build_depend>nlohmann-json-dev</build_depend>
-  <build_depend>cli11</build_depend>
-  <!-- walker_analysis fit: the least-squares stage -->
-  <depend>libceres-dev</depend>
   <!-- walker_sim.launch: walker_control's common.launch (robot_description from walker_description)
        and rviz; walker_demo: walker_ros_utils' walker_bound and walker_roslaunch; the URDFs are read
-       by the node, walker_analysis, walker_plots and walker_bag_report (matplotlib, numpy) -->
+       by the node and walker_gait_reference -->
   <exec_depend>walker_description</exec_depend>
   <exec_depend>rviz</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <!-- demo_sockets.py: the process tree of roslaunch -->
@@ -44,6 +36,8 @@
   <!-- walker_suite_bench: a master of its own -->
   <test_depend>rosmaster</test_depend>
   <test_depend>orocos_kdl</test_depend>
+  <!-- rviz_screenshot: the screenshot's pixels -->
+  <test_depend>python3-numpy</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -111,7 +111,7 @@ class FitEmulatedBag(unittest.TestCase):
             shutil.copy(path, keep)
         boxes = [name + '=' + box for name, (_, _, box) in IDENTIFIED.items()]
         boxes += [name + '=' + box for name, (_, box) in NOT_IDENTIFIED.items()]
-        command = ['rosrun', 'walker_sim', 'walker_analysis', 'fit', '--bag', path,
+        command = ['rosrun', 'walker_analysis', 'walker_analysis', 'fit', '--bag', path,
                    '--free', ','.join(boxes)] + FIT
         started = time.monotonic()
         run = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,

@@ -1,5 +1,5 @@
 # walker_sim's ROS part: the SimNodelet (plugin library walker_sim_nodelet), its node
-# walker_sim_node (a nodelet::Loader), the scripts (walker_bag_report, the suite benchmark), the
+# walker_sim_node (a nodelet::Loader), the scripts (walker_demo, the suite benchmark), the
 # launch files, and the rostests of the suite (test/ros/, one .test per behaviour). Included by
 # walker_sim/CMakeLists.txt after catkin_package().
 # pluginlib (PLUGINLIB_EXPORT_CLASS) on its own, so that catkin_LIBRARIES keeps walker_sim's components.
@@ -26,7 +26,7 @@ add_library(walker_sim_nodelet
   src/nodes/command_checks.cpp
 )
 target_include_directories(walker_sim_nodelet PRIVATE ${catkin_INCLUDE_DIRS} ${pluginlib_INCLUDE_DIRS})
-# walker_sim_gait for the limit-cycle reset (not walker_sim_analysis: no CLI, no fit, no Ceres).
+# walker_sim_gait for the limit-cycle reset (nothing of walker_analysis: no CLI, no fit, no Ceres).
 target_link_libraries(walker_sim_nodelet walker_sim_ros_messages walker_sim_gait walker_sim_urdf walker_sim_core ${catkin_LIBRARIES} ${pluginlib_LIBRARIES})
 target_compile_options(walker_sim_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(walker_sim_nodelet ${catkin_EXPORTED_TARGETS})
@@ -44,7 +44,7 @@ foreach(_target ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node)
 endforeach()
 
 # A recorder with deep subscriber queues (record.launch), on rosbag_storage and topic_tools.
-# (rosbag brings rosbag_storage and topic_tools; walker_bag_report uses rosbag's Python API.)
+# (rosbag brings rosbag_storage and topic_tools.)
 find_package(rosbag REQUIRED)
 # src/nodes/bag_path.cpp: where it may write a bag (also record.launch's check of bag:=).
 add_executable(walker_record src/nodes/bag_path.cpp src/nodes/record_node.cpp)
@@ -71,7 +71,6 @@ install(DIRECTORY launch config
 # Scripts. catkin_install_python also puts relays into devel/lib/walker_sim/, which is where
 # `make bench` finds walker_suite_bench.
 catkin_install_python(PROGRAMS
-  scripts/walker_bag_report
   scripts/walker_suite_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/walker_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -120,11 +119,11 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t
       lockstep_walk lockstep_walk_nodelets lockstep_determinism estimate_walk estimate_walk_k6
       realtime_rate controller_killed malformed_inputs bad_parameters services_and_falls duration_ends
-      bag_record rviz_screenshot
+      rviz_screenshot
       hostile_stamp hostile_messages second_publisher plant_torque_limit reconfigure_refused
       lockstep_clock command_flood command_flood_open
       absurd_reset)
-    add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_analysis)
+    add_rostest(test/ros/${t}.test DEPENDENCIES test_lockstep_walk walker_gait_reference)
   endforeach()
   # walker_ros_utils' walker_roslaunch (and walker_demo) exit with a failed required node's status.
   add_rostest(test/ros/required_exit.test)
@@ -154,14 +153,10 @@ if(CATKIN_ENABLE_TESTING)
 
   # bad_model and master_restart, which start the hardware launch too, are walker_launch's tests.
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
-  # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s),
-  # bag_report_events (every GaitEvent type named, every failure a fall; ~2 s),
-  # bag_report_geometry (the stick figure's link lengths from `walker_analysis model`; ~5 s; the
-  # three share test/scripts/bag_report_support.py: the script's run, the bags they write),
   # demo_environment (walker_demo refusing IPv6 addresses; ~1 s), network_namespace_skips
   # (walker_ros_utils' walker_firewall and demo_netns where `ip netns add` is refused; ~3 s).
-  foreach(_test bag_report_errors:360 bag_report_events:120 bag_report_geometry:120 demo_environment:120
-      network_namespace_skips:120)
+  # (walker_bag_report's tests and bag_record are walker_analysis's.)
+  foreach(_test demo_environment:120 network_namespace_skips:120)
     string(REPLACE ":" ";" _test "${_test}")
     list(GET _test 0 _name)
     list(GET _test 1 _limit)

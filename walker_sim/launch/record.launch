@@ -2,7 +2,7 @@
 <!-- Records every topic of the walker suite into one bag, beside any running suite (simulation
      or hardware), or from walker_sim.launch record:=true.
        roslaunch walker_sim record.launch [bag:=/path/run.bag]
-     Then: rosbag info /path/run.bag (walker_sim.launch: rosrun walker_sim walker_bag_report ...)
+     Then: rosbag info /path/run.bag (walker_sim.launch: rosrun walker_analysis walker_bag_report ...)
      recorder:=rosbag (the default here) is rosbag record, which keeps 100 messages per topic and
      on a loaded machine loses some of the suite's 1 kHz messages; recorder:=walker is walker_sim's
      walker_record, the same with deep queues (walker_sim.launch record:=true uses it). -->

@@ -1,0 +1,10 @@
+// walker_analysis's `fit` command, in its own library (walker_analysis_fitting: Ceres), so that the
+// other commands start without it. A program that offers `fit` calls registerFitCommand() once
+// before walkerAnalysisMain() or runCommand().
+#pragma once
+
+namespace walker_sim {
+namespace analysis {
+void registerFitCommand();
+}  // namespace analysis
+}  // namespace walker_sim

@@ -1,0 +1,14 @@
+"""bag_record's reference gait: walker_analysis's limit cycle (Newton fixed point) of the uniform
+model's URDF at k = 6, the law on the true phase, as walker_analysis's JSON summary."""
+import json
+import os
+import subprocess
+
+import rospkg
+
+
+def uniform_k6():
+    urdf = os.path.join(rospkg.RosPack().get_path('walker_description'), 'urdf', 'walker_uniform.urdf')
+    out = subprocess.run(['rosrun', 'walker_analysis', 'walker_analysis', 'limit-cycle', '--k', '6', '--theta3',
+                          'true', '--json', '--urdf', urdf], stdout=subprocess.PIPE, timeout=60, check=True).stdout
+    return json.loads(out)

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""walker_bag_report counts and names every gait event type and lists every failure as a fall:
+a bag made here with the rosbag API (1 s of /joint_states at 1 kHz, two heel strikes, then one
+GaitEvent of each of GaitEvent's constants, an INTEGRATION_FAILED among them), its report with
+--json and as text. The names and the failure set are walker_msgs.conventions'. No master, no node:
+rosunit runs it (catkin's run_tests). WALKER_BAG_REPORT: another copy of the script to test (an
+older one, to see this fail: before walker_msgs.conventions the report named an integration
+failure "type 11" and did not list it as a fall)."""
+
+import json
+import os
+
+import rosunit
+from bag_report_support import BagReportTestCase, joint_state, run_report, stamp, write_bag
+from walker_msgs import conventions
+from walker_msgs.msg import GaitEvent
+
+
+def event(ms, event_type, description):
+    e = GaitEvent(type=event_type, step_index=2, description=description)
+    e.header.stamp = stamp(ms)
+    e.header.frame_id = 'world'
+    if event_type == GaitEvent.HEEL_STRIKE:
+        e.step_length_m, e.step_duration_s = 0.2, 0.4
+    return e
+
+
+class BagReportEvents(BagReportTestCase):
+    TEMP_PREFIX = 'walker_bag_report_events_'
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.bag = os.path.join(cls.dir, 'events.bag')
+        # One event of each type, 10 ms apart after two heel strikes, in the order of the values.
+        cls.constants = sorted(conventions.gait_event_constants().items(), key=lambda kv: kv[1])
+        events = [(100, GaitEvent.HEEL_STRIKE, 'heel strike 0'), (500, GaitEvent.HEEL_STRIKE, 'heel strike 1')]
+        events += [(600 + 10 * k, value, 'a %s here' % name) for k, (name, value) in enumerate(cls.constants)]
+        cls.events = events
+        # 1 s of /joint_states at 1 kHz, each event after the joint state of its millisecond.
+        messages, times = [], []
+        for i in range(1000):
+            messages.append(('/joint_states', joint_state(i, [0.1, 0.0, 0.2], [0.0, 0.0, 0.0], [0.5, 0.0, 0.0])))
+            times.append(stamp(i))
+            for ms, event_type, description in events:
+                if ms == i:
+                    messages.append(('/walker/gait_event', event(ms, event_type, description)))
+                    times.append(stamp(i))
+        write_bag(cls.bag, messages, times)
+
+    def run_report(self, *args):
+        p = run_report([self.bag, '--no-plots', '--skip-steps', '0'] + list(args), shown=None)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        return p.stdout
+
+    def test_json_names_every_event_and_lists_every_failure(self):
+        m = json.loads(self.run_report('--json'))
+        expected = {}
+        for _, event_type, _ in self.events:
+            name = conventions.EVENT_NAMES[event_type]
+            expected[name] = expected.get(name, 0) + 1
+        self.assertEqual(m['events'], expected)
+        self.assertEqual(m['events']['integration failed'], 1)
+        self.assertEqual(m['steps'], 3)
+        falls = [(ms / 1000.0 + 1.0, conventions.EVENT_NAMES[t], d) for ms, t, d in self.events
+                 if t in conventions.FAILURES]
+        self.assertEqual(len(falls), len(conventions.FAILURES))
+        self.assertEqual([(f['time_s'], f['type'], f['description']) for f in m['falls']], falls)
+        self.assertIn((1.0 + (600 + 10 * GaitEvent.INTEGRATION_FAILED) / 1000.0, 'integration failed',
+                       'a INTEGRATION_FAILED here'), [(f['time_s'], f['type'], f['description']) for f in m['falls']])
+
+    def test_text_lists_the_integration_failure_as_a_fall(self):
+        text = self.run_report()
+        self.assertNotIn('type 11', text)
+        self.assertIn('integration failed 1', text)
+        t = 1.0 + (600 + 10 * GaitEvent.INTEGRATION_FAILED) / 1000.0
+        self.assertIn('  FALL           t = %.3f s: a INTEGRATION_FAILED here' % t, text.splitlines())
+        self.assertEqual(sum(1 for line in text.splitlines() if line.startswith('  FALL ')),
+                         len(conventions.FAILURES))
+
+
+if __name__ == '__main__':
+    rosunit.unitrun('walker_analysis', 'bag_report_events', BagReportEvents)
