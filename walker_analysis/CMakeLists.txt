@@ -68,6 +68,7 @@ add_library(walker_analysis_studies
   src/commands/basin.cpp
   src/commands/timestep.cpp
   src/commands/simulate.cpp
+  src/section5.cpp
 )
 target_link_libraries(walker_analysis_studies ${WALKER_SIM_GAIT_LIBRARIES}
   ${WALKER_CONTROL_LAW_LIBRARIES} Threads::Threads nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -1,10 +1,11 @@
 // walker_section5_core: Section 5's experiment on walker_sim's core alone (no ROS, no real
 // time), to see quickly whether and from where the robot walks before running it in emulation.
 //
-// Two controllers:
+// Two controllers (walker_analysis/section5.h):
 //  - ideal:    walker_sim::SelfExcitationTorque (the law on the model's true phase, eq. 10),
-//  - hardware: what the emulated chain does: every 1 ms the joint angles the encoders give
-//              (quantised: 100000 counts per hip turn, 4000 per knee turn), walker_control's
+//  - hardware: what the emulated chain does, a TorqueSource sampled every 1 ms
+//              (SampledHardwareController): the joint angles the encoders give (quantised:
+//              100000 counts per hip turn, 4000 per knee turn), walker_control's
 //              GaitPhaseEstimator (knee free/locked from the knee angles) and SelfExcitationLaw
 //              with the eq.-(10) estimate, the torque held for the next 1 ms.
 // It searches a grid of starts (paperInitialState: step length, theta1'/theta0, stance leg) and
@@ -38,6 +39,7 @@
 #include <vector>
 
 #include "walker_analysis/cli.h"
+#include "walker_analysis/section5.h"
 #include "walker_control/self_excitation_law.h"
 #include "walker_sim/closed_loop.h"
 #include "walker_sim/constants.h"
@@ -56,80 +58,11 @@ using walker_sim::kRadPerDeg;
 // The starts tried: both stance legs x 16 step lengths x 21 rate ratios (main's loops).
 constexpr int kStarts = 2 * 16 * 21;
 // The RK4 steps a run may take: walker_analysis's cap (its command_parts.h), ~1 h at the measured
-// 0.3-0.4 us a step. Each start may walk 3 s a step (run()'s max_time) at 0.25 ms: with --steps
-// N the run may take 672 x 3 s x N / 0.25 ms = 8.06e6 N steps (--steps 60: 4.8e8).
+// 0.3-0.4 us a step. Each start may walk 3 s a step (runSection5Start's time limit) at 0.25 ms:
+// with --steps N the run may take 672 x 3 s x N / 0.25 ms = 8.06e6 N steps (--steps 60: 4.8e8).
 constexpr double kMaxFixedSteps = 1e10;
-constexpr double kStepTime_s = 3.0, kIntegrationStep_s = 0.00025;
-
-struct Outcome {
-  int steps = 0;
-  bool fell = false;
-  std::string reason;
-  double period_s = 0.0;  // two steps
-  double step_m = 0.0;
-  double speed_mps = 0.0;
-};
-
-// knee: the hardware controller's knee thresholds (its stoppers are set from the model here).
-Outcome run(const walker_sim::WalkerModel& model, double k, bool hardware,
-            const walker_control::PhaseEstimatorConfig& knee, double step0, double omega_ratio,
-            Leg stance, int max_steps) {
-  walker_sim::SimulatorOptions so;
-  so.integrator.kind = walker_sim::IntegratorKind::kFixedStep;
-  so.integrator.fixed_step_s = kIntegrationStep_s;
-  walker_sim::Simulator sim(model, so);
-  walker_control::SelfExcitationConfig lc;
-  lc.gain_nm_per_rad = k;
-  lc.theta3_source = walker_control::Theta3Source::kEstimate;
-  walker_sim::SelfExcitationTorque ideal(model, lc);
-  walker_sim::HeldTorque held;
-  sim.setTorqueSource(hardware ? static_cast<walker_sim::TorqueSource*>(&held) : &ideal);
-  std::vector<walker_sim::StepRecord> steps;
-  sim.onStep([&steps](const walker_sim::StepRecord& s) { steps.push_back(s); });
-  sim.reset(walker_sim::paperInitialState(model, step0, stance, omega_ratio));
-
-  const double max_time = kStepTime_s * max_steps;
-  if (hardware) {
-    walker_control::SelfExcitationLaw law(lc);
-    walker_control::PhaseEstimatorConfig pc = knee;
-    pc.inner_stopper_rad = -model.parameters().leg(Leg::kInner).knee_offset_rad;
-    pc.outer_stopper_rad = -model.parameters().leg(Leg::kOuter).knee_offset_rad;
-    walker_control::GaitPhaseEstimator phase(pc);
-    const double hip_count = 2 * kPi / 1e5;
-    const double knee_count = 2 * kPi / 4000.0;
-    auto quantise = [](double x, double q) { return std::round(x / q) * q; };
-    for (int i = 1;
-         i * 0.001 < max_time && !sim.stopped() && static_cast<int>(steps.size()) < max_steps;
-         ++i) {
-      sim.advanceTo(i * 0.001);
-      const walker_sim::HybridState& s = sim.state();
-      walker_control::JointAngles q = walker_sim::jointAngles(model, s.stance, s.theta_rad);
-      q.hip_rad = quantise(q.hip_rad, hip_count);
-      q.inner_knee_rad = quantise(q.inner_knee_rad, knee_count);
-      q.outer_knee_rad = quantise(q.outer_knee_rad, knee_count);
-      phase.update(q);
-      held.set(law.hipMotorTorque(q, phase.swingLeg(), phase.swingKneeFree(), 0.0));
-    }
-  } else {
-    sim.advanceSteps(max_steps, max_time);
-  }
-  Outcome o;
-  o.steps = static_cast<int>(steps.size());
-  o.fell = sim.stopped();
-  o.reason = sim.stopped() ? walker_sim::eventName(sim.stopReason()) : "";
-  const std::size_t n = std::min<std::size_t>(10, steps.size() / 2);
-  if (n >= 2) {
-    double duration = 0.0, length = 0.0;
-    for (std::size_t i = steps.size() - n; i < steps.size(); ++i) {
-      duration += steps[i].duration_s;
-      length += steps[i].length_m;
-    }
-    o.period_s = 2.0 * duration / n;
-    o.step_m = length / n;
-    o.speed_mps = length / duration;
-  }
-  return o;
-}
+constexpr double kStepTime_s = walker_sim::analysis::kSection5StepTime_s;
+constexpr double kIntegrationStep_s = walker_sim::analysis::kSection5IntegrationStep_s;
 
 // walker_description's urdf/walker.urdf; false (with a message naming where it looked) if absent.
 bool findRobotUrdf(std::string* urdf) {
@@ -289,13 +222,14 @@ int main(int argc, char** argv) {
       urdf.c_str(), k, slope_deg, heel, p.leg(Leg::kInner).knee_offset_rad * 180 / kPi,
       p.leg(Leg::kOuter).knee_offset_rad * 180 / kPi, hardware ? "hardware" : "ideal");
   int tried = 0, walked = 0, best_steps = -1;
-  Outcome best;
+  walker_sim::analysis::Section5Outcome best;
   double best_step0 = 0, best_ratio = 0;
   Leg best_stance = Leg::kInner;
   for (Leg stance : {Leg::kInner, Leg::kOuter}) {
     for (double step0 = 0.10; step0 < 0.405; step0 += 0.02) {
       for (double ratio = 2.0; ratio < 12.05; ratio += 0.5) {
-        const Outcome o = run(model, k, hardware, options.phase, step0, ratio, stance, max_steps);
+        const walker_sim::analysis::Section5Outcome o = walker_sim::analysis::runSection5Start(
+            model, k, hardware, options.phase, {step0, ratio, stance}, max_steps);
         ++tried;
         if (!o.fell) ++walked;
         if (verbose || !o.fell) {
