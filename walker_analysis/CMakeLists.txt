@@ -68,6 +68,7 @@ add_library(walker_analysis_studies
   src/commands/basin.cpp
   src/commands/timestep.cpp
   src/commands/simulate.cpp
+  src/commands/section5.cpp
   src/section5.cpp
 )
 target_link_libraries(walker_analysis_studies ${WALKER_SIM_GAIT_LIBRARIES}
@@ -138,8 +139,10 @@ if(CATKIN_ENABLE_TESTING)
   endif()
 
   # walker_section5_core's refusals of bad step counts and numbers (it runs beside the test).
+  # (and `walker_analysis section5` against it).
   catkin_add_gtest(test_section5_core test/test_section5_core.cpp test/gtest_main.cpp)
   if(TARGET test_section5_core)
+    target_link_libraries(test_section5_core walker_analysis_studies)
     add_dependencies(test_section5_core walker_section5_core)
   endif()
 

@@ -37,6 +37,15 @@ void SampledHardwareController::sample(const HybridState& s) {
   held_nm_ = law_.hipMotorTorque(q, phase_.swingLeg(), phase_.swingKneeFree(), 0.0);
 }
 
+std::vector<Section5Start> section5Starts() {
+  std::vector<Section5Start> starts;
+  for (Leg stance : {Leg::kInner, Leg::kOuter})
+    for (double step0 = 0.10; step0 < 0.405; step0 += 0.02)
+      for (double ratio = 2.0; ratio < 12.05; ratio += 0.5)
+        starts.push_back({step0, ratio, stance});
+  return starts;
+}
+
 Section5Outcome runSection5Start(const WalkerModel& model, double k, bool hardware,
                                  const walker_control::PhaseEstimatorConfig& knee,
                                  const Section5Start& start, int max_steps) {

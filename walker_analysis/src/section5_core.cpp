@@ -225,31 +225,27 @@ int main(int argc, char** argv) {
   walker_sim::analysis::Section5Outcome best;
   double best_step0 = 0, best_ratio = 0;
   Leg best_stance = Leg::kInner;
-  for (Leg stance : {Leg::kInner, Leg::kOuter}) {
-    for (double step0 = 0.10; step0 < 0.405; step0 += 0.02) {
-      for (double ratio = 2.0; ratio < 12.05; ratio += 0.5) {
-        const walker_sim::analysis::Section5Outcome o = walker_sim::analysis::runSection5Start(
-            model, k, hardware, options.phase, {step0, ratio, stance}, max_steps);
-        ++tried;
-        if (!o.fell) ++walked;
-        if (verbose || !o.fell) {
-          std::printf("  step0 %.2f m, ratio %4.1f, stance %s: %d steps%s%s", step0, ratio,
-                      walker_sim::legName(stance), o.steps, o.fell ? ", stopped: " : "",
-                      o.reason.c_str());
-          if (!o.fell) {
-            std::printf("; period %.3f s, step %.3f m, speed %.3f m/s", o.period_s, o.step_m,
-                        o.speed_mps);
-          }
-          std::printf("\n");
-        }
-        if (o.steps > best_steps) {
-          best_steps = o.steps;
-          best = o;
-          best_step0 = step0;
-          best_ratio = ratio;
-          best_stance = stance;
-        }
+  for (const walker_sim::analysis::Section5Start& start : walker_sim::analysis::section5Starts()) {
+    const walker_sim::analysis::Section5Outcome o =
+        walker_sim::analysis::runSection5Start(model, k, hardware, options.phase, start, max_steps);
+    ++tried;
+    if (!o.fell) ++walked;
+    if (verbose || !o.fell) {
+      std::printf("  step0 %.2f m, ratio %4.1f, stance %s: %d steps%s%s", start.step_length_m,
+                  start.omega_ratio, walker_sim::legName(start.stance), o.steps,
+                  o.fell ? ", stopped: " : "", o.reason.c_str());
+      if (!o.fell) {
+        std::printf("; period %.3f s, step %.3f m, speed %.3f m/s", o.period_s, o.step_m,
+                    o.speed_mps);
       }
+      std::printf("\n");
+    }
+    if (o.steps > best_steps) {
+      best_steps = o.steps;
+      best = o;
+      best_step0 = start.step_length_m;
+      best_ratio = start.omega_ratio;
+      best_stance = start.stance;
     }
   }
   std::printf(

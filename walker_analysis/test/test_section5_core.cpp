@@ -1,10 +1,17 @@
 // walker_section5_core (Section 5 on the core alone) refusing bad step counts and numbers: one
-// line naming the option, exit 2. It runs beside this test (devel or install space).
+// line naming the option, exit 2. It runs beside this test (devel or install space). And
+// `walker_analysis section5`, the same search as a subcommand, finding what it finds.
 #include <gtest/gtest.h>
 #include <walker_ros_utils/param_table_checks.h>
 
+#include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include "walker_analysis/cli.h"
+#include "walker_analysis/commands.h"
+#include "walker_analysis/report.h"
 
 namespace {
 
@@ -78,6 +85,63 @@ TEST(Section5Core, RefusesHostileNumbersNamingTheOption) {
         walker_ros_utils::siblingExecutable("walker_section5_core"), c.args, &out);
     EXPECT_EQ(code, 2) << c.args[0] << ": " << out;
     EXPECT_EQ(out, c.expected);
+  }
+}
+
+// The subcommand walks the same starts as walker_section5_core, to its printed digits.
+TEST(Section5Command, FindsTheStartsWalkerSection5CoreFinds) {
+  using walker_sim::analysis::Value;
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"--k", "3", "--steps", "20"}, {"--k", "3", "--controller", "ideal"}}) {
+    std::string out;
+    ASSERT_EQ(walker_ros_utils::runCapturing(
+                  walker_ros_utils::siblingExecutable("walker_section5_core"), args, &out),
+              0)
+        << out;
+    walker_sim::analysis::Report r = walker_sim::analysis::runCommand("section5", args).report;
+    std::ostringstream lines;
+    for (const std::vector<Value>& row : r.tables.front().rows) {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "  step0 %.2f m, ratio %4.1f, stance %s: %d steps; period %.3f s, step %.3f m, "
+                    "speed %.3f m/s\n",
+                    row[0].asNumber(), row[1].asNumber(), row[2].asString().c_str(),
+                    static_cast<int>(row[3].asNumber()), row[6].asNumber(), row[7].asNumber(),
+                    row[8].asNumber());
+      lines << line;
+    }
+    char count[100];
+    std::snprintf(count, sizeof count, "%d of 672 starts walk",
+                  static_cast<int>(r.summary["walking_starts"].asNumber()));
+    ASSERT_EQ(r.tables.front().name, "walking");
+    EXPECT_NE(out.find(lines.str()), std::string::npos) << out << "\n---\n" << lines.str();
+    EXPECT_NE(out.find(count), std::string::npos) << out;
+    EXPECT_GT(r.tables.front().rows.size(), 0u) << args[1];
+    EXPECT_EQ(r.table("starts").rows.size(), 672u);
+  }
+}
+
+// Its refusals name the option, as walker_section5_core's do.
+TEST(Section5Command, RefusesWhatWalkerSection5CoreRefuses) {
+  const struct {
+    std::vector<std::string> args;
+    const char* expected;
+  } cases[] = {
+      {{"--steps", "2000"},
+       "--steps 2000 x 672 starts x 3 s (a step's time limit) / 0.00025 s = 1.61e+10 RK4 steps: "
+       "at most 1e+10 a run: use fewer --steps"},
+      {{"--knee-locked-below", "0.03"},
+       "--knee-locked-below 0.03 must be below --knee-free-above (0.02 rad)"},
+      {{"--controller", "ideel"}, "--controller"},
+      {{"--theta3", "true"}, "--theta3"},
+  };
+  for (const auto& c : cases) {
+    try {
+      walker_sim::analysis::runCommand("section5", c.args);
+      ADD_FAILURE() << c.args[0] << " accepted";
+    } catch (const walker_sim::analysis::UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expected), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "walker_control/self_excitation_law.h"
 #include "walker_sim/torque_source.h"
@@ -41,6 +42,10 @@ struct Section5Start {
   double omega_ratio = 0.0;
   Leg stance = Leg::kInner;
 };
+
+// The starts searched, in order: inner then outer leg standing, each step length 0.10 to 0.40 m
+// by 0.02 m, each theta1'/theta0 2 to 12 by 0.5 (672 starts).
+std::vector<Section5Start> section5Starts();
 
 struct Section5Outcome {
   int steps = 0;

@@ -108,6 +108,8 @@ void bifurcationOptions(OptionParser& p);
 Report bifurcation(const OptionParser& p);
 void kneeTorqueOptions(OptionParser& p);
 Report kneeTorque(const OptionParser& p);
+void section5Options(OptionParser& p);
+Report section5(const OptionParser& p);
 void clearanceOptions(OptionParser& p);
 Report clearance(const OptionParser& p);
 void basinOptions(OptionParser& p);
