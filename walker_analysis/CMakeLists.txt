@@ -199,3 +199,17 @@ install(TARGETS walker_analysis walker_analysis_fit walker_section5_core
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# The commands users type, on PATH too: a sourced devel or install space puts its bin/ there, and
+# bin/<command> is a link to lib/walker_analysis/<command> (so walker_analysis still finds
+# walker_analysis_fit beside itself: /proc/self/exe names the link's target). `rosrun
+# walker_analysis <command>` works as well.
+# (The same list: cmake/install_command_links.cmake, run by make install.)
+set(WALKER_ANALYSIS_COMMANDS walker_analysis walker_section5_core walker_bag_report walker_plots)
+file(MAKE_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_BIN_DESTINATION})
+foreach(_command ${WALKER_ANALYSIS_COMMANDS})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E create_symlink
+    ../${CATKIN_PACKAGE_BIN_DESTINATION}/${_command}
+    ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_BIN_DESTINATION}/${_command})
+endforeach()
+install(SCRIPT cmake/install_command_links.cmake)

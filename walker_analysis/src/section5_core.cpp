@@ -189,11 +189,16 @@ bool parseOptions(int argc, char** argv, Options* o) {
 }
 
 // The URDF's walker with the registry's settings (the floor, the heel strike, the hip's rotor,
-// gear and friction rate scale, ...) and the gain k; false (with the core's reason) if the core
-// refuses it.
+// gear and friction rate scale, ...) and the gain k; false (with one line: the URDF's reader's or
+// the core's reason) if the file cannot be read or the core refuses it.
 bool walkerFor(const Options& o, walker_sim::WalkerParameters* p, double* k) {
   walker_sim::ModelValues values;
-  values.parameters = walker_sim::loadWalkerFromUrdfFile(o.urdf);
+  try {
+    values.parameters = walker_sim::loadWalkerFromUrdfFile(o.urdf);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "walker_section5_core: --urdf %s: %s\n", o.urdf.c_str(), e.what());
+    return false;
+  }
   walker_sim::applySettings(o.model, &values);
   *p = values.parameters;
   *k = values.control.gain_nm_per_rad;

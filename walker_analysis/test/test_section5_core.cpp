@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 #include <walker_ros_utils/param_table_checks.h>
 
+#include <walker_ros_utils/temp_dir.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -85,6 +89,25 @@ TEST(Section5Core, RefusesHostileNumbersNamingTheOption) {
         walker_ros_utils::siblingExecutable("walker_section5_core"), c.args, &out);
     EXPECT_EQ(code, 2) << c.args[0] << ": " << out;
     EXPECT_EQ(out, c.expected);
+  }
+}
+
+// A URDF it cannot read (missing, or not a walker): one line naming --urdf, exit 2 (an uncaught
+// exception aborted it before).
+TEST(Section5Core, RefusesAUrdfItCannotReadNamingTheOption) {
+  const walker_ros_utils::TempDir dir("section5_urdf");
+  const std::string not_a_walker = dir.file("x.urdf");
+  {
+    std::ofstream f(not_a_walker);
+    f << "<robot name=\"x\"><link name=\"a\"/></robot>";
+  }
+  for (const std::string& urdf : {std::string("no_such_walker.urdf"), not_a_walker}) {
+    std::string out;
+    const int code = walker_ros_utils::runCapturing(
+        walker_ros_utils::siblingExecutable("walker_section5_core"), {"--urdf", urdf}, &out);
+    EXPECT_EQ(code, 2) << urdf << ": " << out;
+    EXPECT_EQ(out.rfind("walker_section5_core: --urdf " + urdf + ": ", 0), 0u) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
   }
 }
 
