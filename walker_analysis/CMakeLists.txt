@@ -149,10 +149,12 @@ if(CATKIN_ENABLE_TESTING)
   # The scripts' Python unittests (test/scripts/, no master; rosunit's JUnit results):
   # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s),
   # bag_report_events (every GaitEvent type named, every failure a fall; ~2 s),
-  # bag_report_geometry (the stick figure's link lengths from `walker_analysis model`; ~5 s; the
-  # three share test/scripts/bag_report_support.py: the script's run, the bags they write);
+  # bag_report_geometry (the stick figure's link lengths from `walker_analysis model`; ~5 s),
+  # bag_report_figures (--format, the phase plane's and the stick figure's make-up; ~5 s; the
+  # four share test/scripts/bag_report_support.py: the script's run, the bags they write);
   # plots (walker_plots: --only, --format, what its figures are made of; ~30 s).
-  foreach(_test bag_report_errors:360 bag_report_events:120 bag_report_geometry:120 plots:300)
+  foreach(_test bag_report_errors:360 bag_report_events:120 bag_report_geometry:120 bag_report_figures:120
+          plots:300)
     string(REPLACE ":" ";" _test "${_test}")
     list(GET _test 0 _name)
     list(GET _test 1 _limit)
