@@ -11,7 +11,6 @@ WALKER_PLOTS: another copy of the script to test (e.g. an older one, to see the 
 WALKER_ANALYSIS: the walker_analysis it runs (default: lib/walker_analysis/ of CMAKE_PREFIX_PATH).
 """
 
-import csv
 import importlib.machinery
 import os
 import shutil
