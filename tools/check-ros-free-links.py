@@ -49,6 +49,7 @@ LIBRARIES = {
     'walker_sim_fit': ('walker_sim', ROS),
     'walker_control_law': ('walker_control', ROS),
     'walker_control_urdf': ('walker_control', ROS),
+    'walker_control_gait': ('walker_control', ROS),
     'walker_message_bounds': ('walker_ros_utils', ROS),
     # The simulator plugin: ROS, but no Ceres and not the analysis (issue 17).
     'walker_sim_nodelet': ('walker_sim', ('ceres', 'walker_sim_analysis', 'walker_sim_fit')),

@@ -21,24 +21,28 @@ find_package(catkin REQUIRED COMPONENTS
   walker_ros_utils
 )
 find_package(urdfdom REQUIRED)
+find_package(Eigen3 REQUIRED)
 
 generate_dynamic_reconfigure_options(cfg/Controller.cfg)
 
-# The exported libraries (the law and the URDF reader) and the installed headers use no ROS, so
-# no CATKIN_DEPENDS: walker_control_LIBRARIES is those two and urdfdom, without roscpp, nodelet
+# The exported libraries (the law, the URDF reader and the gait estimator) and the installed headers use no ROS, so
+# no CATKIN_DEPENDS: walker_control_LIBRARIES is those three and urdfdom, without roscpp, nodelet
 # or tf2 (tools/check-ros-free-links.py checks). The node's headers (include/walker_control/ros/)
 # are the plugin's own, not installed; the node's ROS dependencies are build and exec depends.
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES walker_control_law walker_control_urdf
+  LIBRARIES walker_control_law walker_control_urdf walker_control_gait
   DEPENDS urdfdom
 )
 
 # The ROS-free law: shared by the controller node, the simulator's tools and the tests; with the
-# joints' plausibility check (joint_plausibility.h), the controller's and the driver's.
-add_library(walker_control_law src/joint_plausibility.cpp src/self_excitation_law.cpp
-  src/xml_limits.cpp)
+# joints' plausibility check (joint_plausibility.h), the controller's and the driver's, and the
+# heel- and knee-strike detection from the encoders (gait_detection.h), the gait estimator's and
+# walker_analysis fit --bag's.
+add_library(walker_control_law src/gait_detection.cpp src/joint_plausibility.cpp
+  src/self_excitation_law.cpp src/xml_limits.cpp)
 target_include_directories(walker_control_law PUBLIC include)
+target_include_directories(walker_control_law SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
 target_compile_options(walker_control_law PRIVATE -Wall -Wextra)
 
 # The knee stoppers and the joint limits of a URDF (urdfdom, no ROS): the controller's and the
@@ -50,7 +54,14 @@ target_include_directories(walker_control_urdf PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(walker_control_urdf walker_control_law ${urdfdom_LIBRARIES})
 target_compile_options(walker_control_urdf PRIVATE -Wall -Wextra)
 
-install(TARGETS walker_control_law walker_control_urdf
+# The gait estimator (ROS-free): the heel and knee strikes with their step figures, the state from
+# the knees (walker_gait_estimator's logic; walker_sim's and walker_emulator's tests).
+add_library(walker_control_gait src/gait_estimator.cpp)
+target_include_directories(walker_control_gait PUBLIC include)
+target_link_libraries(walker_control_gait walker_control_urdf walker_control_law)
+target_compile_options(walker_control_gait PRIVATE -Wall -Wextra)
+
+install(TARGETS walker_control_law walker_control_urdf walker_control_gait
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -69,11 +80,15 @@ add_library(walker_control_nodelet
   src/ros/controller_logic.cpp
   src/ros/controller_nodelet.cpp
   src/ros/controller_params.cpp
+  src/ros/gait_estimator_logic.cpp
+  src/ros/gait_estimator_nodelet.cpp
+  src/ros/gait_estimator_params.cpp
   src/ros/joint_state_reader.cpp
 )
 target_include_directories(walker_control_nodelet PUBLIC include)
 target_include_directories(walker_control_nodelet PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(walker_control_nodelet walker_control_urdf walker_control_law ${catkin_LIBRARIES})
+target_link_libraries(walker_control_nodelet walker_control_gait walker_control_urdf walker_control_law
+  ${catkin_LIBRARIES})
 target_compile_options(walker_control_nodelet PRIVATE -Wall -Wextra)
 add_dependencies(walker_control_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
@@ -89,15 +104,22 @@ add_executable(walker_control_node src/ros/controller_node.cpp)
 target_include_directories(walker_control_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_control_node ${catkin_LIBRARIES})
 target_compile_options(walker_control_node PRIVATE -Wall -Wextra)
+# walker_gait_estimator: the GaitEstimatorNodelet's Loader.
+add_executable(walker_gait_estimator src/ros/gait_estimator_node.cpp)
+target_include_directories(walker_gait_estimator PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(walker_gait_estimator ${catkin_LIBRARIES})
+target_compile_options(walker_gait_estimator PRIVATE -Wall -Wextra)
 # ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed binaries name
 # no path of the machine that built them (tools/install-test.sh checks).
-foreach(_target ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node walker_state_publisher)
+foreach(_target ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_node walker_state_publisher
+    walker_gait_estimator)
   target_compile_options(${_target} PRIVATE
     -fmacro-prefix-map=${CMAKE_SOURCE_DIR}/= -fmacro-prefix-map=${CMAKE_BINARY_DIR}/=
     -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
 endforeach()
 
 install(TARGETS walker_control_node walker_control_nodelet walker_state_publisher
+  walker_gait_estimator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -147,4 +169,24 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(tests test_controller_params)
   endif()
   add_rostest(test/controller_params.test DEPENDENCIES test_controller_params walker_control_node)
+
+  # The gait estimator's detection (a stream against the batch) and its logic's refusals.
+  catkin_add_gtest(test_gait_estimator test/test_gait_estimator.cpp test/gtest_main.cpp)
+  target_include_directories(test_gait_estimator PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_gait_estimator walker_control_nodelet ${catkin_LIBRARIES})
+  target_compile_definitions(test_gait_estimator PRIVATE
+    WALKER_DESCRIPTION_DIR="${PROJECT_SOURCE_DIR}/../walker_description")
+
+  # walker_gait_estimator's parameter table, as the controller's (test_controller_params).
+  add_executable(test_gait_estimator_params test/test_gait_estimator_params.cpp)
+  target_include_directories(test_gait_estimator_params PRIVATE ${GTEST_INCLUDE_DIRS} ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_gait_estimator_params walker_control_nodelet ${GTEST_LIBRARIES} ${catkin_LIBRARIES})
+  target_compile_definitions(test_gait_estimator_params PRIVATE
+    WALKER_CONTROL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(test_gait_estimator_params PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  if(TARGET tests)
+    add_dependencies(tests test_gait_estimator_params)
+  endif()
+  add_rostest(test/gait_estimator_params.test DEPENDENCIES test_gait_estimator_params
+    walker_gait_estimator)
 endif()

@@ -7,4 +7,11 @@
       each JointState.
     </description>
   </class>
+  <class name="walker_control/GaitEstimatorNodelet" type="walker_control::GaitEstimatorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>
+      The gait from the encoders: heel strikes (located by the fit walker_analysis fit --bag
+      uses) and knee strikes on walker/gait_event, the eq.-(10) state on walker/estimated_state.
+    </description>
+  </class>
 </library>

@@ -29,6 +29,7 @@
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>walker_msgs</exec_depend>
   <exec_depend>walker_ros_utils</exec_depend>
+  <build_depend>eigen</build_depend>  <!-- gait_detection.cpp's least squares; not in a header -->
   <depend>urdfdom</depend>  <!-- walker_control_urdf: exported (catkin_package DEPENDS) -->
   <!-- launch/common.launch: robot_description (walker_description's load.launch) beside the
        controller and walker_state_publisher -->

@@ -159,9 +159,13 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET walker_driver_node)  # walker_driver's node, the system under test
     list(APPEND _hil_dependencies walker_driver_node)
   endif()
+  if(TARGET walker_gait_estimator)  # walker_control's, started by walker_driver's hardware.launch
+    list(APPEND _hil_dependencies walker_gait_estimator)
+  endif()
   foreach(t hil_walk hil_corrupt_bytes hil_disconnect hil_services
       hil_bad_parameters hil_controller_killed hil_section5 hil_section5_k7 hil_identified_k7
-      hil_hostile_stamp hil_second_publisher hil_estop_release hil_encoder_fault)
+      hil_hostile_stamp hil_second_publisher hil_estop_release hil_encoder_fault
+      hil_gait_estimator)
     add_rostest(test/hil/${t}.test DEPENDENCIES ${_hil_dependencies})
   endforeach()
 endif()

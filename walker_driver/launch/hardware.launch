@@ -52,6 +52,12 @@
     <arg name="state_source" value="walker_driver"/>
   </include>
 
+  <arg name="gait_estimator" default="true" doc="start walker_gait_estimator: the gait events (walker/gait_event) and the estimated state (walker/estimated_state) from the driver's joint states"/>
+  <group if="$(arg gait_estimator)">
+    <rosparam ns="walker_gait_estimator" command="load" file="$(find walker_control)/config/gait_estimator.yaml"/>
+    <node name="walker_gait_estimator" pkg="walker_control" type="walker_gait_estimator" output="screen"/>
+  </group>
+
   <include file="$(find walker_driver)/launch/driver.launch">
     <arg name="port" value="$(eval emulator_link if emulated else port)"/>
     <arg name="baud" value="$(arg baud)"/>

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 #include <walker_ros_utils/param_table_checks.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <sstream>
 
+#include "walker_control/gait_estimator.h"
 #include "walker_control/knee_stoppers.h"
 #include "walker_control/self_excitation_law.h"
 #include "walker_driver/driver_core.h"
@@ -42,6 +45,12 @@ struct ChainOptions {
   double initial_step_length_m = 0.22;
   double initial_omega_ratio = 7.53;
   walker_sim::Leg initial_stance = walker_sim::Leg::kInner;
+  bool estimate_gait = false;  // walker_control's GaitEstimator on the driver's samples
+};
+
+struct TrueHeelStrike {
+  double t_s = 0.0, step_length_m = 0.0;
+  walker_sim::Leg stance_before = walker_sim::Leg::kInner;
 };
 
 struct ChainResult {
@@ -52,7 +61,9 @@ struct ChainResult {
   std::uint64_t device_rejected = 0;
   DriverState final_state = DriverState::kDisconnected;
   std::uint64_t command_timeouts = 0;
-  std::uint64_t implausible_readings = 0;  // State frames the driver judged implausible
+  std::uint64_t implausible_readings = 0;         // State frames the driver judged implausible
+  std::vector<TrueHeelStrike> true_heel_strikes;  // the core's
+  std::vector<walker_control::EstimatedGaitEvent> estimated;  // estimate_gait
 };
 
 walker_sim::WalkerParameters chainWalker(const ChainOptions& o) {
@@ -97,6 +108,24 @@ walker_control::SelfExcitationConfig chainLawConfig(const ChainOptions& o) {
   return lc;
 }
 
+std::string urdfText(const std::string& urdf_file) {
+  std::ifstream in(std::string(WALKER_URDF_DIR) + "/" + urdf_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The estimator as walker_gait_estimator runs it: the knees' locked readings the URDF's stoppers.
+std::unique_ptr<walker_control::GaitEstimator> chainGaitEstimator(const ChainOptions& o) {
+  if (!o.estimate_gait) return nullptr;
+  const std::string urdf = urdfText(o.urdf);
+  walker_control::GaitEstimatorOptions eo;
+  EXPECT_EQ(walker_control::kneeStoppersFromUrdf(urdf, &eo.locked.inner_rad, &eo.locked.outer_rad),
+            "");
+  return std::make_unique<walker_control::GaitEstimator>(
+      eo, walker_control::FootPositions::fromUrdf(urdf));
+}
+
 walker_control::PhaseEstimatorConfig chainPhaseConfig(const DriverConfig& dc) {
   walker_control::PhaseEstimatorConfig pc;
   pc.inner_stopper_rad = dc.calibration.pose_rad[kInnerKnee];
@@ -115,11 +144,15 @@ class Chain {
         dc_(chainDriverConfig(p_, o)),
         driver_(dc_),
         law_(chainLawConfig(o)),
-        phase_(chainPhaseConfig(dc_)) {}
+        phase_(chainPhaseConfig(dc_)),
+        gait_(chainGaitEstimator(o)) {}
 
   ChainResult run() {
     robot_.simulator().onEvent([this](const walker_sim::GaitEventRecord& e) {
-      if (e.type == walker_sim::EventType::kHeelStrike) ++r_.heel_strikes;
+      if (e.type == walker_sim::EventType::kHeelStrike) {
+        ++r_.heel_strikes;
+        r_.true_heel_strikes.push_back({e.time_s, e.step_length_m, e.stance});
+      }
     });
     driver_.onPortOpened(0.0);
     const double tick = 0.001;
@@ -178,6 +211,12 @@ class Chain {
       got = true;
       *js = s;
     });
+    if (got && gait_) {
+      const auto& q = js->position_rad;
+      const auto& v = js->velocity_radps;
+      gait_->add(js->host_time_s, {q[kHip], q[kInnerKnee], q[kOuterKnee]},
+                 {v[kHip], v[kInnerKnee], v[kOuterKnee]}, &r_.estimated);
+    }
     return got;
   }
 
@@ -220,6 +259,7 @@ class Chain {
   DriverCore driver_;
   walker_control::SelfExcitationLaw law_;
   walker_control::GaitPhaseEstimator phase_;
+  std::unique_ptr<walker_control::GaitEstimator> gait_;
   std::mt19937 rng_{3};
   std::uniform_real_distribution<double> u_{0.0, 1.0};
   ChainResult r_;
@@ -320,6 +360,49 @@ TEST(EmulationChain, TheUniformModelWalksThroughTheDriver) {
   EXPECT_EQ(r.host_rejected, 0u);
   EXPECT_EQ(r.final_state, DriverState::kEnabled);
   EXPECT_EQ(r.implausible_readings, 0u);  // the plausibility checks on a real walk
+}
+
+// walker_control's GaitEstimator on the driver's samples (encoder counts, 1 kHz) against the
+// core's heel strikes: each found once (after the first, whose flexion starts with the walk),
+// within 2 ms, the stance leg right, the step length (the feet's distance from the URDF's links
+// at the located impact) within 1 cm; one knee strike per step.
+TEST(EmulationChain, TheGaitEstimatorFindsTheCoresHeelStrikes) {
+  ChainOptions o;
+  o.estimate_gait = true;
+  const ChainResult r = runChain(o);
+  ASSERT_FALSE(r.fell);
+  std::vector<walker_control::EstimatedGaitEvent> heel;
+  std::size_t knee = 0;
+  for (const auto& e : r.estimated) {
+    if (e.kind == walker_control::GaitEventKind::kHeelStrike)
+      heel.push_back(e);
+    else
+      ++knee;
+  }
+  ASSERT_GE(r.true_heel_strikes.size(), 20u);
+  // The last true one may lie within the fit's window of the end.
+  EXPECT_GE(heel.size() + 2, r.true_heel_strikes.size());
+  EXPECT_LE(heel.size(), r.true_heel_strikes.size());
+  double worst_dt = 0.0, worst_dl = 0.0;
+  for (const auto& h : heel) {
+    const auto nearest =
+        std::min_element(r.true_heel_strikes.begin(), r.true_heel_strikes.end(),
+                         [&](const TrueHeelStrike& a, const TrueHeelStrike& b) {
+                           return std::abs(a.t_s - h.t_s) < std::abs(b.t_s - h.t_s);
+                         });
+    worst_dt = std::max(worst_dt, std::abs(nearest->t_s - h.t_s));
+    worst_dl = std::max(worst_dl, std::abs(nearest->step_length_m - h.step_length_m));
+    EXPECT_NEAR(h.t_s, nearest->t_s, 2e-3);
+    EXPECT_NEAR(h.step_length_m, nearest->step_length_m, 0.01);
+    EXPECT_EQ(h.stance_before == walker_control::SwingLeg::kInner,
+              nearest->stance_before == walker_sim::Leg::kInner)
+        << "at " << h.t_s;
+  }
+  EXPECT_GE(knee + 2, heel.size());
+  std::printf(
+      "estimator: %zu of %zu heel strikes, worst %.3f ms, step length worst %.2f mm; %zu "
+      "knee strikes\n",
+      heel.size(), r.true_heel_strikes.size(), worst_dt * 1e3, worst_dl * 1e3, knee);
 }
 
 TEST(EmulationChain, OnePercentCorruptedBytesAreDroppedAndTheWalkGoesOn) {

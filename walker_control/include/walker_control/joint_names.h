@@ -12,4 +12,9 @@ constexpr const char* kOuterKneeJoint = "outer_knee";
 // The order of the simulator's and the driver's /joint_states and of the driver's arrays.
 constexpr std::array<const char*, 3> kWalkerJointNames = {kHipJoint, kInnerKneeJoint,
                                                           kOuterKneeJoint};
+// The links the gait estimator measures between: the hip axis and the feet (the outer pair's
+// left foot: both outer legs move together).
+constexpr const char* kBaseLink = "base_link";
+constexpr const char* kInnerFootLink = "inner_foot";
+constexpr const char* kOuterFootLink = "outer_left_foot";
 }  // namespace walker_control

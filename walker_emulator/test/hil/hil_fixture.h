@@ -22,6 +22,7 @@
 #include <walker_sim/ros/gait_event.h>
 #include <xmlrpcpp/XmlRpc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>

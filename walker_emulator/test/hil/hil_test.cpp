@@ -481,6 +481,99 @@ TEST_F(Hil, EncoderFault) {
   EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
 }
 
+// walker_gait_estimator (started by walker_driver's hardware.launch) against the emulator's
+// ground truth over 40 steps: every true heel strike found once, the same count, each within 5 ms
+// with the right new stance leg, its step length (the feet's distance from the URDF's links and
+// the encoder angles at the located impact) within 1 cm; knee strikes too. The estimator sees only
+// /joint_states (and walker/hip_torque); its events come a fit window (80 ms) after the impact.
+TEST_F(Hil, GaitEstimatorMatchesTheGroundTruth) {
+  std::vector<walker_msgs::GaitEvent> estimated;
+  std::uint64_t estimated_states = 0;
+  bool non_finite_state = false;
+  ros::NodeHandle nh;
+  const ros::Subscriber events = nh.subscribe<walker_msgs::GaitEvent>(
+      "/walker/gait_event", 1000, [&](const walker_msgs::GaitEvent::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(obs_.m);
+        estimated.push_back(*m);
+        obs_.cv.notify_all();
+      });
+  const ros::Subscriber states = nh.subscribe<walker_msgs::WalkerState>(
+      "/walker/estimated_state", 5000, [&](const walker_msgs::WalkerState::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(obs_.m);
+        ++estimated_states;
+        for (int k = 0; k < 3; ++k)
+          non_finite_state |= !std::isfinite(m->theta_rad[k]) || !std::isfinite(m->omega_radps[k]);
+      });
+  waitEnabled();
+  ASSERT_TRUE(obs_.waitFor(20.0, [&] { return events.getNumPublishers() > 0; }))
+      << "walker_gait_estimator publishes no walker/gait_event";
+  // Ground truth from the second true heel strike on (the estimator needs a flexion's onset and
+  // 40 ms of samples before it), 40 steps.
+  walk(2, 30.0);
+  double from_s;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    from_s = obs_.steps.back().header.stamp.toSec() + 0.1;
+  }
+  walk(41, 120.0);
+  double to_s;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    to_s = obs_.steps.back().header.stamp.toSec() + 0.01;
+  }
+  // The estimator's heel strike of the last true one: a fit window later.
+  ASSERT_TRUE(obs_.waitFor(5.0, [&] {
+    for (const auto& e : estimated)
+      if (e.type == walker_msgs::GaitEvent::HEEL_STRIKE && e.header.stamp.toSec() > to_s - 0.02)
+        return true;
+    return false;
+  })) << "no estimated heel strike near the last true one";
+
+  std::lock_guard<std::mutex> lock(obs_.m);
+  std::vector<walker_msgs::GaitEvent> truth, found, found_knee;
+  for (const auto& e : obs_.steps) {
+    const double t = e.header.stamp.toSec();
+    if (t > from_s && t < to_s) truth.push_back(e);
+  }
+  for (const auto& e : estimated) {
+    const double t = e.header.stamp.toSec();
+    if (t > from_s - 0.005 && t < to_s + 0.005)
+      (e.type == walker_msgs::GaitEvent::HEEL_STRIKE ? found : found_knee).push_back(e);
+  }
+  ASSERT_GE(truth.size(), 40u);
+  EXPECT_EQ(found.size(), truth.size());
+  double worst_dt = 0.0, worst_dl = 0.0, sum_dt = 0.0;
+  for (const auto& f : found) {
+    const auto nearest = std::min_element(
+        truth.begin(), truth.end(), [&](const walker_msgs::GaitEvent& a, const auto& b) {
+          return std::abs((a.header.stamp - f.header.stamp).toSec()) <
+                 std::abs((b.header.stamp - f.header.stamp).toSec());
+        });
+    const double dt = (f.header.stamp - nearest->header.stamp).toSec();
+    const double dl = f.step_length_m - nearest->step_length_m;
+    worst_dt = std::max(worst_dt, std::abs(dt));
+    worst_dl = std::max(worst_dl, std::abs(dl));
+    sum_dt += dt;
+    EXPECT_LT(std::abs(dt), 5e-3) << "estimated heel strike at " << f.header.stamp;
+    EXPECT_LT(std::abs(dl), 0.01) << "estimated heel strike at " << f.header.stamp;
+    EXPECT_EQ(f.stance_leg, nearest->stance_leg) << "the stance leg before it";
+  }
+  // Every step has a knee strike (phase 1 -> 2) between its heel strikes.
+  EXPECT_GE(found_knee.size() + 1, truth.size());
+  EXPECT_LE(found_knee.size(), truth.size() + 1);
+  EXPECT_GT(estimated_states, 1000u);
+  EXPECT_FALSE(non_finite_state);
+  const double mean_dt = found.empty() ? 0.0 : sum_dt / static_cast<double>(found.size());
+  RecordProperty("heel_strikes_compared", static_cast<int>(truth.size()));
+  RecordProperty("worst_time_error_us", static_cast<int>(std::lround(worst_dt * 1e6)));
+  RecordProperty("mean_time_error_us", static_cast<int>(std::lround(mean_dt * 1e6)));
+  RecordProperty("worst_step_length_error_um", static_cast<int>(std::lround(worst_dl * 1e6)));
+  ROS_INFO(
+      "hil: estimator %zu heel strikes, truth %zu; time error worst %.3f ms, mean %.3f ms; step "
+      "length error worst %.2f mm; %zu knee strikes",
+      found.size(), truth.size(), worst_dt * 1e3, mean_dt * 1e3, worst_dl * 1e3, found_knee.size());
+}
+
 }  // namespace walker_driver_hil
 
 int main(int argc, char** argv) {

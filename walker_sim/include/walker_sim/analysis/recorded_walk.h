@@ -3,12 +3,7 @@
 // each step resampled at normalized phases, the mean step per stance leg compared with the model's
 // limit cycle (two steps simulated from LimitCycle::start).
 //
-// Heel strikes from the encoders alone: the plastic impact swaps the legs' roles, the new swing
-// knee leaves its stopper at once (its rate jumps from 0) and the hip rate jumps. Neither the
-// hip angle's extremum (it comes ms to tens of ms before the impact) nor the knee's first count
-// is the impact itself: each knee flexion's onset is located by a least-squares fit around it of
-// the hip angle (a cubic on each side, continuous, with a kink at the impact) and of the new
-// swing knee (on its stopper before, a cubic after), weighted by the encoders' resolution.
+// Heel strikes from the encoders alone: walker_control/gait_detection.h (the estimator's too).
 //
 // Knee calibration: the driver zeroes the knee encoders with the knees on their stoppers and
 // reports that pose as the URDF's stopper angle, so a knee stopper that differs from the URDF's
@@ -21,39 +16,24 @@
 #include <string>
 #include <vector>
 
+#include "walker_control/gait_detection.h"
 #include "walker_sim/analysis/fit.h"
 
 namespace walker_sim {
 namespace analysis {
-// One /joint_states sample: hip = inner thigh - outer thigh, the knees (URDF joint angles).
-struct JointSample {
-  double t_s = 0.0;
-  double hip_rad = 0.0, inner_knee_rad = 0.0, outer_knee_rad = 0.0;
-};
-
-// The encoders' resolution (the robot's: 100000 counts per hip turn, 4000 per knee turn),
-// weighting the hip and knee in the heel-strike fit.
-struct HeelStrikeOptions {
-  double hip_resolution_rad = 6.283185307179586e-5;
-  double knee_resolution_rad = 1.5707963267948966e-3;
-  double flexed_above_rad = 0.02;  // a knee this far off its locked reading is flexing
-  // The fit's samples around the first sample off the stopper: the hip's before and after it,
-  // the knee's after it (longer: a knee that leaves its stopper slowly reads 0 for ~15 ms).
-  double window_before_s = 0.04, hip_window_after_s = 0.04, knee_window_after_s = 0.08;
-};
+// The samples, the encoders' resolution and the detector: walker_control/gait_detection.h.
+using walker_control::HeelStrikeOptions;
+using walker_control::JointSample;
+using walker_control::KneeLockedReadings;
+using walker_control::lockedReadings;
 
 struct HeelStrike {
   double t_s = 0.0;
   Leg stance = Leg::kInner;  // the leg standing after it (the other knee flexes)
 };
 
-// The locked reading of each knee (the median: a knee is locked more than half of the time).
-struct KneeLockedReadings {
-  double inner_rad = 0.0, outer_rad = 0.0;
-};
-KneeLockedReadings lockedReadings(const std::vector<JointSample>& samples);
-
-// Every heel strike after the first knee flexion, in time order. Samples in time order.
+// Every heel strike after the first knee flexion, in time order (walker_control's
+// locateHeelStrikes). Samples in time order.
 std::vector<HeelStrike> detectHeelStrikes(const std::vector<JointSample>& samples,
                                           const HeelStrikeOptions& options = HeelStrikeOptions());
 

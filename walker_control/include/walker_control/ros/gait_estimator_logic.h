@@ -1,0 +1,83 @@
+// walker_gait_estimator's logic without node handles (unit-testable): each JointState checked as
+// the controller checks it (walker_control/ros/joint_state_reader.h: names, sizes, non-finite and
+// implausible values; its stamp against the clock's window) and, beyond that, stamped after the
+// last one accepted (not before it). The driver stamps the frames of one read alike, with the
+// read's time: states stamped alike are held and, once a later stamp comes, spread evenly over the
+// time since the previous stamp (the last at its own stamp), so a late read (a busy host) does not
+// move the heel strikes it holds to its time. The accepted ones fed to the GaitEstimator
+// (walker_control/gait_estimator.h), its events and state turned into walker_msgs/GaitEvent and
+// walker_msgs/WalkerState. A refused message is counted and changes nothing. The hip torque
+// commanded (walker/hip_torque) gives the state's hip_torque_nm and input powers.
+#pragma once
+
+#include <ros/time.h>
+#include <sensor_msgs/JointState.h>
+#include <walker_msgs/GaitEvent.h>
+#include <walker_msgs/HipTorque.h>
+#include <walker_msgs/WalkerState.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "walker_control/gait_estimator.h"
+#include "walker_control/ros/joint_state_reader.h"
+#include "walker_ros_utils/stamp_checks.h"
+
+namespace walker_control {
+struct GaitEstimatorLogicOptions {
+  GaitEstimatorOptions estimator;
+  walker_ros_utils::StampWindow stamp_window;
+  JointPlausibility plausibility;  // the URDF's limits with the margins
+};
+
+struct GaitEstimatorCounters {
+  std::uint64_t joint_states = 0;  // accepted
+  std::array<std::uint64_t, static_cast<int>(JointStateError::kCount)> rejected{};
+  std::uint64_t rejected_out_of_order = 0;  // stamped before the last one accepted
+  std::uint64_t repeated_stamps = 0;        // the last one's stamp: held with it, spread
+  std::uint64_t rejected_hip_torques = 0;   // non-finite
+  std::uint64_t heel_strikes = 0, knee_strikes = 0;
+  std::uint64_t rejectedTotal() const {
+    std::uint64_t n = rejected_out_of_order;
+    for (auto r : rejected) n += r;
+    return n;
+  }
+};
+
+class GaitEstimatorLogic {
+ public:
+  GaitEstimatorLogic(const GaitEstimatorLogicOptions& options, const FootPositions& feet);
+
+  enum class Verdict : std::uint8_t { kUsed, kHeld, kRefused };
+  // kUsed: the states held before it were fed to the estimator (this one is held until a later
+  // stamp comes): *events gets the events they complete, *state the estimate at their stamp.
+  // kHeld: accepted, nothing to publish yet (the first state, or one stamped as the last).
+  // kRefused: why in *why; nothing changes.
+  Verdict onJointState(const sensor_msgs::JointState& msg, const ros::Time& now,
+                       std::vector<walker_msgs::GaitEvent>* events, walker_msgs::WalkerState* state,
+                       std::string* why);
+  bool onHipTorque(const walker_msgs::HipTorque& msg, std::string* why);
+
+  const GaitEstimatorCounters& counters() const { return counters_; }
+  const GaitEstimator& estimator() const { return estimator_; }
+  bool haveState() const { return have_state_; }
+  const ros::Time& lastStamp() const { return last_stamp_; }
+
+ private:
+  GaitEstimatorLogicOptions options_;
+  GaitEstimator estimator_;
+  JointStateReader reader_;
+  GaitEstimatorCounters counters_;
+  ros::Time last_stamp_;
+  bool have_state_ = false;
+  double hip_torque_nm_ = 0.0;
+  std::vector<EstimatedGaitEvent> buffer_;
+  // The states of the last stamp, not yet fed; the stamp fed before them.
+  std::vector<JointStateReading> held_;
+  ros::Time held_stamp_, fed_stamp_;
+  bool have_fed_ = false;
+};
+
+}  // namespace walker_control

@@ -1,0 +1,124 @@
+#include "walker_control/ros/gait_estimator_logic.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace walker_control {
+namespace {
+std::uint8_t legOf(SwingLeg leg) {
+  return leg == SwingLeg::kInner ? walker_msgs::WalkerState::LEG_INNER
+                                 : walker_msgs::WalkerState::LEG_OUTER;
+}
+}  // namespace
+
+GaitEstimatorLogic::GaitEstimatorLogic(const GaitEstimatorLogicOptions& options,
+                                       const FootPositions& feet)
+    : options_(options), estimator_(options.estimator, feet), reader_(options.plausibility) {}
+
+GaitEstimatorLogic::Verdict GaitEstimatorLogic::onJointState(
+    const sensor_msgs::JointState& msg, const ros::Time& now,
+    std::vector<walker_msgs::GaitEvent>* events, walker_msgs::WalkerState* state,
+    std::string* why) {
+  const walker_ros_utils::StampVerdict verdict =
+      walker_ros_utils::checkStamp(msg.header.stamp, now, options_.stamp_window);
+  // A gait needs times: an unstamped state is refused too.
+  if (!walker_ros_utils::stampAccepted(verdict) ||
+      verdict == walker_ros_utils::StampVerdict::kUnstamped) {
+    ++counters_.rejected[static_cast<int>(JointStateError::kStampOutOfRange)];
+    if (why)
+      *why = "JointState " +
+             walker_ros_utils::describeStamp(msg.header.stamp, now, options_.stamp_window, verdict);
+    return Verdict::kRefused;
+  }
+  if (have_state_ && msg.header.stamp < last_stamp_) {
+    ++counters_.rejected_out_of_order;
+    if (why) {
+      std::ostringstream s;
+      s << "JointState stamped " << msg.header.stamp << " s, before the last one accepted ("
+        << last_stamp_ << " s)";
+      *why = s.str();
+    }
+    return Verdict::kRefused;
+  }
+  JointStateReading reading;
+  const JointStateError error = reader_.read(msg, &reading, why);
+  if (error != JointStateError::kNone) {
+    ++counters_.rejected[static_cast<int>(error)];
+    return Verdict::kRefused;
+  }
+  ++counters_.joint_states;
+  if (have_state_ && msg.header.stamp == last_stamp_) {
+    ++counters_.repeated_stamps;
+    held_.push_back(reading);
+    return Verdict::kHeld;
+  }
+  // A later stamp: the held states are fed, spread over (fed_stamp_, held_stamp_].
+  const std::vector<JointStateReading> feed = std::move(held_);
+  const ros::Time feed_stamp = held_stamp_;
+  held_ = {reading};
+  held_stamp_ = msg.header.stamp;
+  last_stamp_ = msg.header.stamp;
+  const bool first = !have_state_;
+  have_state_ = true;
+  if (first) return Verdict::kHeld;
+  buffer_.clear();
+  const double end_s = feed_stamp.toSec();
+  const double span_s = have_fed_ ? end_s - fed_stamp_.toSec() : 0.0;
+  const double n = static_cast<double>(feed.size());
+  for (std::size_t k = 0; k < feed.size(); ++k) {
+    const double t = end_s - span_s * (n - 1.0 - static_cast<double>(k)) / n;
+    estimator_.add(t, feed[k].position, feed[k].velocity, &buffer_);
+  }
+  fed_stamp_ = feed_stamp;
+  have_fed_ = true;
+
+  for (const EstimatedGaitEvent& e : buffer_) {
+    walker_msgs::GaitEvent m;
+    m.header.stamp.fromSec(e.t_s);
+    m.type = e.kind == GaitEventKind::kHeelStrike ? walker_msgs::GaitEvent::HEEL_STRIKE
+                                                  : walker_msgs::GaitEvent::KNEE_STRIKE;
+    m.stance_leg = legOf(e.stance_before);
+    m.step_index = e.step_index;
+    m.step_length_m = e.step_length_m;
+    m.step_duration_s = e.step_duration_s;
+    for (int k = 0; k < 3; ++k) m.theta_rad[k] = e.theta_rad[k];
+    m.description = "estimated from the encoders";
+    if (e.kind == GaitEventKind::kHeelStrike)
+      ++counters_.heel_strikes;
+    else
+      ++counters_.knee_strikes;
+    if (events) events->push_back(m);
+  }
+  if (state) {
+    const GaitEstimate& g = estimator_.estimate();
+    state->header.stamp = feed_stamp;
+    state->phase = g.swing_knee_free ? walker_msgs::WalkerState::PHASE_KNEE_FREE
+                                     : walker_msgs::WalkerState::PHASE_KNEE_LOCKED;
+    state->stance_leg = legOf(g.stance);
+    state->step_index = g.step_index;
+    for (int k = 0; k < 3; ++k) {
+      state->theta_rad[k] = g.theta_rad[k];
+      state->omega_radps[k] = g.omega_radps[k];
+    }
+    // The torque commanded now, in phase 1 only (the controller commands 0 in phase 2).
+    const double torque = g.swing_knee_free ? hip_torque_nm_ : 0.0;
+    const SwingLeg swing = g.stance == SwingLeg::kInner ? SwingLeg::kOuter : SwingLeg::kInner;
+    const double t2 = SelfExcitationLaw::swingTorqueFromHipMotorTorque(torque, swing);
+    state->hip_torque_nm = torque;
+    state->input_power_paper_w = std::abs(g.omega_radps[1] * t2);
+    state->input_power_mechanical_w = t2 * (g.omega_radps[1] - g.omega_radps[0]);
+  }
+  return Verdict::kUsed;
+}
+
+bool GaitEstimatorLogic::onHipTorque(const walker_msgs::HipTorque& msg, std::string* why) {
+  if (!std::isfinite(msg.torque_nm)) {
+    ++counters_.rejected_hip_torques;
+    if (why) *why = "HipTorque torque_nm = " + std::to_string(msg.torque_nm);
+    return false;
+  }
+  hip_torque_nm_ = msg.torque_nm;
+  return true;
+}
+
+}  // namespace walker_control

@@ -1,0 +1,213 @@
+// walker_control/GaitEstimatorNodelet: the gait as the robot's encoders show it (the node
+// walker_gait_estimator is a nodelet::Loader of this class).
+//
+// Subscribes  joint_states            sensor_msgs/JointState, from ~state_source only
+//                                     (walker_ros_utils/guarded_subscriber.h)
+//             walker/hip_torque       walker_msgs/HipTorque (the controller's command)
+// Publishes   walker/gait_event       walker_msgs/GaitEvent: KNEE_STRIKE, HEEL_STRIKE (stamped
+//                                     with the located impact, published a fit window later)
+//             walker/estimated_state  walker_msgs/WalkerState, one per joint-state stamp (when
+//                                     the next stamp comes)
+//             diagnostics             diagnostic_msgs/DiagnosticArray (1 Hz, wall clock)
+// Parameters: the table in gait_estimator_params.h (walker_control/README.md). The URDF gives the
+// knee stoppers (the knees' locked readings), the joints' limits and the links to the feet.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <walker_msgs/GaitEvent.h>
+#include <walker_msgs/HipTorque.h>
+#include <walker_msgs/WalkerState.h>
+
+#include <boost/make_shared.hpp>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <pluginlib/class_list_macros.hpp>
+#include <stdexcept>
+
+#include "walker_control/knee_stoppers.h"
+#include "walker_control/ros/gait_estimator_params.h"
+#include "walker_ros_utils/callback_queues.h"
+#include "walker_ros_utils/guarded_subscriber.h"
+#include "walker_ros_utils/master_watch.h"
+#include "walker_ros_utils/param_checks.h"
+
+namespace walker_control {
+class GaitEstimatorNodelet : public nodelet::Nodelet {
+ public:
+  ~GaitEstimatorNodelet() override {
+    state_queue_.disable();
+    joint_state_sub_.shutdown();
+    diagnostics_timer_.stop();
+  }
+
+ private:
+  void onInit() override {
+    try {
+      start();
+    } catch (const std::exception& e) {
+      NODELET_FATAL("%s", e.what());
+      throw;
+    }
+  }
+
+  void start() {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    walker_ros_utils::ParamChecker p(pnh);
+    GaitEstimatorNodeOptions read;
+    // No age limit (a lockstep simulator's stamps from 1 s against the wall clock).
+    read.logic.stamp_window.max_age_s = std::numeric_limits<double>::infinity();
+    const walker_ros_utils::ParamHooks checks = {
+        {"state_source",
+         [&] {
+           try {
+             state_sources_ = walker_ros_utils::resolveNodeNames(nh, read.state_source);
+           } catch (const ros::InvalidNameException& e) {
+             p.fail("state_source", "'" + read.state_source +
+                                        "' names something that is not a node name: " + e.what());
+           }
+           if (!state_sources_.empty() && ros::this_node::getName() != getName())
+             state_sources_.push_back(ros::this_node::getName());
+         }},
+    };
+    walker_ros_utils::readTable(p, gaitEstimatorParams(), &read, checks);
+    const std::string description = nh.resolveName(
+        read.robot_description_param.empty() ? "robot_description" : read.robot_description_param);
+    std::string urdf;
+    std::unique_ptr<FootPositions> feet;
+    if (!nh.getParam(read.robot_description_param, urdf)) {
+      p.fail(description,
+             "(the URDF: the knee stoppers, the joints' limits, the links to the feet) is not set "
+             "or not a string; walker_control common.launch loads it");
+    } else {
+      std::string why = kneeStoppersFromUrdf(urdf, &read.logic.estimator.locked.inner_rad,
+                                             &read.logic.estimator.locked.outer_rad);
+      WalkerJointLimits limits;
+      if (why.empty()) why = jointLimitsFromUrdf(urdf, &limits);
+      if (why.empty()) {
+        try {
+          feet = std::make_unique<FootPositions>(FootPositions::fromUrdf(urdf));
+        } catch (const std::exception& e) {
+          why = e.what();
+        }
+      }
+      if (!why.empty())
+        p.fail(description, "is not a usable walker URDF: " + why);
+      else
+        read.logic.plausibility = JointPlausibility(limits, read.margins);
+    }
+    for (const auto& name : p.unknownParameters())
+      NODELET_WARN("unknown parameter %s (ignored; typo?)", name.c_str());
+    if (!p.ok())
+      throw std::runtime_error(
+          walker_ros_utils::notStartingBecause("walker_gait_estimator", p.errorText()));
+    logic_ = std::make_unique<GaitEstimatorLogic>(read.logic, *feet);
+
+    event_pub_ = nh.advertise<walker_msgs::GaitEvent>("walker/gait_event", 100);
+    state_pub_ = nh.advertise<walker_msgs::WalkerState>("walker/estimated_state", 100);
+    walker_ros_utils::GuardedSubscriptionOptions guarded;
+    guarded.sources = state_sources_;
+    guarded.queue = &state_queue_;
+    guarded.queue_size = 1000;
+    guarded.topic = "joint_states";
+    joint_state_sub_ = walker_ros_utils::GuardedSubscriber<sensor_msgs::JointState>(
+        nh, guarded, [this](const auto& e) { return jointStateCallback(e); });
+    torque_sub_ = nh.subscribe("walker/hip_torque", 100, &GaitEstimatorNodelet::torqueCallback,
+                               this, ros::TransportHints().tcpNoDelay());
+
+    updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    updater_->setHardwareID("walker_gait_estimator");
+    updater_->add("gait estimator", this, &GaitEstimatorNodelet::diagnose);
+    diagnostics_timer_ = nh.createSteadyTimer(
+        ros::WallDuration(1.0), [this](const ros::SteadyTimerEvent&) { updater_->force_update(); });
+    walker_ros_utils::MasterWatch::instance();
+    NODELET_INFO(
+        "walker_gait_estimator: knee stoppers inner %.4f / outer %.4f rad, heel strikes published "
+        "%.3f s after the knee's first flexed sample",
+        read.logic.estimator.locked.inner_rad, read.logic.estimator.locked.outer_rad,
+        std::max(read.logic.estimator.detection.knee_window_after_s,
+                 read.logic.estimator.detection.hip_window_after_s));
+  }
+
+  bool jointStateCallback(const ros::MessageEvent<sensor_msgs::JointState const>& event) {
+    std::vector<walker_msgs::GaitEvent> events;
+    auto state = boost::make_shared<walker_msgs::WalkerState>();
+    std::string why;
+    GaitEstimatorLogic::Verdict verdict;
+    std::uint64_t rejected;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const ros::Time reference = walker_ros_utils::stampReference(
+          ros::Time::now(), logic_->haveState() ? logic_->lastStamp() : ros::Time());
+      verdict =
+          logic_->onJointState(*event.getConstMessage(), reference, &events, state.get(), &why);
+      rejected = logic_->counters().rejectedTotal();
+    }
+    if (verdict == GaitEstimatorLogic::Verdict::kHeld) return true;
+    if (verdict == GaitEstimatorLogic::Verdict::kRefused) {
+      NODELET_WARN_THROTTLE(
+          1.0, "walker_gait_estimator: rejected a JointState from %s: %s (%llu rejected so far)",
+          event.getPublisherName().c_str(), why.c_str(), static_cast<unsigned long long>(rejected));
+      return false;
+    }
+    for (const auto& e : events) event_pub_.publish(boost::make_shared<walker_msgs::GaitEvent>(e));
+    state_pub_.publish(state);
+    return true;
+  }
+
+  void torqueCallback(const walker_msgs::HipTorque::ConstPtr& msg) {
+    std::string why;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!logic_->onHipTorque(*msg, &why))
+      NODELET_WARN_THROTTLE(1.0, "walker_gait_estimator: rejected a HipTorque: %s", why.c_str());
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    const walker_ros_utils::GuardedSubscriptionCounters bounds = joint_state_sub_.counters();
+    std::lock_guard<std::mutex> lock(mutex_);
+    const GaitEstimatorCounters& c = logic_->counters();
+    const std::uint64_t rejected =
+        c.rejectedTotal() + bounds.rejected_too_large + bounds.rejected_malformed;
+    if (!logic_->haveState())
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for joint states");
+    else if (rejected > last_rejected_)
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     "rejecting malformed, implausible or out-of-order joint states");
+    else
+      status.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
+    last_rejected_ = rejected;
+    const GaitEstimate& g = logic_->estimator().estimate();
+    status.add("stance leg", g.stance == SwingLeg::kInner ? "inner" : "outer");
+    status.add("swing knee", g.swing_knee_free ? "free" : "locked");
+    status.add("heel strikes", c.heel_strikes);
+    status.add("knee strikes", c.knee_strikes);
+    status.add("last step length (m)", g.last_step_length_m);
+    status.add("last step duration (s)", g.last_step_duration_s);
+    status.add("joint states accepted", c.joint_states);
+    status.add("rejected total", rejected);
+    for (int e = 1; e < static_cast<int>(JointStateError::kCount); ++e)
+      status.add(std::string("rejected: ") + jointStateErrorName(static_cast<JointStateError>(e)),
+                 c.rejected[e]);
+    status.add("rejected: out of order", c.rejected_out_of_order);
+    status.add("repeated stamps (spread)", c.repeated_stamps);
+    status.add("rejected: message too large", bounds.rejected_too_large);
+    status.add("rejected: counts beyond the bytes", bounds.rejected_malformed);
+    status.add("rejected hip torques", c.rejected_hip_torques);
+    status.add("state source", joint_state_sub_.sourcesText());
+  }
+
+  std::mutex mutex_;
+  std::unique_ptr<GaitEstimatorLogic> logic_;
+  std::uint64_t last_rejected_ = 0;
+  walker_ros_utils::InlineCallbackQueue state_queue_;
+  std::vector<std::string> state_sources_;
+  walker_ros_utils::GuardedSubscriber<sensor_msgs::JointState> joint_state_sub_;
+  ros::Subscriber torque_sub_;
+  ros::Publisher event_pub_, state_pub_;
+  ros::SteadyTimer diagnostics_timer_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+};
+}  // namespace walker_control
+
+PLUGINLIB_EXPORT_CLASS(walker_control::GaitEstimatorNodelet, nodelet::Nodelet)

@@ -1,0 +1,68 @@
+#include "walker_control/ros/gait_estimator_params.h"
+
+namespace walker_control {
+const walker_ros_utils::ParamTable& gaitEstimatorParams() {
+  using walker_ros_utils::numberParam;
+  using walker_ros_utils::textParam;
+  constexpr walker_ros_utils::ParamBound kOpen = walker_ros_utils::ParamBound::kOpen;
+  using O = GaitEstimatorNodeOptions;
+  static const walker_ros_utils::ParamTable table = {
+      numberParam("knee_flexed_above", 0.02, 0.0, 0.5, "rad",
+                  "a knee this far above its stopper is flexing: the onset whose impact the fit "
+                  "locates",
+                  kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.detection.flexed_above_rad; }),
+      numberParam("hip_resolution", 6.283185307179586e-5, 0.0, 0.1, "rad",
+                  "the hip encoder's count (weights the fit)", kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.detection.hip_resolution_rad; }),
+      numberParam("knee_resolution", 1.5707963267948966e-3, 0.0, 0.1, "rad",
+                  "the knee encoders' count (weights the fit; half a count: on the stopper)", kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.detection.knee_resolution_rad; }),
+      numberParam("fit_window_before", 0.04, 0.0, 0.5, "s",
+                  "the fit's samples before a knee's first sample off the stopper", kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.detection.window_before_s; }),
+      numberParam("hip_fit_window_after", 0.04, 0.0, 0.5, "s",
+                  "the hip's samples after it in the fit", kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.detection.hip_window_after_s; }),
+      numberParam("knee_fit_window_after", 0.08, 0.0, 0.5, "s",
+                  "the knee's samples after it in the fit (a heel strike is published this much "
+                  "after its first flexed sample)",
+                  kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.detection.knee_window_after_s; }),
+      numberParam("history", 2.0, 0.0, 60.0, "s",
+                  "how long the samples of a knee off its stopper are kept (a flexion's onset "
+                  "older than this is lost)",
+                  kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.history_s; }),
+      numberParam("max_stamp_ahead", 10.0, 0.0, 3600.0, "s",
+                  "a joint state stamped further ahead of the clock (or of the source's last "
+                  "state, when that is later) is rejected (counted)",
+                  kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.stamp_window.max_ahead_s; }),
+      numberParam("joint_angle_margin", kDefaultJointAngleMarginRad, 0.0, 0.5, "rad",
+                  "a joint state with an angle this far outside the URDF's range is rejected "
+                  "(counted)")
+          .to<O>([](auto& o) -> auto& { return o.margins.angle_margin_rad; }),
+      numberParam("joint_velocity_factor", kDefaultJointVelocityFactor, 1.0, 10.0,
+                  "x the URDF's velocity limit",
+                  "a joint state with a rate beyond the URDF's limit times this is rejected "
+                  "(counted)")
+          .to<O>([](auto& o) -> auto& { return o.margins.velocity_factor; }),
+      textParam("state_source", "walker_driver",
+                "node names (space/comma-separated, resolved in the node's namespace) whose "
+                "joint_states are read, no other publisher is connected (walker/hip_torque: any); "
+                "'': every publisher (unsafe)")
+          .to(&O::state_source),
+      textParam("robot_description_param", "robot_description",
+                "the parameter holding the URDF (the knee stoppers, the joints' limits, the links "
+                "from the hip to the feet: the step length)")
+          .to(&O::robot_description_param),
+  };
+  return table;
+}
+
+const std::set<std::string>& gaitEstimatorSpecialParams() {
+  static const std::set<std::string> none;
+  return none;
+}
+}  // namespace walker_control
