@@ -97,12 +97,25 @@ void GaitEstimator::add(double t_s, const JointAngles& position, const JointAngl
                 &heel_buffer_, &knee_buffer_);
   GaitEstimate& e = estimate_;
   e.t_s = t_s;
-  // The new swing leg: a knee that starts to flex (after the stream's first sample).
+  // The hip from the stance foot: hip = foot - R_y(pitch) * (the foot in base_link).
+  e.pitch_rad = -0.5 * position.hip_rad;
+  const double c = std::cos(e.pitch_rad), s = std::sin(e.pitch_rad);
+  auto rotated = [&](const std::array<double, 2>& b) {
+    return std::array<double, 2>{c * b[0] + s * b[1], -s * b[0] + c * b[1]};
+  };
+  const std::array<double, 2> stance_foot = rotated(feet_.foot(position, e.stance));
+  e.hip_x_m = e.stance_foot_x_m - stance_foot[0];
+  e.hip_z_m = e.stance_foot_z_m - stance_foot[1];
+  // The new swing leg: a knee that starts to flex (after the stream's first sample); the other
+  // foot stands from now on, where the hip puts it.
   if (detector_.samples() > 1)
     for (SwingLeg leg : {SwingLeg::kInner, SwingLeg::kOuter})
       if (!was_flexed[leg == SwingLeg::kInner ? 0 : 1] && detector_.flexed(leg)) {
         e.stance = otherLeg(leg);
         ++e.step_index;
+        const std::array<double, 2> foot = rotated(feet_.foot(position, e.stance));
+        e.stance_foot_x_m = e.hip_x_m + foot[0];
+        e.stance_foot_z_m = e.hip_z_m + foot[1];
       }
   const SwingLeg swing = otherLeg(e.stance);
   e.swing_knee_free = detector_.flexed(swing);

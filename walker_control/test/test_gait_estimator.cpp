@@ -171,10 +171,10 @@ TEST(GaitEstimatorLogic, HostileJointStatesAreRefusedCountedAndChangeNothing) {
   EXPECT_FALSE(hostile.onHipTorque(torque, &why));
   EXPECT_EQ(hostile.counters().rejected_hip_torques, 1u);
 }
-// The driver stamps the frames of one read with the read's time: here every 5 samples share the
-// last one's stamp. Spread over the time since the previous stamp, they are the walk's samples
-// again: the same heel strikes to the stamps' nanoseconds, the same step lengths.
-TEST(GaitEstimatorLogic, StatesStampedAlikeAreSpreadOverTheTimeSinceThePreviousStamp) {
+// The driver stamps the frames of one read with the read's time: here every 2 samples share the
+// later one's stamp. Only the newest of a stamp is fed (the one the stamp is true of): the same
+// heel strikes from half the samples, within 1 ms, the same step lengths within 1 mm.
+TEST(GaitEstimatorLogic, OfStatesStampedAlikeTheNewestIsFed) {
   GaitEstimatorLogicOptions o;
   GaitEstimatorLogic clean(o, FootPositions::fromUrdf(readFile(kUrdf)));
   GaitEstimatorLogic batched(o, FootPositions::fromUrdf(readFile(kUrdf)));
@@ -186,16 +186,16 @@ TEST(GaitEstimatorLogic, StatesStampedAlikeAreSpreadOverTheTimeSinceThePreviousS
     walker_msgs::WalkerState state;
     clean.onJointState(message(walk[i]), now, &clean_events, &state, &why);
     sensor_msgs::JointState late = message(walk[i]);
-    late.header.stamp = message(walk[std::min(walk.size() - 1, i / 5 * 5 + 4)]).header.stamp;
+    late.header.stamp = message(walk[std::min(walk.size() - 1, i / 2 * 2 + 1)]).header.stamp;
     EXPECT_NE(batched.onJointState(late, now, &batched_events, &state, &why),
               GaitEstimatorLogic::Verdict::kRefused);
   }
-  EXPECT_EQ(batched.counters().repeated_stamps, 2400u);
+  EXPECT_EQ(batched.counters().repeated_stamps, 1500u);
   ASSERT_EQ(clean_events.size(), 4u);
   ASSERT_EQ(batched_events.size(), clean_events.size());
   for (std::size_t k = 0; k < clean_events.size(); ++k) {
-    EXPECT_NEAR((batched_events[k].header.stamp - clean_events[k].header.stamp).toSec(), 0.0, 1e-6);
-    EXPECT_NEAR(batched_events[k].step_length_m, clean_events[k].step_length_m, 1e-6);
+    EXPECT_NEAR((batched_events[k].header.stamp - clean_events[k].header.stamp).toSec(), 0.0, 1e-3);
+    EXPECT_NEAR(batched_events[k].step_length_m, clean_events[k].step_length_m, 1e-3);
   }
 }
 }  // namespace

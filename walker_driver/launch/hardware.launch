@@ -55,6 +55,8 @@
   <arg name="gait_estimator" default="true" doc="start walker_gait_estimator: the gait events (walker/gait_event) and the estimated state (walker/estimated_state) from the driver's joint states"/>
   <group if="$(arg gait_estimator)">
     <rosparam ns="walker_gait_estimator" command="load" file="$(find walker_control)/config/gait_estimator.yaml"/>
+    <!-- Emulated, the emulator's ground truth owns base_link's parent (world -> base_link). -->
+    <param name="walker_gait_estimator/publish_tf" value="$(eval not emulated)"/>
     <node name="walker_gait_estimator" pkg="walker_control" type="walker_gait_estimator" output="screen"/>
   </group>
 

@@ -2,8 +2,12 @@
 // knee strikes of walker_control/gait_detection.h on a stream of joint states, each heel strike's
 // step length from the leg geometry (the URDF's links, the joint angles at the located impact) and
 // its duration, and the state now: the phase and stance leg from the knees, the paper's angles as
-// eq. (10) estimates them (the stance thigh and the swing thigh symmetric about the vertical).
-// The ROS wiring: walker_control::GaitEstimatorNodelet (walker_gait_estimator).
+// eq. (10) estimates them (the stance thigh and the swing thigh symmetric about the vertical), and
+// the leg odometry (REP 105's odom -> base_link): the stance foot fixed on the floor, the hip
+// placed from it through the encoders with base_link's pitch from the same symmetry; at each new
+// stance leg (its knee's flexion onset) the new stance foot is placed where the hip puts it, so the
+// hip's path never jumps. The ROS wiring: walker_control::GaitEstimatorNodelet
+// (walker_gait_estimator).
 #pragma once
 
 #include <array>
@@ -59,6 +63,11 @@ struct GaitEstimate {
   // theta1 = pi - alpha/2, theta3 = alpha/2 + beta (alpha = swing thigh - stance thigh).
   std::array<double, 3> theta_rad{}, omega_radps{};
   double last_step_length_m = 0.0, last_step_duration_s = 0.0;  // the last heel strike's
+  // The odometry in odom (x forward along the floor, z up; the first stance foot at the origin):
+  // the hip (base_link's origin) and base_link's rotation about +y (-hip / 2: the thighs
+  // symmetric about the vertical), the stance foot.
+  double hip_x_m = 0.0, hip_z_m = 0.0, pitch_rad = 0.0;
+  double stance_foot_x_m = 0.0, stance_foot_z_m = 0.0;
 };
 
 class GaitEstimator {

@@ -52,25 +52,17 @@ GaitEstimatorLogic::Verdict GaitEstimatorLogic::onJointState(
     held_.push_back(reading);
     return Verdict::kHeld;
   }
-  // A later stamp: the held states are fed, spread over (fed_stamp_, held_stamp_].
-  const std::vector<JointStateReading> feed = std::move(held_);
+  // A later stamp: the last of the states held is fed, at its stamp.
+  const bool first = !have_state_;
+  const JointStateReading feed = first ? reading : held_.back();
   const ros::Time feed_stamp = held_stamp_;
   held_ = {reading};
   held_stamp_ = msg.header.stamp;
   last_stamp_ = msg.header.stamp;
-  const bool first = !have_state_;
   have_state_ = true;
   if (first) return Verdict::kHeld;
   buffer_.clear();
-  const double end_s = feed_stamp.toSec();
-  const double span_s = have_fed_ ? end_s - fed_stamp_.toSec() : 0.0;
-  const double n = static_cast<double>(feed.size());
-  for (std::size_t k = 0; k < feed.size(); ++k) {
-    const double t = end_s - span_s * (n - 1.0 - static_cast<double>(k)) / n;
-    estimator_.add(t, feed[k].position, feed[k].velocity, &buffer_);
-  }
-  fed_stamp_ = feed_stamp;
-  have_fed_ = true;
+  estimator_.add(feed_stamp.toSec(), feed.position, feed.velocity, &buffer_);
 
   for (const EstimatedGaitEvent& e : buffer_) {
     walker_msgs::GaitEvent m;
@@ -92,6 +84,10 @@ GaitEstimatorLogic::Verdict GaitEstimatorLogic::onJointState(
   if (state) {
     const GaitEstimate& g = estimator_.estimate();
     state->header.stamp = feed_stamp;
+    state->header.frame_id = options_.odom_frame;
+    state->hip_position_m.x = g.hip_x_m;
+    state->hip_position_m.y = 0.0;
+    state->hip_position_m.z = g.hip_z_m;
     state->phase = g.swing_knee_free ? walker_msgs::WalkerState::PHASE_KNEE_FREE
                                      : walker_msgs::WalkerState::PHASE_KNEE_LOCKED;
     state->stance_leg = legOf(g.stance);

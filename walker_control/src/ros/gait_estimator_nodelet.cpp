@@ -8,12 +8,15 @@
 //                                     with the located impact, published a fit window later)
 //             walker/estimated_state  walker_msgs/WalkerState, one per joint-state stamp (when
 //                                     the next stamp comes)
+//             tf                      ~odom_frame -> base_link (the leg odometry; ~publish_tf)
 //             diagnostics             diagnostic_msgs/DiagnosticArray (1 Hz, wall clock)
 // Parameters: the table in gait_estimator_params.h (walker_control/README.md). The URDF gives the
 // knee stoppers (the knees' locked readings), the joints' limits and the links to the feet.
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/WalkerState.h>
@@ -25,6 +28,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <stdexcept>
 
+#include "walker_control/joint_names.h"
 #include "walker_control/knee_stoppers.h"
 #include "walker_control/ros/gait_estimator_params.h"
 #include "walker_ros_utils/callback_queues.h"
@@ -103,6 +107,7 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
       throw std::runtime_error(
           walker_ros_utils::notStartingBecause("walker_gait_estimator", p.errorText()));
     logic_ = std::make_unique<GaitEstimatorLogic>(read.logic, *feet);
+    if (read.publish_tf) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
     event_pub_ = nh.advertise<walker_msgs::GaitEvent>("walker/gait_event", 100);
     state_pub_ = nh.advertise<walker_msgs::WalkerState>("walker/estimated_state", 100);
@@ -136,6 +141,7 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     std::string why;
     GaitEstimatorLogic::Verdict verdict;
     std::uint64_t rejected;
+    double pitch_rad;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const ros::Time reference = walker_ros_utils::stampReference(
@@ -143,6 +149,7 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
       verdict =
           logic_->onJointState(*event.getConstMessage(), reference, &events, state.get(), &why);
       rejected = logic_->counters().rejectedTotal();
+      pitch_rad = logic_->estimator().estimate().pitch_rad;
     }
     if (verdict == GaitEstimatorLogic::Verdict::kHeld) return true;
     if (verdict == GaitEstimatorLogic::Verdict::kRefused) {
@@ -153,6 +160,17 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     }
     for (const auto& e : events) event_pub_.publish(boost::make_shared<walker_msgs::GaitEvent>(e));
     state_pub_.publish(state);
+    if (tf_) {
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = state->header.stamp;
+      t.header.frame_id = state->header.frame_id;
+      t.child_frame_id = kBaseLink;
+      t.transform.translation.x = state->hip_position_m.x;
+      t.transform.translation.z = state->hip_position_m.z;
+      t.transform.rotation.y = std::sin(0.5 * pitch_rad);
+      t.transform.rotation.w = std::cos(0.5 * pitch_rad);
+      tf_->sendTransform(t);
+    }
     return true;
   }
 
@@ -184,6 +202,8 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     status.add("knee strikes", c.knee_strikes);
     status.add("last step length (m)", g.last_step_length_m);
     status.add("last step duration (s)", g.last_step_duration_s);
+    status.add("odometry: hip x (m)", g.hip_x_m);
+    status.add("odometry: hip z (m)", g.hip_z_m);
     status.add("joint states accepted", c.joint_states);
     status.add("rejected total", rejected);
     for (int e = 1; e < static_cast<int>(JointStateError::kCount); ++e)
@@ -207,6 +227,7 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
   ros::Publisher event_pub_, state_pub_;
   ros::SteadyTimer diagnostics_timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
 };
 }  // namespace walker_control
 

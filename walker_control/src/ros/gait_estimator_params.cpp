@@ -2,6 +2,7 @@
 
 namespace walker_control {
 const walker_ros_utils::ParamTable& gaitEstimatorParams() {
+  using walker_ros_utils::booleanParam;
   using walker_ros_utils::numberParam;
   using walker_ros_utils::textParam;
   constexpr walker_ros_utils::ParamBound kOpen = walker_ros_utils::ParamBound::kOpen;
@@ -53,6 +54,14 @@ const walker_ros_utils::ParamTable& gaitEstimatorParams() {
                 "joint_states are read, no other publisher is connected (walker/hip_torque: any); "
                 "'': every publisher (unsafe)")
           .to(&O::state_source),
+      textParam("odom_frame", "odom",
+                "the leg odometry's frame: the estimated state's hip_position_m, the parent of "
+                "base_link on /tf")
+          .to<O>([](auto& o) -> auto& { return o.logic.odom_frame; }),
+      booleanParam("publish_tf", true,
+                   "publish odom_frame -> base_link on /tf (false where another node owns "
+                   "base_link's parent: the emulator's ground truth)")
+          .to(&O::publish_tf),
       textParam("robot_description_param", "robot_description",
                 "the parameter holding the URDF (the knee stoppers, the joints' limits, the links "
                 "from the hip to the feet: the step length)")

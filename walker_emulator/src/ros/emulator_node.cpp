@@ -462,9 +462,17 @@ class EmulatorNode {
     }
   }
 
+  // The ROS time of the robot's instant t_s (its time runs as the steady clock from t0_ while it
+  // walks): an event is stamped with its own instant, not with the (possibly late) tick whose
+  // physics found it.
+  ros::Time stampOf(double t_s) const {
+    const double ago_s = std::max(0.0, steadyNow() - (t0_ + t_s));
+    return ros::Time::now() - ros::Duration(ago_s);
+  }
+
   void publishTruth() {
     walker_msgs::WalkerState msg;
-    msg.header.stamp = ros::Time::now();
+    msg.header.stamp = ros::Time::now();  // the physics has just been advanced to now
     msg.header.frame_id = options_.world_frame;
     // The hip torque applied now (the device's current, held by the simulator's torque source).
     walker_sim::fillWalkerState(robot_.model(), world_, robot_.state(), robot_.simulator().extras(),
@@ -483,7 +491,7 @@ class EmulatorNode {
 
   void publishEvent(const walker_sim::GaitEventRecord& r) {
     walker_msgs::GaitEvent msg;
-    msg.header.stamp = ros::Time::now();
+    msg.header.stamp = stampOf(r.time_s);
     msg.header.frame_id = options_.world_frame;
     walker_sim::fillGaitEvent(r, &msg);
     if (r.type == walker_sim::EventType::kHeelStrike) {

@@ -486,10 +486,26 @@ TEST_F(Hil, EncoderFault) {
 // with the right new stance leg, its step length (the feet's distance from the URDF's links and
 // the encoder angles at the located impact) within 1 cm; knee strikes too. The estimator sees only
 // /joint_states (and walker/hip_torque); its events come a fit window (80 ms) after the impact.
+// Its leg odometry (the estimated state's hip_position_m) against the emulator's hip: the drift
+// over the 40 steps and per step, no jump.
 TEST_F(Hil, GaitEstimatorMatchesTheGroundTruth) {
   std::vector<walker_msgs::GaitEvent> estimated;
   std::uint64_t estimated_states = 0;
   bool non_finite_state = false;
+  struct PathPoint {
+    double t_s, x_m, z_m;
+  };
+  std::vector<PathPoint> odometry, truth_path;  // the estimator's hip, the emulator's
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = [&](const walker_msgs::WalkerState& m) {
+      truth_path.push_back({m.header.stamp.toSec(), m.hip_position_m.x, m.hip_position_m.z});
+    };
+  }
+  const ScopeExit no_truth_callback([this] {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = nullptr;
+  });
   ros::NodeHandle nh;
   const ros::Subscriber events = nh.subscribe<walker_msgs::GaitEvent>(
       "/walker/gait_event", 1000, [&](const walker_msgs::GaitEvent::ConstPtr& m) {
@@ -503,6 +519,9 @@ TEST_F(Hil, GaitEstimatorMatchesTheGroundTruth) {
         ++estimated_states;
         for (int k = 0; k < 3; ++k)
           non_finite_state |= !std::isfinite(m->theta_rad[k]) || !std::isfinite(m->omega_radps[k]);
+        non_finite_state |=
+            !std::isfinite(m->hip_position_m.x) || !std::isfinite(m->hip_position_m.z);
+        odometry.push_back({m->header.stamp.toSec(), m->hip_position_m.x, m->hip_position_m.z});
       });
   waitEnabled();
   ASSERT_TRUE(obs_.waitFor(20.0, [&] { return events.getNumPublishers() > 0; }))
@@ -563,6 +582,51 @@ TEST_F(Hil, GaitEstimatorMatchesTheGroundTruth) {
   EXPECT_LE(found_knee.size(), truth.size() + 1);
   EXPECT_GT(estimated_states, 1000u);
   EXPECT_FALSE(non_finite_state);
+  // The leg odometry against the emulator's hip, from the first true heel strike of the window:
+  // its drift at each true heel strike; and its path never jumps.
+  auto at = [](const std::vector<PathPoint>& path, double t) {  // linear between its samples
+    const auto it = std::lower_bound(path.begin(), path.end(), t,
+                                     [](const PathPoint& p, double x) { return p.t_s < x; });
+    if (it == path.end()) return path.back();
+    if (it == path.begin() || it->t_s == t) return *it;
+    const PathPoint &b = *it, &a = *(it - 1);
+    const double w = (t - a.t_s) / (b.t_s - a.t_s);
+    return PathPoint{t, a.x_m + w * (b.x_m - a.x_m), a.z_m + w * (b.z_m - a.z_m)};
+  };
+  ASSERT_FALSE(odometry.empty());
+  ASSERT_FALSE(truth_path.empty());
+  const PathPoint est0 = at(odometry, truth.front().header.stamp.toSec());
+  const PathPoint true0 = at(truth_path, truth.front().header.stamp.toSec());
+  double drift_m = 0.0, worst_step_drift_m = 0.0, previous_drift_m = 0.0;
+  for (const auto& h : truth) {
+    const double t = h.header.stamp.toSec();
+    drift_m = (at(odometry, t).x_m - est0.x_m) - (at(truth_path, t).x_m - true0.x_m);
+    worst_step_drift_m = std::max(worst_step_drift_m, std::abs(drift_m - previous_drift_m));
+    previous_drift_m = drift_m;
+  }
+  const double travel_m = at(truth_path, truth.back().header.stamp.toSec()).x_m - true0.x_m;
+  // No jump: between two estimated states the hip moves no more than it can in the longest gap
+  // of the stamps a busy host makes (0.6 m/s for some 20 ms), far less than a step (0.16 m).
+  double largest_move_m = 0.0;
+  for (std::size_t i = 1; i < odometry.size(); ++i)
+    if (odometry[i].t_s > from_s)
+      largest_move_m = std::max(largest_move_m, std::hypot(odometry[i].x_m - odometry[i - 1].x_m,
+                                                           odometry[i].z_m - odometry[i - 1].z_m));
+  const double steps = static_cast<double>(truth.size() - 1);
+  EXPECT_GT(travel_m, 1.0);
+  EXPECT_LT(std::abs(drift_m) / steps, 0.005) << "drift " << drift_m << " m over " << steps;
+  EXPECT_LT(worst_step_drift_m, 0.01);
+  EXPECT_LT(largest_move_m, 0.02) << "the odometry jumps";
+  RecordProperty("odometry_drift_um", static_cast<int>(std::lround(drift_m * 1e6)));
+  RecordProperty("odometry_worst_step_drift_um",
+                 static_cast<int>(std::lround(worst_step_drift_m * 1e6)));
+  RecordProperty("odometry_travel_mm", static_cast<int>(std::lround(travel_m * 1e3)));
+  RecordProperty("odometry_largest_move_um", static_cast<int>(std::lround(largest_move_m * 1e6)));
+  ROS_INFO(
+      "hil: odometry over %.0f steps (%.3f m): drift %.2f mm (%.3f mm per step), worst step "
+      "%.2f mm, largest move between two states %.2f mm",
+      steps, travel_m, drift_m * 1e3, drift_m * 1e3 / steps, worst_step_drift_m * 1e3,
+      largest_move_m * 1e3);
   const double mean_dt = found.empty() ? 0.0 : sum_dt / static_cast<double>(found.size());
   RecordProperty("heel_strikes_compared", static_cast<int>(truth.size()));
   RecordProperty("worst_time_error_us", static_cast<int>(std::lround(worst_dt * 1e6)));

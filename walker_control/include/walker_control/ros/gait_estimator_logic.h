@@ -2,9 +2,9 @@
 // the controller checks it (walker_control/ros/joint_state_reader.h: names, sizes, non-finite and
 // implausible values; its stamp against the clock's window) and, beyond that, stamped after the
 // last one accepted (not before it). The driver stamps the frames of one read alike, with the
-// read's time: states stamped alike are held and, once a later stamp comes, spread evenly over the
-// time since the previous stamp (the last at its own stamp), so a late read (a busy host) does not
-// move the heel strikes it holds to its time. The accepted ones fed to the GaitEstimator
+// read's time: of states stamped alike only the last (the newest frame, the one the stamp is
+// true of) is fed, once a later stamp comes, so a late read (a busy host, or an emulator catching
+// up) does not move the heel strikes to its time. The accepted ones fed to the GaitEstimator
 // (walker_control/gait_estimator.h), its events and state turned into walker_msgs/GaitEvent and
 // walker_msgs/WalkerState. A refused message is counted and changes nothing. The hip torque
 // commanded (walker/hip_torque) gives the state's hip_torque_nm and input powers.
@@ -29,14 +29,15 @@ namespace walker_control {
 struct GaitEstimatorLogicOptions {
   GaitEstimatorOptions estimator;
   walker_ros_utils::StampWindow stamp_window;
-  JointPlausibility plausibility;  // the URDF's limits with the margins
+  JointPlausibility plausibility;   // the URDF's limits with the margins
+  std::string odom_frame = "odom";  // the estimated state's frame (hip_position_m)
 };
 
 struct GaitEstimatorCounters {
   std::uint64_t joint_states = 0;  // accepted
   std::array<std::uint64_t, static_cast<int>(JointStateError::kCount)> rejected{};
   std::uint64_t rejected_out_of_order = 0;  // stamped before the last one accepted
-  std::uint64_t repeated_stamps = 0;        // the last one's stamp: held with it, spread
+  std::uint64_t repeated_stamps = 0;        // the last one's stamp: only the newest is fed
   std::uint64_t rejected_hip_torques = 0;   // non-finite
   std::uint64_t heel_strikes = 0, knee_strikes = 0;
   std::uint64_t rejectedTotal() const {
@@ -51,8 +52,8 @@ class GaitEstimatorLogic {
   GaitEstimatorLogic(const GaitEstimatorLogicOptions& options, const FootPositions& feet);
 
   enum class Verdict : std::uint8_t { kUsed, kHeld, kRefused };
-  // kUsed: the states held before it were fed to the estimator (this one is held until a later
-  // stamp comes): *events gets the events they complete, *state the estimate at their stamp.
+  // kUsed: the last state held before it was fed to the estimator (this one is held until a
+  // later stamp comes): *events gets the events it completes, *state the estimate at its stamp.
   // kHeld: accepted, nothing to publish yet (the first state, or one stamped as the last).
   // kRefused: why in *why; nothing changes.
   Verdict onJointState(const sensor_msgs::JointState& msg, const ros::Time& now,
@@ -74,10 +75,9 @@ class GaitEstimatorLogic {
   bool have_state_ = false;
   double hip_torque_nm_ = 0.0;
   std::vector<EstimatedGaitEvent> buffer_;
-  // The states of the last stamp, not yet fed; the stamp fed before them.
+  // The states of the last stamp, not yet fed.
   std::vector<JointStateReading> held_;
-  ros::Time held_stamp_, fed_stamp_;
-  bool have_fed_ = false;
+  ros::Time held_stamp_;
 };
 
 }  // namespace walker_control

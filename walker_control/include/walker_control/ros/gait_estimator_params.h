@@ -17,6 +17,7 @@ struct GaitEstimatorNodeOptions {
   std::string state_source;         // node names as given; the nodelet resolves them
   PlausibilityMargins margins;      // with the URDF's limits: logic.plausibility
   std::string robot_description_param;
+  bool publish_tf = true;
 };
 
 const walker_ros_utils::ParamTable& gaitEstimatorParams();
