@@ -51,5 +51,4 @@ calibration:
   inner_knee_counts: 0
   outer_knee_counts: 0
 
-publish_outer_knee_right: true  # also publish the mimic joint of the linked outer shanks
 robot_description_param: robot_description

@@ -83,11 +83,6 @@ void DriverNode::publishJoints(const JointSample& s, const ros::Time& stamp) {
     joint_msg_.effort[j] = 0.0;
   }
   joint_msg_.effort[kHip] = s.hip_effort_nm;
-  if (options_.publish_outer_knee_right) {
-    joint_msg_.position[3] = s.position_rad[kOuterKnee];
-    joint_msg_.velocity[3] = s.velocity_radps[kOuterKnee];
-    joint_msg_.effort[3] = 0.0;
-  }
   joint_pub_.publish(joint_msg_);
 }
 

@@ -47,9 +47,6 @@ void DriverNode::stop() {
 void DriverNode::advertiseTopics() {
   joint_msg_.name.assign(walker_control::kWalkerJointNames.begin(),
                          walker_control::kWalkerJointNames.end());
-  if (options_.publish_outer_knee_right) {
-    joint_msg_.name.push_back("outer_knee_right");  // the mimic of outer_knee (linked shanks)
-  }
   joint_msg_.position.resize(joint_msg_.name.size());
   joint_msg_.velocity.resize(joint_msg_.name.size());
   joint_msg_.effort.resize(joint_msg_.name.size());

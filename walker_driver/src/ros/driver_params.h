@@ -30,7 +30,6 @@ struct NodeOptions {
   std::string port;
   int baud = protocol::kDefaultBaudRate;
   double reconnect_period_s = 0.5;
-  bool publish_outer_knee_right = true;
   // The caller ids obeyed on walker/hip_torque; empty: every publisher (unsafe).
   std::vector<std::string> command_sources;
   walker_ros_utils::StampWindow command_stamp_window;
@@ -56,9 +55,6 @@ inline const walker_ros_utils::ParamTable& driverParams() {
       numberParam("reconnect_period", 0.5, 0.01, 60.0, "s",
                   "how often a closed or lost port is tried again")
           .to(&O::reconnect_period_s),
-      booleanParam("publish_outer_knee_right", true,
-                   "also publish the mimic joint of the linked outer shanks")
-          .to(&O::publish_outer_knee_right),
       textParam("command_source", "walker_control",
                 "the only publisher obeyed (a node name resolved in the driver's namespace, or a "
                 "list of them); '' obeys every publisher: unsafe"),

@@ -15,6 +15,7 @@
 #include <std_srvs/Trigger.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <walker_control/joint_names.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/WalkerState.h>
@@ -111,6 +112,7 @@ class Observer {
   std::uint64_t joint_states = 0;
   double last_joint_state_s = 0.0;
   double last_hip_position = 0.0;
+  std::vector<std::string> last_joint_names;
   std::uint64_t truths = 0;
   walker_msgs::WalkerState last_truth;
   std::uint64_t commands = 0;
@@ -151,6 +153,7 @@ class Observer {
     ++joint_states;
     last_joint_state_s = wallNow();
     if (!msg->position.empty()) last_hip_position = msg->position[0];
+    last_joint_names = msg->name;
     cv.notify_all();
   }
   void onCommand(const walker_msgs::HipTorque::ConstPtr& msg) {

@@ -28,6 +28,10 @@ TEST_F(Hil, Walk) {
   EXPECT_TRUE(obs_.messageHas(kDriver, "link", "link OK")) << obs_.describe(kDriver, "link");
   EXPECT_EQ(obs_.number(kDriver, "link", "crc errors"), 0.0);
   EXPECT_GT(obs_.number(kDriver, "link", "state rate (Hz)"), 990.0);  // on the device's clock
+  // The simulator's joint list: the URDF's mimic outer_knee_right is walker_state_publisher's.
+  EXPECT_EQ(obs_.last_joint_names,
+            std::vector<std::string>(walker_control::kWalkerJointNames.begin(),
+                                     walker_control::kWalkerJointNames.end()));
   // /joint_states at the device's 1 kHz, as this node receives it (less on a busy machine).
   EXPECT_GT(rate, 500.0);
   // Controller answers later than the command timeout happen on a loaded machine; reported.
