@@ -6,6 +6,7 @@
 #include <walker_ros_utils/param_table_checks.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -64,6 +65,9 @@ struct ChainResult {
   std::uint64_t implausible_readings = 0;         // State frames the driver judged implausible
   std::vector<TrueHeelStrike> true_heel_strikes;  // the core's
   std::vector<walker_control::EstimatedGaitEvent> estimated;  // estimate_gait
+  // estimate_gait: the hip's distance along the floor, the core's and the estimator's odometry,
+  // at each sample the driver gives.
+  std::vector<std::array<double, 3>> hip_paths;  // t, true, estimated
 };
 
 walker_sim::WalkerParameters chainWalker(const ChainOptions& o) {
@@ -216,6 +220,11 @@ class Chain {
       const auto& v = js->velocity_radps;
       gait_->add(js->host_time_s, {q[kHip], q[kInnerKnee], q[kOuterKnee]},
                  {v[kHip], v[kInnerKnee], v[kOuterKnee]}, &r_.estimated);
+      // The core's hip: the paper's floor x points backward, stance_foot_m forward.
+      const walker_sim::HybridState& x = robot_.state();
+      const double true_hip_m =
+          x.stance_foot_m - robot_.model().hipPosition(x.stance, x.theta_rad).x();
+      r_.hip_paths.push_back({js->host_time_s, true_hip_m, gait_->estimate().hip_x_m});
     }
     return got;
   }
@@ -365,7 +374,8 @@ TEST(EmulationChain, TheUniformModelWalksThroughTheDriver) {
 // walker_control's GaitEstimator on the driver's samples (encoder counts, 1 kHz) against the
 // core's heel strikes: each found once (after the first, whose flexion starts with the walk),
 // within 2 ms, the stance leg right, the step length (the feet's distance from the URDF's links
-// at the located impact) within 1 cm; one knee strike per step.
+// at the located impact) within 1 cm; one knee strike per step. Its leg odometry against the
+// core's hip (measured: drift 4.2 mm over 42 steps, at most 1.0 mm in one step).
 TEST(EmulationChain, TheGaitEstimatorFindsTheCoresHeelStrikes) {
   ChainOptions o;
   o.estimate_gait = true;
@@ -399,6 +409,32 @@ TEST(EmulationChain, TheGaitEstimatorFindsTheCoresHeelStrikes) {
         << "at " << h.t_s;
   }
   EXPECT_GE(knee + 2, heel.size());
+
+  // The leg odometry against the core's hip: its drift from the first true heel strike to each
+  // later one, and no jump between two samples (the hip moves < 1 mm per ms).
+  auto at = [&](double t) {
+    return *std::lower_bound(r.hip_paths.begin(), r.hip_paths.end(), t,
+                             [](const std::array<double, 3>& p, double x) { return p[0] < x; });
+  };
+  const auto& hs = r.true_heel_strikes;
+  const std::array<double, 3> first = at(hs.front().t_s);
+  double drift_m = 0.0, worst_step_m = 0.0, previous_m = 0.0;
+  for (std::size_t k = 1; k + 1 < hs.size(); ++k) {
+    const std::array<double, 3> p = at(hs[k].t_s);
+    drift_m = (p[2] - first[2]) - (p[1] - first[1]);
+    worst_step_m = std::max(worst_step_m, std::abs(drift_m - previous_m));
+    previous_m = drift_m;
+  }
+  double largest_move_m = 0.0;
+  for (std::size_t i = 1; i < r.hip_paths.size(); ++i)
+    largest_move_m = std::max(largest_move_m, std::abs(r.hip_paths[i][2] - r.hip_paths[i - 1][2]));
+  const double steps = static_cast<double>(hs.size() - 2);
+  EXPECT_GT(at(hs[hs.size() - 2].t_s)[1] - first[1], 4.0);  // it walked
+  EXPECT_LT(std::abs(drift_m) / steps, 1e-3);
+  EXPECT_LT(worst_step_m, 3e-3);
+  EXPECT_LT(largest_move_m, 2e-3);
+  std::printf("odometry: drift %.2f mm over %.0f steps, worst step %.2f mm, largest move %.2f mm\n",
+              drift_m * 1e3, steps, worst_step_m * 1e3, largest_move_m * 1e3);
   std::printf(
       "estimator: %zu of %zu heel strikes, worst %.3f ms, step length worst %.2f mm; %zu "
       "knee strikes\n",
