@@ -12,5 +12,5 @@ joint_angle_margin: 0.1      # rad beyond the URDF's joint ranges: rejected (cou
 joint_velocity_factor: 1.5   # x the URDF's velocity limits: rejected (counted)
 state_source: walker_driver  # the only publishers of joint_states connected; "": every one
 odom_frame: odom            # the leg odometry's frame: parent of base_link on /tf
-publish_tf: true            # odom -> base_link on /tf (hardware.launch: false when emulated)
+publish_tf: true            # odom -> base_link on /tf
 robot_description_param: robot_description  # the URDF

@@ -21,8 +21,9 @@
      Emulated, on loopback only (ROS_MASTER_URI=http://127.0.0.1:11311 ROS_IP=127.0.0.1):
        rosrun walker_ros_utils walker_bound roslaunch walker_launch hardware.launch emulated:=true model:=uniform
        roslaunch walker_launch hardware.launch emulated:=true slope_deg:=0.8 heel_strike_velocity_factor:=0.94
-     To see it: rosrun rviz rviz -d $(rospack find walker_description)/rviz/walker.rviz (the
-     emulator publishes its ground-truth world -> base_link; on the robot, rviz shows the legs). -->
+     To see it: rosrun rviz rviz -d $(rospack find walker_description)/rviz/walker.rviz; the
+     robot's place: walker_gait_estimator's leg odometry, odom -> base_link (emulated, also world ->
+     odom, and the emulator's ground truth world -> base_link_ground_truth). -->
 <launch>
   <arg name="port" default="/dev/ttyUSB0" doc="the robot's serial device (emulated:=true uses emulator_link instead)"/>
   <arg name="baud" default="921600" doc="8N1 baud rate of the link"/>
@@ -55,8 +56,6 @@
   <arg name="gait_estimator" default="true" doc="start walker_gait_estimator: the gait events (walker/gait_event) and the estimated state (walker/estimated_state) from the driver's joint states"/>
   <group if="$(arg gait_estimator)">
     <rosparam ns="walker_gait_estimator" command="load" file="$(find walker_control)/config/gait_estimator.yaml"/>
-    <!-- Emulated, the emulator's ground truth owns base_link's parent (world -> base_link). -->
-    <param name="walker_gait_estimator/publish_tf" value="$(eval not emulated)"/>
     <node name="walker_gait_estimator" pkg="walker_control" type="walker_gait_estimator" output="screen"/>
   </group>
 

@@ -14,6 +14,7 @@
   <arg name="omega_ratio" default="7.53" doc="the start's theta1' / theta0, 1/s (paperInitialState)"/>
   <arg name="stance" default="inner" doc="the leg that stands first: inner or outer"/>
   <arg name="rotor_inertia" default="0.0" doc="the hip motor rotor's inertia at the motor, kg m^2 (the model's hip sees gear_ratio^2 times it; the URDF has no place for it)"/>
+  <arg name="base_frame" default="base_link" doc="the child frame of the ground truth's world -> base pose on /tf (hardware.launch: base_link_ground_truth, as walker_gait_estimator's odometry places base_link)"/>
   <arg name="config" default="$(find walker_emulator)/config/emulator.yaml" doc="the parameter file"/>
   <arg name="required" default="true" doc="stop the whole launch when the emulator exits"/>
   <arg name="launch_prefix" default="" doc="a command prefix, e.g. walker_driver/scripts/rt_exec 45: the device stand-in at SCHED_FIFO"/>
@@ -28,5 +29,6 @@
     <param name="initial_omega_ratio" value="$(arg omega_ratio)"/>
     <param name="initial_stance" value="$(arg stance)"/>
     <param name="rotor_inertia" value="$(arg rotor_inertia)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
   </node>
 </launch>

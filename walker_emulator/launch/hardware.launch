@@ -29,6 +29,11 @@
     <arg name="emulated" value="true"/>
   </include>
 
+  <!-- REP 105 as on the robot: walker_gait_estimator's odom -> base_link places the robot; world ->
+       odom is fixed (the odometry starts at the first stance foot, where the emulator's world
+       starts), and the emulator's ground truth is a frame of its own beside it. -->
+  <node pkg="tf2_ros" type="static_transform_publisher" name="world_to_odom" args="0 0 0 0 0 0 world odom"/>
+
   <include file="$(find walker_emulator)/launch/emulator.launch">
     <arg name="link" value="$(arg emulator_link)"/>
     <arg name="slope_deg" value="$(arg slope_deg)"/>
@@ -37,6 +42,7 @@
     <arg name="omega_ratio" value="$(arg omega_ratio)"/>
     <arg name="stance" value="$(arg stance)"/>
     <arg name="rotor_inertia" value="$(arg rotor_inertia)"/>
+    <arg name="base_frame" value="base_link_ground_truth"/>
     <arg name="launch_prefix" value="$(arg launch_prefix)"/>
   </include>
 </launch>

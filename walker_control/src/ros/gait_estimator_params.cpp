@@ -60,7 +60,7 @@ const walker_ros_utils::ParamTable& gaitEstimatorParams() {
           .to<O>([](auto& o) -> auto& { return o.logic.odom_frame; }),
       booleanParam("publish_tf", true,
                    "publish odom_frame -> base_link on /tf (false where another node owns "
-                   "base_link's parent: the emulator's ground truth)")
+                   "base_link's parent)")
           .to(&O::publish_tf),
       textParam("robot_description_param", "robot_description",
                 "the parameter holding the URDF (the knee stoppers, the joints' limits, the links "
