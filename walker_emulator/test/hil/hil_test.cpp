@@ -28,6 +28,10 @@ TEST_F(Hil, Walk) {
   EXPECT_TRUE(obs_.messageHas(kDriver, "link", "link OK")) << obs_.describe(kDriver, "link");
   EXPECT_EQ(obs_.number(kDriver, "link", "crc errors"), 0.0);
   EXPECT_GT(obs_.number(kDriver, "link", "state rate (Hz)"), 990.0);  // on the device's clock
+  // The simulator's joint list: the URDF's mimic outer_knee_right is walker_state_publisher's.
+  EXPECT_EQ(obs_.last_joint_names,
+            std::vector<std::string>(walker_control::kWalkerJointNames.begin(),
+                                     walker_control::kWalkerJointNames.end()));
   // /joint_states at the device's 1 kHz, as this node receives it (less on a busy machine).
   EXPECT_GT(rate, 500.0);
   // Controller answers later than the command timeout happen on a loaded machine; reported.
@@ -479,6 +483,163 @@ TEST_F(Hil, EncoderFault) {
   std::lock_guard<std::mutex> lock(obs_.m);
   EXPECT_EQ(obs_.number(kDriver, "safety", "reading faults latched"), 1.0);
   EXPECT_EQ(obs_.value(kDriver, "safety", "state"), "enabled");
+}
+
+// walker_gait_estimator (started by walker_driver's hardware.launch) against the emulator's
+// ground truth over 40 steps: every true heel strike found once, the same count, each within 5 ms
+// with the right new stance leg, its step length (the feet's distance from the URDF's links and
+// the encoder angles at the located impact) within 1 cm; knee strikes too. The estimator sees only
+// /joint_states (and walker/hip_torque); its events come a fit window (80 ms) after the impact.
+// Its leg odometry (the estimated state's hip_position_m) against the emulator's hip: the drift
+// over the 40 steps and per step, no jump.
+TEST_F(Hil, GaitEstimatorMatchesTheGroundTruth) {
+  std::vector<walker_msgs::GaitEvent> estimated;
+  std::uint64_t estimated_states = 0;
+  bool non_finite_state = false;
+  struct PathPoint {
+    double t_s, x_m, z_m;
+  };
+  std::vector<PathPoint> odometry, truth_path;  // the estimator's hip, the emulator's
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = [&](const walker_msgs::WalkerState& m) {
+      truth_path.push_back({m.header.stamp.toSec(), m.hip_position_m.x, m.hip_position_m.z});
+    };
+  }
+  const ScopeExit no_truth_callback([this] {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = nullptr;
+  });
+  ros::NodeHandle nh;
+  const ros::Subscriber events = nh.subscribe<walker_msgs::GaitEvent>(
+      "/walker/gait_event", 1000, [&](const walker_msgs::GaitEvent::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(obs_.m);
+        estimated.push_back(*m);
+        obs_.cv.notify_all();
+      });
+  const ros::Subscriber states = nh.subscribe<walker_msgs::WalkerState>(
+      "/walker/estimated_state", 5000, [&](const walker_msgs::WalkerState::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(obs_.m);
+        ++estimated_states;
+        for (int k = 0; k < 3; ++k)
+          non_finite_state |= !std::isfinite(m->theta_rad[k]) || !std::isfinite(m->omega_radps[k]);
+        non_finite_state |=
+            !std::isfinite(m->hip_position_m.x) || !std::isfinite(m->hip_position_m.z);
+        odometry.push_back({m->header.stamp.toSec(), m->hip_position_m.x, m->hip_position_m.z});
+      });
+  waitEnabled();
+  ASSERT_TRUE(obs_.waitFor(20.0, [&] { return events.getNumPublishers() > 0; }))
+      << "walker_gait_estimator publishes no walker/gait_event";
+  // Ground truth from the second true heel strike on (the estimator needs a flexion's onset and
+  // 40 ms of samples before it), 40 steps.
+  walk(2, 30.0);
+  double from_s;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    from_s = obs_.steps.back().header.stamp.toSec() + 0.1;
+  }
+  walk(41, 120.0);
+  double to_s;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    to_s = obs_.steps.back().header.stamp.toSec() + 0.01;
+  }
+  // The estimator's heel strike of the last true one: a fit window later.
+  ASSERT_TRUE(obs_.waitFor(5.0, [&] {
+    for (const auto& e : estimated)
+      if (e.type == walker_msgs::GaitEvent::HEEL_STRIKE && e.header.stamp.toSec() > to_s - 0.02)
+        return true;
+    return false;
+  })) << "no estimated heel strike near the last true one";
+
+  std::lock_guard<std::mutex> lock(obs_.m);
+  std::vector<walker_msgs::GaitEvent> truth, found, found_knee;
+  for (const auto& e : obs_.steps) {
+    const double t = e.header.stamp.toSec();
+    if (t > from_s && t < to_s) truth.push_back(e);
+  }
+  for (const auto& e : estimated) {
+    const double t = e.header.stamp.toSec();
+    if (t > from_s - 0.005 && t < to_s + 0.005)
+      (e.type == walker_msgs::GaitEvent::HEEL_STRIKE ? found : found_knee).push_back(e);
+  }
+  ASSERT_GE(truth.size(), 40u);
+  EXPECT_EQ(found.size(), truth.size());
+  double worst_dt = 0.0, worst_dl = 0.0, sum_dt = 0.0;
+  for (const auto& f : found) {
+    const auto nearest = std::min_element(
+        truth.begin(), truth.end(), [&](const walker_msgs::GaitEvent& a, const auto& b) {
+          return std::abs((a.header.stamp - f.header.stamp).toSec()) <
+                 std::abs((b.header.stamp - f.header.stamp).toSec());
+        });
+    const double dt = (f.header.stamp - nearest->header.stamp).toSec();
+    const double dl = f.step_length_m - nearest->step_length_m;
+    worst_dt = std::max(worst_dt, std::abs(dt));
+    worst_dl = std::max(worst_dl, std::abs(dl));
+    sum_dt += dt;
+    EXPECT_LT(std::abs(dt), 5e-3) << "estimated heel strike at " << f.header.stamp;
+    EXPECT_LT(std::abs(dl), 0.01) << "estimated heel strike at " << f.header.stamp;
+    EXPECT_EQ(f.stance_leg, nearest->stance_leg) << "the stance leg before it";
+  }
+  // Every step has a knee strike (phase 1 -> 2) between its heel strikes.
+  EXPECT_GE(found_knee.size() + 1, truth.size());
+  EXPECT_LE(found_knee.size(), truth.size() + 1);
+  EXPECT_GT(estimated_states, 1000u);
+  EXPECT_FALSE(non_finite_state);
+  // The leg odometry against the emulator's hip, from the first true heel strike of the window:
+  // its drift at each true heel strike; and its path never jumps.
+  auto at = [](const std::vector<PathPoint>& path, double t) {  // linear between its samples
+    const auto it = std::lower_bound(path.begin(), path.end(), t,
+                                     [](const PathPoint& p, double x) { return p.t_s < x; });
+    if (it == path.end()) return path.back();
+    if (it == path.begin() || it->t_s == t) return *it;
+    const PathPoint &b = *it, &a = *(it - 1);
+    const double w = (t - a.t_s) / (b.t_s - a.t_s);
+    return PathPoint{t, a.x_m + w * (b.x_m - a.x_m), a.z_m + w * (b.z_m - a.z_m)};
+  };
+  ASSERT_FALSE(odometry.empty());
+  ASSERT_FALSE(truth_path.empty());
+  const PathPoint est0 = at(odometry, truth.front().header.stamp.toSec());
+  const PathPoint true0 = at(truth_path, truth.front().header.stamp.toSec());
+  double drift_m = 0.0, worst_step_drift_m = 0.0, previous_drift_m = 0.0;
+  for (const auto& h : truth) {
+    const double t = h.header.stamp.toSec();
+    drift_m = (at(odometry, t).x_m - est0.x_m) - (at(truth_path, t).x_m - true0.x_m);
+    worst_step_drift_m = std::max(worst_step_drift_m, std::abs(drift_m - previous_drift_m));
+    previous_drift_m = drift_m;
+  }
+  const double travel_m = at(truth_path, truth.back().header.stamp.toSec()).x_m - true0.x_m;
+  // No jump: between two estimated states the hip moves no more than it can in the longest gap
+  // of the stamps a busy host makes (0.6 m/s for some 20 ms), far less than a step (0.16 m).
+  double largest_move_m = 0.0;
+  for (std::size_t i = 1; i < odometry.size(); ++i)
+    if (odometry[i].t_s > from_s)
+      largest_move_m = std::max(largest_move_m, std::hypot(odometry[i].x_m - odometry[i - 1].x_m,
+                                                           odometry[i].z_m - odometry[i - 1].z_m));
+  const double steps = static_cast<double>(truth.size() - 1);
+  EXPECT_GT(travel_m, 1.0);
+  EXPECT_LT(std::abs(drift_m) / steps, 0.005) << "drift " << drift_m << " m over " << steps;
+  EXPECT_LT(worst_step_drift_m, 0.01);
+  EXPECT_LT(largest_move_m, 0.02) << "the odometry jumps";
+  RecordProperty("odometry_drift_um", static_cast<int>(std::lround(drift_m * 1e6)));
+  RecordProperty("odometry_worst_step_drift_um",
+                 static_cast<int>(std::lround(worst_step_drift_m * 1e6)));
+  RecordProperty("odometry_travel_mm", static_cast<int>(std::lround(travel_m * 1e3)));
+  RecordProperty("odometry_largest_move_um", static_cast<int>(std::lround(largest_move_m * 1e6)));
+  ROS_INFO(
+      "hil: odometry over %.0f steps (%.3f m): drift %.2f mm (%.3f mm per step), worst step "
+      "%.2f mm, largest move between two states %.2f mm",
+      steps, travel_m, drift_m * 1e3, drift_m * 1e3 / steps, worst_step_drift_m * 1e3,
+      largest_move_m * 1e3);
+  const double mean_dt = found.empty() ? 0.0 : sum_dt / static_cast<double>(found.size());
+  RecordProperty("heel_strikes_compared", static_cast<int>(truth.size()));
+  RecordProperty("worst_time_error_us", static_cast<int>(std::lround(worst_dt * 1e6)));
+  RecordProperty("mean_time_error_us", static_cast<int>(std::lround(mean_dt * 1e6)));
+  RecordProperty("worst_step_length_error_um", static_cast<int>(std::lround(worst_dl * 1e6)));
+  ROS_INFO(
+      "hil: estimator %zu heel strikes, truth %zu; time error worst %.3f ms, mean %.3f ms; step "
+      "length error worst %.2f mm; %zu knee strikes",
+      found.size(), truth.size(), worst_dt * 1e3, mean_dt * 1e3, worst_dl * 1e3, found_knee.size());
 }
 
 }  // namespace walker_driver_hil
