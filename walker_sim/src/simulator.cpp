@@ -7,11 +7,6 @@
 #include <stdexcept>
 
 namespace walker_sim {
-namespace {
-constexpr double kRootTimeTolerance_s = 1e-13;
-constexpr int kRootIterations = 100;
-}  // namespace
-
 Simulator::Simulator(const WalkerModel& model, const SimulatorOptions& options)
     : model_(model), options_(options) {
   const IntegratorOptions& i = options_.integrator;
@@ -49,12 +44,9 @@ void Simulator::unpackState(double t, const Vector8& y) {
   state_.time_s = t;
   state_.theta_rad = y.head<3>();
   state_.omega_radps = y.segment<3>(3);
-  if (state_.phase == Phase::kKneeLocked) {
-    // Exact by construction; reassert against rounding in interpolation.
-    state_.theta_rad[2] =
-        state_.theta_rad[1] - model_.parameters().leg(state_.swing()).knee_offset_rad;
-    state_.omega_radps[2] = state_.omega_radps[1];
-  }
+  // Exact by construction; reasserted against rounding in interpolation.
+  if (state_.phase == Phase::kKneeLocked)
+    lockSwingKnee(model_, state_.stance, &state_.theta_rad, &state_.omega_radps);
   input_energy_paper_j_ = y[6];
   work_mechanical_j_ = y[7];
 }
@@ -129,54 +121,27 @@ void Simulator::emitSamples(double t0, double t1, Interpolate interpolate) {
   }
 }
 
-template <typename Interpolate>
-int Simulator::locateEvents(double t0, const EventValues& g0, double t1, const EventValues& g1,
-                            Interpolate interpolate, LocatedEvent* found) {
-  const Phase phase = state_.phase;
-  int count = 0;
-  const GuardArming arming{knee_armed_, tip_armed_, options_.detect_scuff};
-#pragma GCC unroll 8  // the table's entries become constants: this runs every step
-  for (int slot = 0; slot < kGuardCount; ++slot) {
-    const double a = g0[slot], b = g1[slot];
-    if (!((a > 0.0 && b <= 0.0) || (a < 0.0 && b >= 0.0))) continue;  // no sign change: usual
-    if (!crosses(a, b, kGuards[slot].direction) ||
-        !watched(static_cast<EventGuard>(slot), phase, arming))
-      continue;
-    auto g = [&](double t) {
-      EventValues v;
-      eventValues(t, interpolate(t), &v);
-      return v[slot];
-    };
-    const double t =
-        findCrossing(g, t0, g0[slot], t1, g1[slot], kRootTimeTolerance_s, kRootIterations);
-    found[count++] = LocatedEvent{t, slot};
-  }
-  for (int i = 1; i < count; ++i)  // in time order (at most kGuardCount entries)
-    for (int j = i; j > 0 && found[j].time_s < found[j - 1].time_s; --j)
-      std::swap(found[j], found[j - 1]);
-  return count;
-}
-
-template <typename Interpolate>
-void Simulator::reportMonitors(const LocatedEvent* found, int n, const EventValues& g1,
+template <typename Locating, typename Interpolate>
+void Simulator::reportMonitors(const LocatedCrossing* found, int n, const EventValues& g1,
                                Interpolate interpolate) {
+  const ModeSpec& mode = modeOf(state_.phase);
   for (int i = 0; i < n; ++i) {
     const double t = found[i].time_s;
+    const int slot = found[i].slot;
     const Vector8 y = interpolate(t);
-    switch (found[i].slot) {
-      case kTipRateGuard: {
-        const double height = model_.swingTipPosition(state_.stance, y.head<3>()).y();
+    switch (mode.roles[slot].outcome) {
+      case Outcome::kClearance: {
+        const double height = Locating::kAtGridPoint
+                                  ? g1[kTipGuard]
+                                  : model_.swingTipPosition(state_.stance, y.head<3>()).y();
         if (height > 0.0 && !(height >= step_.min_clearance_m)) step_.min_clearance_m = height;
         break;
       }
-      case kStanceKneeGuard:
-        emit(g1[kStanceKneeGuard] > 0.0 ? EventType::kStanceKneeUnload
-                                        : EventType::kStanceKneeReload,
-             t, y);
+      case Outcome::kStanceKneeLoad:
+        emit(g1[slot] > 0.0 ? EventType::kStanceKneeUnload : EventType::kStanceKneeReload, t, y);
         break;
-      case kSwingKneeGuard:
-        emit(g1[kSwingKneeGuard] > 0.0 ? EventType::kSwingKneeUnload : EventType::kSwingKneeReload,
-             t, y);
+      case Outcome::kSwingKneeLoad:
+        emit(g1[slot] > 0.0 ? EventType::kSwingKneeUnload : EventType::kSwingKneeReload, t, y);
         break;
       default:
         break;
@@ -184,70 +149,66 @@ void Simulator::reportMonitors(const LocatedEvent* found, int n, const EventValu
   }
 }
 
-void Simulator::applyTerminal(const LocatedEvent& event, const Vector8& y) {
-  const double t = event.time_s;
-  const bool knee_free = state_.phase == Phase::kKneeFree;
-  switch (event.slot) {
-    case kKneeGuard:
+void Simulator::applyTerminal(EventType type, double t, const Vector8& y) {
+  switch (type) {
+    case EventType::kKneeStrike:
       kneeStrike(t, y);
       break;
-    case kTipGuard:
-      if (knee_free)
-        fail(EventType::kScuff, t, y);
-      else if (footAhead(model_, state_.stance, y.head<3>()))
-        heelStrike(t, y);
-      else
-        fail(EventType::kScuff, t, y);
-      break;
-    case kFallGuard:
-      fail(fallType(model_, state_.stance, y.head<3>()), t, y);
-      break;
-    case kTimeoutGuard:
-      fail(EventType::kStepTimeout, t, y);
+    case EventType::kHeelStrike:
+      heelStrike(t, y);
       break;
     default:
+      fail(type, t, y);
       break;
   }
 }
 
-template <typename Interpolate>
-bool Simulator::processSpan(double t0, const EventValues& g0, double t1, const Vector8& y1,
+template <typename Locating, typename Interpolate>
+bool Simulator::processSpan(const Locating& locating, double t0, const EventValues& g0, double t1,
                             const EventValues& g1, Interpolate interpolate) {
   if (!options_.events) {
     emitSamples(t0, t1, interpolate);
     return false;
   }
-  const bool knee_free = state_.phase == Phase::kKneeFree;
-  LocatedEvent found[kGuardCount];
-  const int count = locateEvents(t0, g0, t1, g1, interpolate, found);
-  auto terminal = [&](const LocatedEvent& e) {
-    if (e.slot == kTipGuard && !knee_free && !options_.detect_scuff) {
-      // Without scuff detection a straight swing leg passing behind the stance foot goes on.
-      const Vector8 y = interpolate(e.time_s);
-      return footAhead(model_, state_.stance, y.head<3>());
-    }
-    return kGuards[e.slot].terminal;
+  const ModeSpec& mode = modeOf(state_.phase);
+  LocatedCrossing found[kGuardCount];
+  auto guard_at = [&](int slot, double t) {
+    EventValues v;
+    eventValues(t, interpolate(t), &v);
+    return v[slot];
   };
+  const int count = locateCrossings(mode, arming_, options_.detect_scuff, locating, t0, g0, t1, g1,
+                                    guard_at, found);
+  // At an exact crossing the tip is at the floor; at a grid point, where it is.
+  const bool below_floor = !Locating::kAtGridPoint || g1[kTipGuard] < 0.0;
   int cut = -1;
-  for (int i = 0; i < count && cut < 0; ++i)
-    if (terminal(found[i])) cut = i;
+  TerminalVerdict verdict;
+  Vector8 y_event;
+  for (int i = 0; i < count && cut < 0; ++i) {
+    if (!isTerminal(mode.roles[found[i].slot].outcome)) continue;
+    y_event = interpolate(found[i].time_s);
+    verdict = terminalEvent(model_, mode, state_.stance, found[i].slot, y_event.head<3>(),
+                            below_floor, options_.detect_scuff);
+    if (verdict.terminal) cut = i;
+  }
   const double t_end = cut >= 0 ? found[cut].time_s : t1;
   emitSamples(t0, t_end, interpolate);
 
-  reportMonitors(found, cut >= 0 ? cut : count, g1, interpolate);
+  reportMonitors<Locating>(found, cut >= 0 ? cut : count, g1, interpolate);
   if (cut < 0) return false;
-  applyTerminal(found[cut], interpolate(found[cut].time_s));
-  (void)y1;
+  applyTerminal(verdict.type, found[cut].time_s, y_event);
   return true;
 }
 
-void Simulator::acceptSpan(double t1, const Vector8& y1, const Vector8& f1, const EventValues& g1) {
+void Simulator::acceptSpan(double t1, const Vector8& y1, const Vector8& f1, const EventValues& g1,
+                           bool move_arming) {
   unpackState(t1, y1);
   derivative_ = f1;
   have_derivative_ = true;
   events_now_ = g1;
   have_events_ = true;
-  if (options_.integrator.kind != IntegratorKind::kPaperFixedStep) updateArming(g1);
+  if (move_arming)
+    updateArming(modeOf(state_.phase), g1, kGuardArmThreshold, kGuardArmThreshold, &arming_);
   accumulateMonitors(g1);
 }
 
@@ -262,9 +223,11 @@ void Simulator::prepare() {
     have_events_ = true;
     accumulateMonitors(events_now_);
     // A knee that starts a phase unloaded is reported at once (sign changes report the rest).
+    const ModeSpec& mode = modeOf(state_.phase);
     if (options_.events && events_now_[kStanceKneeGuard] > 0.0)
       emit(EventType::kStanceKneeUnload, state_.time_s, y);
-    if (options_.events && state_.phase == Phase::kKneeLocked && events_now_[kSwingKneeGuard] > 0.0)
+    if (options_.events && watched(mode, kSwingKneeGuard, arming_, options_.detect_scuff) &&
+        events_now_[kSwingKneeGuard] > 0.0)
       emit(EventType::kSwingKneeUnload, state_.time_s, y);
   }
 }
@@ -286,7 +249,7 @@ void Simulator::stepAdaptive(double t_limit) {
   const EventValues g0 = events_now_;
   const Dopri5<8>::Dense& dense = dopri_.dense();
   auto interpolate = [&dense, t1, &y1](double t) { return t >= t1 ? y1 : dense(t); };
-  if (!processSpan(t0, g0, t1, y1, g1, interpolate)) acceptSpan(t1, y1, k7, g1);
+  if (!processSpan(ExactLocating(), t0, g0, t1, g1, interpolate)) acceptSpan(t1, y1, k7, g1, true);
 }
 
 Simulator::Vector8 Simulator::rk4(double t0, const Vector8& y0, const Vector8& k1, double h) {
@@ -314,72 +277,25 @@ void Simulator::stepFixed(double t_limit, bool paper_events) {
   rhs(t1, y1, &f1, &knees1, &kinematics1);
   EventValues g1;
   eventValues(t1, y1, &g1, &knees1, &kinematics1);
-  if (!paper_events) {
-    const EventValues g0 = events_now_;
-    auto interpolate = [&](double t) {
-      if (t <= t0) return y0;
-      if (t >= t1) return y1;
-      return rk4(t0, y0, k1, t - t0);
-    };
-    if (processSpan(t0, g0, t1, y1, g1, interpolate)) return;
-    acceptSpan(t1, y1, f1, g1);
-    return;
-  }
-
-  stepPaper(t0, y0, k1, t1, y1, f1, g1);
-}
-
-// The paper's scheme: events decided on the grid by thresholds.
-void Simulator::stepPaper(double t0, const Vector8& y0, const Vector8& k1, double t1,
-                          const Vector8& y1, const Vector8& f1, const EventValues& g1) {
-  const IntegratorOptions& o = options_.integrator;
   const EventValues g0 = events_now_;
-  emitSamples(t0, t1,
-              [&](double t) { return t <= t0 ? y0 : (t >= t1 ? y1 : rk4(t0, y0, k1, t - t0)); });
-  if (!options_.events) {
-    acceptSpan(t1, y1, f1, g1);
+  auto interpolate = [&](double t) {
+    if (t <= t0) return y0;
+    if (t >= t1) return y1;
+    return rk4(t0, y0, k1, t - t0);
+  };
+  if (!paper_events) {
+    if (processSpan(ExactLocating(), t0, g0, t1, g1, interpolate)) return;
+    acceptSpan(t1, y1, f1, g1, true);
     return;
   }
-  if (g1[kStanceKneeGuard] * g0[kStanceKneeGuard] < 0.0)
-    emit(g1[kStanceKneeGuard] > 0.0 ? EventType::kStanceKneeUnload : EventType::kStanceKneeReload,
-         t1, y1);
-  if (state_.phase == Phase::kKneeLocked && g1[kSwingKneeGuard] * g0[kSwingKneeGuard] < 0.0)
-    emit(g1[kSwingKneeGuard] > 0.0 ? EventType::kSwingKneeUnload : EventType::kSwingKneeReload, t1,
-         y1);
-  if (g1[kFallGuard] <= 0.0) {
-    fail(fallType(model_, state_.stance, y1.head<3>()), t1, y1);
-    return;
-  }
-  if (g1[kTimeoutGuard] >= 0.0) {
-    fail(EventType::kStepTimeout, t1, y1);
-    return;
-  }
-  const double tip = g1[kTipGuard];
-  if (state_.phase == Phase::kKneeFree) {
-    knee_armed_ = knee_armed_ || g1[kKneeGuard] > o.paper_knee_angle_rad;
-    tip_armed_ = tip_armed_ || tip > o.paper_heel_height_m;
-    if (tip_armed_ && tip < 0.0 && options_.detect_scuff) {
-      fail(EventType::kScuff, t1, y1);
-      return;
-    }
-    if (knee_armed_ && g1[kKneeGuard] < o.paper_knee_angle_rad) {
-      kneeStrike(t1, y1);
-      return;
-    }
-  } else if (tip < o.paper_heel_height_m) {
-    if (footAhead(model_, state_.stance, y1.head<3>())) {
-      heelStrike(t1, y1);
-      return;
-    }
-    if (tip < 0.0 && options_.detect_scuff) {
-      fail(EventType::kScuff, t1, y1);
-      return;
-    }
-  }
-  if (g1[kTipRateGuard] >= 0.0 && g0[kTipRateGuard] < 0.0 && tip > 0.0 &&
-      (state_.phase == Phase::kKneeLocked || tip_armed_) && !(tip >= step_.min_clearance_m))
-    step_.min_clearance_m = tip;
-  acceptSpan(t1, y1, f1, g1);
+  // The paper's scheme: the grid point's values arm the guards and decide the events.
+  const IntegratorOptions& o = options_.integrator;
+  const PaperLocating paper{o.paper_knee_angle_rad, o.paper_heel_height_m};
+  if (options_.events)
+    updateArming(modeOf(state_.phase), g1, paper.knee_arm_threshold, paper.tip_arm_threshold,
+                 &arming_);
+  if (processSpan(paper, t0, g0, t1, g1, interpolate)) return;
+  acceptSpan(t1, y1, f1, g1, false);
 }
 
 void Simulator::advanceTo(double t_end_s) {

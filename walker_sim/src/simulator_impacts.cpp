@@ -72,20 +72,18 @@ void Simulator::reset(const HybridState& state) {
   samples_emitted_ = 0;
   grid_origin_s_ = state_.time_s;
   beginStep();
+  const ModeSpec& mode = modeOf(state_.phase);
   if (state_.phase == Phase::kKneeLocked) {
-    state_.theta_rad[2] =
-        state_.theta_rad[1] - model_.parameters().leg(state_.swing()).knee_offset_rad;
-    state_.omega_radps[2] = state_.omega_radps[1];
-    knee_armed_ = false;
-    tip_armed_ = true;
+    lockSwingKnee(model_, state_.stance, &state_.theta_rad, &state_.omega_radps);
+    arming_ = armingAfterImpact(mode);
   } else {
-    const double knee = kneeGuard(model_, state_.stance, state_.theta_rad);
-    if (options_.events && knee < -1e-9)
+    GuardValues g = GuardValues::Zero();
+    g[kKneeGuard] = kneeGuard(model_, state_.stance, state_.theta_rad);
+    g[kTipGuard] = tipGuard(model_, state_.stance, state_.theta_rad);
+    if (options_.events && g[kKneeGuard] < -1e-9)
       throw std::invalid_argument("reset: the swing knee is bent past its stopper");
-    const double tip = tipGuard(model_, state_.stance, state_.theta_rad);
-    knee_armed_ = knee > kGuardArmThreshold;
-    tip_armed_ = tip > kGuardArmThreshold;
-    if (options_.events && (!tip_armed_ || !knee_armed_)) enterPhase1();
+    arming_ = armingAtReset(mode, g);
+    if (options_.events) enterPhase();
   }
 }
 
@@ -99,22 +97,23 @@ void Simulator::beginStep() {
   step_work_start_j_ = work_mechanical_j_;
 }
 
-void Simulator::enterPhase1() {
+void Simulator::enterPhase() {
   // Called with the swing knee on its stopper and (after heel strike) the swing foot on the floor.
-  const Vector3& w = state_.omega_radps;
+  const EntryVerdict entry =
+      entryEvent(model_, modeOf(state_.phase), state_.stance, state_.theta_rad, state_.omega_radps,
+                 options_.detect_scuff);
+  if (!entry.any) return;
   const Vector8 y = packState();
-  const double tip = tipGuard(model_, state_.stance, state_.theta_rad);
-  if (tip <= kGuardArmThreshold) {
-    const double lift = model_.swingTipVelocity(state_.stance, state_.theta_rad, w).y();
-    if (!(lift > 0.0)) {
-      fail(EventType::kFootDidNotLift, state_.time_s, y);
-      return;
-    }
-  }
-  const double knee = kneeGuard(model_, state_.stance, state_.theta_rad);
-  if (knee <= kGuardArmThreshold && w[2] - w[1] < 0.0) {
-    // The knee closes against its stopper at once: it stays locked.
-    kneeStrike(state_.time_s, y);
+  switch (entry.type) {
+    case EventType::kKneeStrike:  // the knee closes against its stopper at once: it stays locked
+      kneeStrike(state_.time_s, y);
+      break;
+    case EventType::kHeelStrike:  // the straight swing leg lands in front
+      heelStrike(state_.time_s, y);
+      break;
+    default:
+      fail(entry.type, state_.time_s, y);
+      break;
   }
 }
 
@@ -146,26 +145,18 @@ void Simulator::kneeStrike(double t, const Vector8& y) {
       model_.kineticEnergy(stance, theta, before) - model_.kineticEnergy(stance, theta, after);
   state_.theta_rad = theta;
   state_.omega_radps = after;
-  state_.phase = Phase::kKneeLocked;
+  state_.phase = kKneeStrikeImpact.next;
   step_.knee_strike_time_s = t - step_.start_time_s;
   step_.knee_strike_omega_before_radps = before;
   step_.knee_strike_omega_after_radps = after;
   step_.knee_strike_energy_lost_j = lost;
   have_derivative_ = false;
   have_events_ = false;
-  knee_armed_ = false;
+  arming_ = armingAfterImpact(modeOf(state_.phase));
   if (on_event_)
     on_event_(impactRecord(EventType::kKneeStrike, t, stance, state_.step_index, theta_at_event,
                            before, after, lost));
-  // The straight swing leg must clear the floor, or land in front.
-  if (tipGuard(model_, stance, theta) <= 0.0) {
-    if (footAhead(model_, stance, theta))
-      heelStrike(t, packState());
-    else if (options_.detect_scuff)
-      fail(EventType::kScuff, t, packState());
-    return;
-  }
-  tip_armed_ = true;
+  enterPhase();
 }
 
 void Simulator::heelStrike(double t, const Vector8& y) {
@@ -174,7 +165,7 @@ void Simulator::heelStrike(double t, const Vector8& y) {
   const Vector3 theta = state_.theta_rad;
   const Vector3 before = state_.omega_radps;
   const HeelStrikeResult r = heelStrikeReset(model_, stance, theta, before);
-  const Leg new_stance = otherLeg(stance);
+  const Leg new_stance = kHeelStrikeImpact.legs_exchange ? otherLeg(stance) : stance;
   const double lost = model_.kineticEnergy(stance, theta, before) -
                       model_.kineticEnergy(new_stance, r.theta_rad, r.omega_radps);
   const double length = -r.step_vector_x_m;
@@ -188,7 +179,7 @@ void Simulator::heelStrike(double t, const Vector8& y) {
   step_.heel_strike_omega_before_radps = before;
 
   state_.stance = new_stance;
-  state_.phase = Phase::kKneeFree;
+  state_.phase = kHeelStrikeImpact.next;
   state_.theta_rad = r.theta_rad;
   state_.omega_radps = r.omega_radps;
   state_.stance_foot_m += length;
@@ -207,16 +198,8 @@ void Simulator::heelStrike(double t, const Vector8& y) {
   }
   if (on_step_) on_step_(step_);
   beginStep();
-  knee_armed_ = false;
-  tip_armed_ = false;
-  enterPhase1();
-}
-
-void Simulator::updateArming(const EventValues& g) {
-  if (state_.phase == Phase::kKneeFree) {
-    knee_armed_ = knee_armed_ || g[kKneeGuard] > kGuardArmThreshold;
-    tip_armed_ = tip_armed_ || g[kTipGuard] > kGuardArmThreshold;
-  }
+  arming_ = armingAfterImpact(modeOf(state_.phase));
+  enterPhase();
 }
 
 void Simulator::accumulateMonitors(const EventValues& g) {

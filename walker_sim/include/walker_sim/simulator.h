@@ -142,32 +142,25 @@ class Simulator {
   void prepare();
   void stepAdaptive(double t_limit);
   void stepFixed(double t_limit, bool paper_events);
-  void stepPaper(double t0, const Vector8& y0, const Vector8& k1, double t1, const Vector8& y1,
-                 const Vector8& f1, const EventValues& g1);
   Vector8 rk4(double t0, const Vector8& y0, const Vector8& k1, double h);
-  // Locates the events in [t0, t1], reports samples and monitor events, and applies the first
-  // terminal event; returns true when one cut the span short (the state is then at the event).
-  template <typename Interpolate>
-  bool processSpan(double t0, const EventValues& g0, double t1, const Vector8& y1,
+  // Runs the mode graph of events.h on [t0, t1]: locates the watched guards' crossings (by the
+  // locating policy: ExactLocating or PaperLocating), reports samples and monitor events, and
+  // applies the first terminal event; returns true when one cut the span short (the state is
+  // then at the event).
+  template <typename Locating, typename Interpolate>
+  bool processSpan(const Locating& locating, double t0, const EventValues& g0, double t1,
                    const EventValues& g1, Interpolate interpolate);
-  struct LocatedEvent {
-    double time_s;
-    int slot;  // EventGuard
-  };
-  // The watched guards' crossings in [t0, t1], in time order; returns their count.
-  template <typename Interpolate>
-  int locateEvents(double t0, const EventValues& g0, double t1, const EventValues& g1,
-                   Interpolate interpolate, LocatedEvent* found);
-  template <typename Interpolate>
-  void reportMonitors(const LocatedEvent* found, int n, const EventValues& g1,
+  template <typename Locating, typename Interpolate>
+  void reportMonitors(const LocatedCrossing* found, int n, const EventValues& g1,
                       Interpolate interpolate);
-  void applyTerminal(const LocatedEvent& event, const Vector8& y);
-  void acceptSpan(double t1, const Vector8& y1, const Vector8& f1, const EventValues& g1);
-  void updateArming(const EventValues& g);
+  void applyTerminal(EventType type, double t, const Vector8& y);
+  void acceptSpan(double t1, const Vector8& y1, const Vector8& f1, const EventValues& g1,
+                  bool move_arming);
   void accumulateMonitors(const EventValues& g);
   void kneeStrike(double t, const Vector8& y);
   void heelStrike(double t, const Vector8& y);
-  void enterPhase1();
+  // The entry checks of the phase the state is in (events.h), and what they call for.
+  void enterPhase();
   void fail(EventType type, double t, const Vector8& y);
   void emit(EventType type, double t, const Vector8& y);
   template <typename Interpolate>
@@ -194,8 +187,7 @@ class Simulator {
   double grid_origin_s_ = 0.0;
   bool stopped_ = false;
   EventType stop_reason_ = EventType::kHeelStrike;
-  bool knee_armed_ = false;
-  bool tip_armed_ = false;
+  GuardArming arming_;
   Dopri5<8> dopri_;  // the adaptive kind's stepper (carries its step size between calls)
   bool have_derivative_ = false;
   Vector8 derivative_;      // f at the current state (FSAL)
