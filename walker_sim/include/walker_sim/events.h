@@ -5,8 +5,8 @@
 // The executor's span (locateCrossings, terminalEvent, entryEvent) runs it for any state type
 // and interpolant, by a locating policy: ExactLocating (root finding on the dense output) or
 // PaperLocating (the paper's thresholds at the grid points). The Simulator runs it for all its
-// integrator kinds; the variational code (gait/variational.cpp) builds its saltation matrices
-// from the same guards and resets.
+// integrator kinds; the variational equations (gait/variational.cpp) run the same graph with the
+// exact policy, their saltation matrices from its resets and its guards' gradients (guardGradient).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,7 +1,8 @@
 // The second method for the step map's Jacobian: the variational equations along the hybrid
-// orbit (the shared Dormand-Prince of integrator.h on the state and its transition matrix), with
-// the saltation matrix at each knee and heel strike built from the guards and resets of
-// events.h, projected on the section along the flow.
+// orbit (the shared Dormand-Prince of integrator.h on the state and its transition matrix), run
+// through the mode graph of events.h (its entry checks, arming and terminal events, located as
+// the simulator locates them), with the saltation matrix at each knee and heel strike built from
+// the graph's resets and guard gradients, projected on the section along the flow.
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
@@ -58,21 +59,23 @@ class VariationalFlow {
     return centralJacobian([&](const Vector6& v) { return field(stance, phase, v); }, y, 1e-6);
   }
 
-  double kneeGuard(Leg stance, const Vector6& y) const {
-    return walker_sim::kneeGuard(model_, stance, Vector3(y.head<3>()));
-  }
-  double tipHeight(Leg stance, const Vector6& y) const {
-    return tipGuard(model_, stance, Vector3(y.head<3>()));
-  }
-  Vector6 tipGradient(Leg stance, const Vector6& y) const {
-    Vector6 g = Vector6::Zero();
-    for (int j = 0; j < 3; ++j) {
-      Vector6 yp = y, ym = y;
-      yp[j] += 1e-7;
-      ym[j] -= 1e-7;
-      g[j] = (tipHeight(stance, yp) - tipHeight(stance, ym)) / 2e-7;
-    }
+  // Every guard of the table at a state (the simulator's guardValues, with the same context).
+  GuardValues guards(Leg stance, Phase phase, double t, double step_start_s, const Vector6& y) {
+    const Vector3 theta = y.head<3>();
+    const Vector3 omega = y.tail<3>();
+    const TorqueQuery query{0.0, phase, stance, theta, omega};
+    const double tau = system_.torque().hipTorqueNm(query);
+    const SimulatorOptions& o = system_.simulatorOptions();
+    const GuardContext context{stance, phase, step_start_s, o.fall_hip_height_ratio,
+                               o.max_step_duration_s};
+    GuardValues g;
+    guardValues(model_, context, t, theta, model_.eventKinematics(stance, theta, omega),
+                model_.kneeTorques(stance, phase, theta, omega, tau), &g);
     return g;
+  }
+  // The gradient of a guard of the angles (the knee's, the tip height's), from its rate.
+  Vector6 gradient(Leg stance, EventGuard guard, const Vector6& y) const {
+    return guardGradient(model_, stance, guard, Vector3(y.head<3>()));
   }
 
   Vector6 kneeReset(Leg stance, const Vector6& y) const {
@@ -111,64 +114,66 @@ class VariationalOrbit {
     y_ << start.theta_rad, start.omega_radps;
   }
 
-  // Phase 1: until the knee strikes (armed once the knee has flexed), then its saltation.
-  std::string kneeFree(VariationalResult* out) {
+  // One step: the phases from heel strike to heel strike, as the mode graph chains them.
+  std::string step(VariationalResult* out) {
     step_start_ = t_;
     phase_ = Phase::kKneeFree;
-    if (flow_.kneeGuard(stance_, y_) <= kGuardArmThreshold && y_[5] - y_[4] < 0.0)
-      return "the knee closes at once after heel strike (not handled by the variational method)";
-    bool knee_armed = flow_.kneeGuard(stance_, y_) > kGuardArmThreshold;
-    bool tip_armed = flow_.tipHeight(stance_, y_) > kGuardArmThreshold;
-    restart();
-    for (;;) {
-      const double t0 = integrator_.time();
-      const Vector6 y0 = integrator_.state().head<6>();
-      const double g0 = flow_.kneeGuard(stance_, y0), h0 = flow_.tipHeight(stance_, y0);
-      const auto& dense = integrator_.step(rhs_, step_start_ + maxStepDuration());
-      const double t1 = integrator_.time();
-      const Vector6 y1 = integrator_.state().head<6>();
-      const double g1 = flow_.kneeGuard(stance_, y1), h1 = flow_.tipHeight(stance_, y1);
-      double t_knee = std::numeric_limits<double>::infinity();
-      double t_scuff = std::numeric_limits<double>::infinity();
-      if (knee_armed && crosses(g0, g1, kGuards[kKneeGuard].direction))
-        t_knee = findCrossing([&](double s) { return flow_.kneeGuard(stance_, head(dense(s))); },
-                              t0, g0, t1, g1);
-      if (tip_armed && crosses(h0, h1, kGuards[kTipGuard].direction))
-        t_scuff = findCrossing([&](double s) { return flow_.tipHeight(stance_, head(dense(s))); },
-                               t0, h0, t1, h1);
-      if (t_scuff < t_knee) return "the swing foot scuffs in phase 1";
-      if (std::isfinite(t_knee)) {
-        kneeStrike(t_knee, t_knee >= t1 ? integrator_.state() : dense(t_knee), out);
-        if (flow_.tipHeight(stance_, y_) <= 0.0)
-          return "the straight swing leg is below the floor at knee strike";
-        return "";
-      }
-      knee_armed = knee_armed || g1 > kGuardArmThreshold;
-      tip_armed = tip_armed || h1 > kGuardArmThreshold;
-      if (t1 >= step_start_ + maxStepDuration()) return "step timeout in phase 1";
+    heel_struck_ = false;
+    while (!heel_struck_) {
+      const std::string why = runPhase(out);
+      if (!why.empty()) return why;
     }
+    return "";
   }
 
-  // Phase 2: until the swing foot reaches the floor, then the heel strike's saltation.
-  std::string kneeLocked(VariationalResult* out) {
-    phase_ = Phase::kKneeLocked;
+  // The phase the orbit is in, from its entry to its first terminal event: an impact, with its
+  // saltation (the next phase is the impact's), or why the orbit cannot be followed.
+  std::string runPhase(VariationalResult* out) {
+    const Phase phase = phase_;
+    const ModeSpec& mode = modeOf(phase);
+    const bool detect_scuff = system_.simulatorOptions().detect_scuff;
+    const EntryVerdict entry = entryEvent(system_.model(), mode, stance_, Vector3(y_.head<3>()),
+                                          Vector3(y_.tail<3>()), detect_scuff);
+    if (entry.any) return entryFailure(entry.type);
+    GuardArming arming =
+        phase == Phase::kKneeFree
+            ? armingAtReset(mode, flow_.guards(stance_, phase, t_, step_start_, y_))
+            : armingAfterImpact(mode);
     restart();
     for (;;) {
       const double t0 = integrator_.time();
-      const double h0 = flow_.tipHeight(stance_, head(integrator_.state()));
+      const GuardValues g0 =
+          flow_.guards(stance_, phase, t0, step_start_, head(integrator_.state()));
       const auto& dense = integrator_.step(rhs_, step_start_ + maxStepDuration());
       const double t1 = integrator_.time();
-      const double h1 = flow_.tipHeight(stance_, head(integrator_.state()));
-      if (crosses(h0, h1, kGuards[kTipGuard].direction)) {
-        const double t_event = findCrossing(
-            [&](double s) { return flow_.tipHeight(stance_, head(dense(s))); }, t0, h0, t1, h1);
-        const AugmentedState z = t_event >= t1 ? integrator_.state() : dense(t_event);
-        if (!footAhead(system_.model(), stance_, Vector3(z.head<3>())))
-          return "the swing foot lands behind the stance foot";
-        heelStrike(t_event, z, out);
-        return "";
+      const GuardValues g1 =
+          flow_.guards(stance_, phase, t1, step_start_, head(integrator_.state()));
+      auto at = [&](double s) { return s >= t1 ? integrator_.state() : dense(s); };
+      auto guard_at = [&](int slot, double s) {
+        return flow_.guards(stance_, phase, s, step_start_, head(at(s)))[slot];
+      };
+      LocatedCrossing found[kGuardCount];
+      const int count = locateCrossings(mode, arming, detect_scuff, ExactLocating(), t0, g0, t1, g1,
+                                        guard_at, found);
+      for (int i = 0; i < count; ++i) {
+        if (!isTerminal(mode.roles[found[i].slot].outcome)) continue;
+        const double t_event = found[i].time_s;
+        const AugmentedState z = at(t_event);
+        const TerminalVerdict verdict = terminalEvent(system_.model(), mode, stance_, found[i].slot,
+                                                      Vector3(z.head<3>()), true, detect_scuff);
+        if (!verdict.terminal) continue;
+        if (verdict.type == EventType::kKneeStrike) {
+          kneeStrike(t_event, z, out);
+          return "";
+        }
+        if (verdict.type == EventType::kHeelStrike) {
+          heelStrike(t_event, z, out);
+          return "";
+        }
+        return failure(verdict.type);
       }
-      if (t1 >= step_start_ + maxStepDuration()) return "step timeout in phase 2";
+      updateArming(mode, g1, kGuardArmThreshold, kGuardArmThreshold, &arming);
+      if (t1 >= step_start_ + maxStepDuration()) return failure(EventType::kStepTimeout);
     }
   }
 
@@ -184,6 +189,28 @@ class VariationalOrbit {
     return io;
   }
   static Vector6 head(const AugmentedState& z) { return z.head<6>(); }
+
+  std::string inPhase(const char* what) const {
+    return std::string(what) + (phase_ == Phase::kKneeFree ? " in phase 1" : " in phase 2");
+  }
+  std::string failure(EventType type) const {
+    switch (type) {
+      case EventType::kScuff:
+        return phase_ == Phase::kKneeFree ? "the swing foot scuffs in phase 1"
+                                          : "the swing foot lands behind the stance foot";
+      case EventType::kStepTimeout:
+        return inPhase("step timeout");
+      default:
+        return inPhase(eventName(type));
+    }
+  }
+  std::string entryFailure(EventType type) const {
+    if (phase_ == Phase::kKneeLocked)
+      return "the straight swing leg is below the floor at knee strike";
+    if (type == EventType::kKneeStrike)
+      return "the knee closes at once after heel strike (not handled by the variational method)";
+    return "the swing foot does not lift after heel strike";
+  }
   double maxStepDuration() const { return system_.simulatorOptions().max_step_duration_s; }
 
   void restart() {
@@ -210,24 +237,26 @@ class VariationalOrbit {
 
   void kneeStrike(double t_event, const AugmentedState& z, VariationalResult* out) {
     const Leg s = stance_;
-    Vector6 grad = Vector6::Zero();  // of the knee guard, theta3 - theta2 + phi_off
-    grad[1] = -1.0;
-    grad[2] = 1.0;
     impact(
-        z, [&](const Vector6& v) { return flow_.kneeReset(s, v); }, grad, Phase::kKneeFree, stance_,
-        Phase::kKneeLocked);
+        z, [&](const Vector6& v) { return flow_.kneeReset(s, v); },
+        flow_.gradient(stance_, kKneeGuard, head(z)), Phase::kKneeFree, stance_,
+        kKneeStrikeImpact.next);
     t_ = t_event;
+    phase_ = kKneeStrikeImpact.next;
     out->knee_strike_times_s.push_back(t_event - step_start_);
   }
 
   void heelStrike(double t_event, const AugmentedState& z, VariationalResult* out) {
     const Leg s = stance_;
+    const Leg after = kHeelStrikeImpact.legs_exchange ? otherLeg(stance_) : stance_;
     impact(
         z, [&](const Vector6& v) { return flow_.heelReset(s, v); },
-        flow_.tipGradient(stance_, head(z)), Phase::kKneeLocked, otherLeg(stance_),
-        Phase::kKneeFree);
+        flow_.gradient(stance_, kTipGuard, head(z)), Phase::kKneeLocked, after,
+        kHeelStrikeImpact.next);
     t_ = t_event;
-    stance_ = otherLeg(stance_);
+    stance_ = after;
+    phase_ = kHeelStrikeImpact.next;
+    heel_struck_ = true;
     out->heel_strike_times_s.push_back(t_event - step_start_);
   }
 
@@ -253,6 +282,7 @@ class VariationalOrbit {
   Matrix6 phi_ = Matrix6::Identity();
   double t_ = 0.0;
   double step_start_ = 0.0;
+  bool heel_struck_ = false;
 };
 
 std::string VariationalOrbit::project(const Section& x, VariationalResult* out) {
@@ -261,7 +291,7 @@ std::string VariationalOrbit::project(const Section& x, VariationalResult* out) 
   // earlier or later; the swing-tip height of the new swing leg (zero on the section) measures
   // how far along the flow the nominal end has moved.
   const Vector6 f_end = flow_.field(stance_, Phase::kKneeFree, y_);
-  const Vector6 sigma = flow_.tipGradient(stance_, y_);
+  const Vector6 sigma = flow_.gradient(stance_, kTipGuard, y_);
   const double rate = sigma.dot(f_end);
   if (!(rate > 0.0)) return "the flow does not leave the section after the last heel strike";
   const Matrix6 projection = Matrix6::Identity() - (f_end * sigma.transpose()) / rate;
@@ -291,8 +321,7 @@ VariationalResult variationalJacobian(GaitSystem& system, const Section& x, int 
   if (steps < 0) steps = system.mapSteps();
   VariationalOrbit orbit(system, x, tolerance);
   for (int step = 0; step < steps && out.failure.empty(); ++step) {
-    out.failure = orbit.kneeFree(&out);
-    if (out.failure.empty()) out.failure = orbit.kneeLocked(&out);
+    out.failure = orbit.step(&out);
   }
   if (out.failure.empty()) out.failure = orbit.project(x, &out);
   out.ok = out.failure.empty();
