@@ -36,7 +36,10 @@ SimulationSession::SimulationSession(const WalkerModel& model,
   state_ = commanded_ ? SessionState::kWalking : SessionState::kWaitingForCommand;
   sim_.setTorqueSource(&held_);
   sim_.onEvent([this](const GaitEventRecord& r) {
-    if (on_event_) on_event_(r, r.time_s + core_offset_s_);
+    // A failed integration is reported as the session's IntegrationFailure
+    // (lastIntegrationFailure).
+    if (on_event_ && r.type != EventType::kIntegrationFailed)
+      on_event_(r, r.time_s + core_offset_s_);
   });
   sim_.onStep([this](const StepRecord& r) { onStep(r); });
 }
@@ -87,8 +90,9 @@ double SimulationSession::chooseTorque(const TickCommand& command, TickOutcome* 
 void SimulationSession::advanceCore(double t, TickOutcome* outcome) {
   std::string failure;
   try {
-    sim_.advanceTo(t - core_offset_s_);
-    failure = whyNotIntegrable(model_, sim_.state());
+    sim_.advanceTo(t - core_offset_s_);  // checks every state it accepts (state_checks.h)
+    if (sim_.stopped() && sim_.stopReason() == EventType::kIntegrationFailed)
+      failure = sim_.integrationFailure();
   } catch (const std::exception& e) {
     failure = e.what();
   }

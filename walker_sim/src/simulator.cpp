@@ -8,7 +8,7 @@
 
 namespace walker_sim {
 Simulator::Simulator(const WalkerModel& model, const SimulatorOptions& options)
-    : model_(model), options_(options) {
+    : model_(model), options_(options), integrability_(model, options.state_limits) {
   const IntegratorOptions& i = options_.integrator;
   if (!(i.tolerance > 0.0 && i.tolerance < 1e-2))
     throw std::invalid_argument("integrator.tolerance must be in (0, 0.01)");
@@ -197,6 +197,7 @@ bool Simulator::processSpan(const Locating& locating, double t0, const EventValu
   reportMonitors<Locating>(found, cut >= 0 ? cut : count, g1, interpolate);
   if (cut < 0) return false;
   applyTerminal(verdict.type, found[cut].time_s, y_event);
+  if (!stopped_) failIfNotIntegrable();
   return true;
 }
 
@@ -207,6 +208,8 @@ void Simulator::acceptSpan(double t1, const Vector8& y1, const Vector8& f1, cons
   have_derivative_ = true;
   events_now_ = g1;
   have_events_ = true;
+  if (options_.check_integrable && !integrability_.integrable(state_) && failIfNotIntegrable())
+    return;
   if (move_arming)
     updateArming(modeOf(state_.phase), g1, kGuardArmThreshold, kGuardArmThreshold, &arming_);
   accumulateMonitors(g1);

@@ -64,6 +64,7 @@ void Simulator::reset(const HybridState& state) {
   work_mechanical_j_ = 0.0;
   stopped_ = false;
   stop_reason_ = EventType::kHeelStrike;
+  integration_failure_.clear();
   dopri_.restartStepSize();
   heel_strikes_ = 0;
   have_derivative_ = false;
@@ -131,6 +132,15 @@ void Simulator::fail(EventType type, double t, const Vector8& y) {
   have_derivative_ = false;
   have_events_ = false;
   emit(type, t, y);
+}
+
+bool Simulator::failIfNotIntegrable() {
+  if (!options_.check_integrable || integrability_.integrable(state_)) return false;
+  std::string why = whyNotIntegrable(model_, state_, options_.state_limits);
+  if (why.empty()) return false;
+  integration_failure_ = std::move(why);
+  fail(EventType::kIntegrationFailed, state_.time_s, packState());
+  return true;
 }
 
 void Simulator::kneeStrike(double t, const Vector8& y) {

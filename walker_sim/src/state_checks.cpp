@@ -56,4 +56,16 @@ std::string whyNotIntegrable(const WalkerModel& model, const HybridState& s,
   return why.str();
 }
 
+IntegrabilityCheck::IntegrabilityCheck(const WalkerModel& model, const StateLimits& limits)
+    : model_(&model), limits_(limits), kinetic_limit_j_(kineticLimitJ(model, limits)) {
+  trace_bound_kgm2_ = 0.0;
+  for (Leg stance : {Leg::kInner, Leg::kOuter})
+    trace_bound_kgm2_ =
+        std::max(trace_bound_kgm2_, model.massMatrix(stance, Vector3::Zero()).trace());
+}
+
+bool IntegrabilityCheck::exactEnergyWithin(const HybridState& s) const {
+  return withinEnergy(*model_, s, limits_);
+}
+
 }  // namespace walker_sim

@@ -1,6 +1,8 @@
 // The simulator's bookkeeping: step records, samples, resets, and the uniform model's gait.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include "test_support.h"
 
 namespace walker_sim::test {
@@ -102,4 +104,59 @@ TEST(Simulator, PaperInitialStatePutsTheSwingFootOnTheFloor) {
   }
 }
 
+// The Simulator checks every state it accepts: a swing leg flung by a huge hip torque leaves the
+// integrable rates and stops the walker with kIntegrationFailed, the state where it failed and
+// the reason kept, the event reported once.
+TEST(Simulator, AStateBeyondTheIntegrableLimitsStopsTheWalker) {
+  const WalkerModel model(uniformParameters());
+  HeldTorque torque;
+  torque.set(1000.0);
+  Simulator sim(model);
+  sim.setTorqueSource(&torque);
+  int failures = 0;
+  sim.onEvent([&](const GaitEventRecord& e) {
+    if (e.type == EventType::kIntegrationFailed) ++failures;
+  });
+  sim.reset(paperInitialState(model, 0.22));
+  sim.advanceTo(1.0);
+  ASSERT_TRUE(sim.stopped());
+  EXPECT_EQ(sim.stopReason(), EventType::kIntegrationFailed) << eventName(sim.stopReason());
+  EXPECT_EQ(failures, 1);
+  EXPECT_NE(sim.integrationFailure().find("omega_radps"), std::string::npos)
+      << sim.integrationFailure();
+  EXPECT_EQ(sim.integrationFailure(), whyNotIntegrable(model, sim.state()));
+  // A reset walks again.
+  torque.set(0.0);
+  sim.reset(paperInitialState(model, 0.22));
+  EXPECT_FALSE(sim.stopped());
+  EXPECT_TRUE(sim.integrationFailure().empty());
+}
+
+// The check's cheap bound gives whyNotIntegrable's verdict: the mass matrix's diagonal does not
+// depend on the angles, and random states on both sides of the energy limit agree.
+TEST(Simulator, TheIntegrabilityCheckAgreesWithWhyNotIntegrable) {
+  for (const WalkerParameters& p : {uniformParameters(), robotParameters()}) {
+    const WalkerModel model(p);
+    const IntegrabilityCheck check(model);
+    std::srand(7);
+    auto uniform = [](double a, double b) {
+      return a + (b - a) * static_cast<double>(std::rand()) / RAND_MAX;
+    };
+    int refused = 0;
+    for (int i = 0; i < 20000; ++i) {
+      HybridState s;
+      s.stance = i % 2 ? Leg::kInner : Leg::kOuter;
+      s.theta_rad = Vector3(uniform(-4, 4), uniform(-4, 4), uniform(-4, 4));
+      const double scale = uniform(0.0, 60.0);
+      s.omega_radps = scale * Vector3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+      EXPECT_NEAR(model.massMatrix(s.stance, s.theta_rad).diagonal().sum(),
+                  model.massMatrix(s.stance, Vector3::Zero()).diagonal().sum(), 1e-12);
+      const bool integrable = whyNotIntegrable(model, s).empty();
+      EXPECT_EQ(check.integrable(s), integrable) << i;
+      refused += !integrable;
+    }
+    EXPECT_GT(refused, 1000);
+    EXPECT_LT(refused, 19000);
+  }
+}
 }  // namespace walker_sim::test

@@ -5,10 +5,12 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <string>
 
 #include "walker_sim/events.h"
 #include "walker_sim/hybrid_state.h"
 #include "walker_sim/integrator.h"
+#include "walker_sim/state_checks.h"
 #include "walker_sim/torque_source.h"
 #include "walker_sim/walker_model.h"
 
@@ -37,6 +39,12 @@ struct SimulatorOptions {
   // false: a swing tip below the floor in phase 1 is not a scuff (the paper does not say that it
   // checked); the walker goes on as if the floor were not there.
   bool detect_scuff = true;
+  // Every state the simulator accepts (a step's end, an impact's) is checked against these
+  // (state_checks.h, as MuJoCo's mj_checkPos/Vel/Acc in mj_step): one the model cannot integrate
+  // stops the walker with kIntegrationFailed, the state left where it failed and the reason in
+  // integrationFailure().
+  bool check_integrable = true;
+  StateLimits state_limits;
 };
 
 struct GaitEventRecord {
@@ -117,6 +125,8 @@ class Simulator {
   const HybridState& state() const { return state_; }
   bool stopped() const { return stopped_; }
   EventType stopReason() const { return stop_reason_; }
+  // Why the state is not integrable (empty unless stopReason() is kIntegrationFailed).
+  const std::string& integrationFailure() const { return integration_failure_; }
   const StepRecord& currentStep() const { return step_; }
   double hipTorqueNm();  // the source's torque at the current state
   SampleExtras extras();
@@ -162,6 +172,8 @@ class Simulator {
   // The entry checks of the phase the state is in (events.h), and what they call for.
   void enterPhase();
   void fail(EventType type, double t, const Vector8& y);
+  // Stops the walker if the current state is not integrable; returns true then.
+  bool failIfNotIntegrable();
   void emit(EventType type, double t, const Vector8& y);
   template <typename Interpolate>
   void emitSamples(double t0, double t1, Interpolate interpolate);
@@ -187,6 +199,8 @@ class Simulator {
   double grid_origin_s_ = 0.0;
   bool stopped_ = false;
   EventType stop_reason_ = EventType::kHeelStrike;
+  std::string integration_failure_;
+  IntegrabilityCheck integrability_;
   GuardArming arming_;
   Dopri5<8> dopri_;  // the adaptive kind's stepper (carries its step size between calls)
   bool have_derivative_ = false;
