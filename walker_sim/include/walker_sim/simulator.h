@@ -5,10 +5,12 @@
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <string>
 
 #include "walker_sim/events.h"
 #include "walker_sim/hybrid_state.h"
 #include "walker_sim/integrator.h"
+#include "walker_sim/state_checks.h"
 #include "walker_sim/torque_source.h"
 #include "walker_sim/walker_model.h"
 
@@ -37,6 +39,12 @@ struct SimulatorOptions {
   // false: a swing tip below the floor in phase 1 is not a scuff (the paper does not say that it
   // checked); the walker goes on as if the floor were not there.
   bool detect_scuff = true;
+  // Every state the simulator accepts (a step's end, an impact's) is checked against these
+  // (state_checks.h, as MuJoCo's mj_checkPos/Vel/Acc in mj_step): one the model cannot integrate
+  // stops the walker with kIntegrationFailed, the state left where it failed and the reason in
+  // integrationFailure().
+  bool check_integrable = true;
+  StateLimits state_limits;
 };
 
 struct GaitEventRecord {
@@ -117,6 +125,8 @@ class Simulator {
   const HybridState& state() const { return state_; }
   bool stopped() const { return stopped_; }
   EventType stopReason() const { return stop_reason_; }
+  // Why the state is not integrable (empty unless stopReason() is kIntegrationFailed).
+  const std::string& integrationFailure() const { return integration_failure_; }
   const StepRecord& currentStep() const { return step_; }
   double hipTorqueNm();  // the source's torque at the current state
   SampleExtras extras();
@@ -142,33 +152,28 @@ class Simulator {
   void prepare();
   void stepAdaptive(double t_limit);
   void stepFixed(double t_limit, bool paper_events);
-  void stepPaper(double t0, const Vector8& y0, const Vector8& k1, double t1, const Vector8& y1,
-                 const Vector8& f1, const EventValues& g1);
   Vector8 rk4(double t0, const Vector8& y0, const Vector8& k1, double h);
-  // Locates the events in [t0, t1], reports samples and monitor events, and applies the first
-  // terminal event; returns true when one cut the span short (the state is then at the event).
-  template <typename Interpolate>
-  bool processSpan(double t0, const EventValues& g0, double t1, const Vector8& y1,
+  // Runs the mode graph of events.h on [t0, t1]: locates the watched guards' crossings (by the
+  // locating policy: ExactLocating or PaperLocating), reports samples and monitor events, and
+  // applies the first terminal event; returns true when one cut the span short (the state is
+  // then at the event).
+  template <typename Locating, typename Interpolate>
+  bool processSpan(const Locating& locating, double t0, const EventValues& g0, double t1,
                    const EventValues& g1, Interpolate interpolate);
-  struct LocatedEvent {
-    double time_s;
-    int slot;  // EventGuard
-  };
-  // The watched guards' crossings in [t0, t1], in time order; returns their count.
-  template <typename Interpolate>
-  int locateEvents(double t0, const EventValues& g0, double t1, const EventValues& g1,
-                   Interpolate interpolate, LocatedEvent* found);
-  template <typename Interpolate>
-  void reportMonitors(const LocatedEvent* found, int n, const EventValues& g1,
+  template <typename Locating, typename Interpolate>
+  void reportMonitors(const LocatedCrossing* found, int n, const EventValues& g1,
                       Interpolate interpolate);
-  void applyTerminal(const LocatedEvent& event, const Vector8& y);
-  void acceptSpan(double t1, const Vector8& y1, const Vector8& f1, const EventValues& g1);
-  void updateArming(const EventValues& g);
+  void applyTerminal(EventType type, double t, const Vector8& y);
+  void acceptSpan(double t1, const Vector8& y1, const Vector8& f1, const EventValues& g1,
+                  bool move_arming);
   void accumulateMonitors(const EventValues& g);
   void kneeStrike(double t, const Vector8& y);
   void heelStrike(double t, const Vector8& y);
-  void enterPhase1();
+  // The entry checks of the phase the state is in (events.h), and what they call for.
+  void enterPhase();
   void fail(EventType type, double t, const Vector8& y);
+  // Stops the walker if the current state is not integrable; returns true then.
+  bool failIfNotIntegrable();
   void emit(EventType type, double t, const Vector8& y);
   template <typename Interpolate>
   void emitSamples(double t0, double t1, Interpolate interpolate);
@@ -194,8 +199,9 @@ class Simulator {
   double grid_origin_s_ = 0.0;
   bool stopped_ = false;
   EventType stop_reason_ = EventType::kHeelStrike;
-  bool knee_armed_ = false;
-  bool tip_armed_ = false;
+  std::string integration_failure_;
+  IntegrabilityCheck integrability_;
+  GuardArming arming_;
   Dopri5<8> dopri_;  // the adaptive kind's stepper (carries its step size between calls)
   bool have_derivative_ = false;
   Vector8 derivative_;      // f at the current state (FSAL)
