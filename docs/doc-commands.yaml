@@ -39,10 +39,10 @@
 - match: '^(rosrun walker_analysis )?walker_section5_core --k 7 --slope-deg 0 --heel-factor 1\.0$'
   check: run
   timeout: 120
-- match: '^(rosrun walker_analysis )?walker_section5_core --urdf walker_identified\.urdf'
+- match: '^(rosrun walker_analysis )?walker_section5_core --model identified'
   check: run
   timeout: 120
-- match: '^(rosrun walker_analysis )?walker_analysis k-range --urdf walker_identified\.urdf'
+- match: '^(rosrun walker_analysis )?walker_analysis k-range --model identified'
   check: run
   timeout: 120
 

@@ -157,7 +157,7 @@ check_json='
 import json, sys
 want = sys.argv[1]
 d = json.load(sys.stdin)
-keys = ["found", "stable", "period_s", "step_length_m", "velocity_mps", "floquet_multipliers", "fixed_point", "model"]
+keys = ["found", "stable", "period_s", "step_length_m", "velocity_mps", "floquet_multipliers", "floquet_multipliers_abs", "fixed_point", "model", "provenance"]
 missing = [k for k in keys if k not in d]
 if missing:
     sys.exit("keys missing: %s" % missing)

@@ -44,8 +44,23 @@ list(FILTER WALKER_SIM_GAIT_LIBRARIES INCLUDE REGEX "walker_sim_(gait|closed_loo
 set(WALKER_CONTROL_LAW_LIBRARIES ${walker_control_LIBRARIES})
 list(FILTER WALKER_CONTROL_LAW_LIBRARIES INCLUDE REGEX "walker_control_")
 
+# The version (package.xml) and the git commit the build came from, for --version and the JSON
+# outputs' provenance: build_info.h, written at every build (cmake/build_info.cmake; unchanged, it
+# keeps its time stamp), so that a new commit or an edit shows without re-configuring.
+set(WALKER_ANALYSIS_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/walker_analysis/build_info.h)
+add_custom_target(walker_analysis_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+    -DVERSION=${walker_analysis_VERSION} -DOUTPUT=${WALKER_ANALYSIS_BUILD_INFO}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${WALKER_ANALYSIS_BUILD_INFO}
+  COMMENT "walker_analysis: version and git commit"
+  VERBATIM)
+
 add_library(walker_analysis_studies
   src/report.cpp
+  src/sha256.cpp
+  src/provenance.cpp
+  src/commands/merge.cpp
   src/model_options.cpp
   src/swing_leg.cpp
   src/parallel.cpp
@@ -74,6 +89,10 @@ add_library(walker_analysis_studies
 target_link_libraries(walker_analysis_studies ${WALKER_SIM_GAIT_LIBRARIES}
   ${WALKER_CONTROL_LAW_LIBRARIES} Threads::Threads nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(walker_analysis_studies PRIVATE -Wall -Wextra)
+# provenance.cpp includes it by its path (#include WALKER_ANALYSIS_BUILD_INFO).
+set_source_files_properties(src/provenance.cpp PROPERTIES
+  COMPILE_DEFINITIONS "WALKER_ANALYSIS_BUILD_INFO=\"${WALKER_ANALYSIS_BUILD_INFO}\"")
+add_dependencies(walker_analysis_studies walker_analysis_build_info)
 
 # `fit` and the recorded walk it fits (Ceres): a library of its own, so that walker_analysis's
 # other commands start without Ceres (registerFitCommand() adds `fit` to the command table).
@@ -128,6 +147,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_paper_readings.cpp
     test/test_fit_bag.cpp
     test/test_model_registry.cpp
+    test/test_provenance.cpp
   )
   if(TARGET test_walker_analysis)
     target_link_libraries(test_walker_analysis walker_analysis_fitting walker_analysis_bag)

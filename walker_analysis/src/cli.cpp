@@ -85,6 +85,11 @@ void OptionParser::section(const std::string& title) {
   specs_.push_back(s);
 }
 
+void OptionParser::positionals(const std::string& metavar, const std::string& help) {
+  positional_metavar_ = metavar;
+  positional_help_ = help;
+}
+
 const OptionParser::Spec* OptionParser::find(const std::string& name) const {
   for (const Spec& s : specs_)
     if (!s.heading && s.name == name) return &s;
@@ -133,6 +138,10 @@ void OptionParser::parse(const std::vector<std::string>& args) {
     throw UsageError(e.what());
   }
   for (const std::string& extra : app.remaining()) {
+    if (!positional_metavar_.empty() && (extra.empty() || extra[0] != '-')) {
+      positional_values_.push_back(extra);
+      continue;
+    }
     if (extra.size() < 3 || extra.compare(0, 2, "--") != 0)
       throw UsageError("unexpected argument '" + extra + "' (options start with --; see --help)");
     const std::string name = extra.substr(2, extra.find('=') - 2);
@@ -151,7 +160,11 @@ void OptionParser::parse(const std::vector<std::string>& args) {
 
 std::string OptionParser::help() const {
   std::ostringstream out;
-  out << "usage: " << program_ << " " << command_ << " [options]\n\n" << summary_ << "\n";
+  out << "usage: " << program_ << " " << command_ << " [options]"
+      << (positional_metavar_.empty() ? "" : " " + positional_metavar_) << "\n\n"
+      << summary_ << "\n";
+  if (!positional_metavar_.empty())
+    out << "\n  " << positional_metavar_ << "  " << positional_help_ << "\n";
   size_t width = 0;
   for (const Spec& s : specs_)
     if (!s.heading) width = std::max(width, s.name.size() + (s.flag ? 0 : s.metavar.size() + 1));

@@ -8,6 +8,7 @@
 
 #include "commands/command_parts.h"
 #include "walker_analysis/cli.h"
+#include "walker_analysis/provenance.h"
 
 namespace walker_sim {
 namespace analysis {
@@ -84,6 +85,10 @@ const std::vector<Command>& table() {
         "Section 5 on the core alone: which of 672 starts walk with the hardware controller"},
        section5Options,
        section5},
+      {{"merge",
+        "join the --json outputs of --shard i/n runs (sweep, basin, bifurcation) into one result"},
+       mergeOptions,
+       merge},
       {{"fit",
         "free model parameters within bounds fitted to gait figures (global sample, then Ceres)"},
        fitOptionsHook,
@@ -95,7 +100,7 @@ const std::vector<Command>& table() {
 std::string toolHelp() {
   std::ostringstream out;
   out << "usage: " << kProgram << " COMMAND [options]   (" << kProgram
-      << " COMMAND --help for its options)\n\n"
+      << " COMMAND --help for its options; " << kProgram << " --version)\n\n"
       << "Gait analysis of the self-excited kneed biped (Ono, Takahashi, Shimada, IJRR 2001).\n"
       << "Every command prints a table, one JSON object with --json, or CSV with "
          "--csv.\n\ncommands:\n";
@@ -132,7 +137,17 @@ CommandOutput runCommand(const std::string& name, const std::vector<std::string>
     out.format =
         p.flagSet("json") ? Format::kJson : (p.flagSet("csv") ? Format::kCsv : Format::kText);
     out.csv_header = !p.flagSet("no-header");
+    clearUrdfReads();  // buildModel() records the URDFs this run reads
     out.report = c.run(p);
+    // The program's argv when it is this command (argv[0] as run), else (a library call) the
+    // command as called.
+    std::vector<std::string> argv{kProgram, name};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const std::vector<std::string>& program = commandLine();
+    if (program.size() == argv.size() &&
+        std::equal(argv.begin() + 1, argv.end(), program.begin() + 1))
+      argv = program;
+    out.report.provenance = provenance(kProgram, argv);
     return out;
   }
   throw UsageError("unknown command '" + name + "'\n\n" + toolHelp());
@@ -162,6 +177,17 @@ int walkerAnalysisMain(int argc, char** argv) {
     std::cout << toolHelp();
     return args.empty() ? 2 : 0;
   }
+  if (args[0] == "--version") {
+    // This program's name (walker_analysis, or walker_analysis_fit run by itself).
+    const std::string self = argc > 0 && argv[0] ? argv[0] : kProgram;
+    if (args.size() > 1) {
+      std::cerr << kProgram << ": --version takes no arguments (got '" << args[1] << "')\n";
+      return 2;
+    }
+    std::cout << versionLine(self.substr(self.find_last_of('/') + 1)) << "\n";
+    return 0;
+  }
+  setCommandLine(std::vector<std::string>(argv, argv + argc));
   const std::string name = args[0];
   args.erase(args.begin());
   // Also when the options do not parse: --json anywhere asks for the error as JSON.

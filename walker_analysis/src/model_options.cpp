@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "walker_analysis/provenance.h"
 #include "walker_control/xml_limits.h"
 #include "walker_sim/constants.h"
 #include "walker_sim/package_files.h"
@@ -72,6 +73,7 @@ GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
     const std::string unread =
         walker_control::readTextFile(spec.urdf_path, walker_control::kXmlMaxBytes, &text);
     require(unread.empty(), "--urdf " + spec.urdf_path + ": " + unread);
+    recordUrdfRead(spec.urdf_path, text);
     try {
       m.parameters = loadWalkerFromUrdfString(text);
     } catch (const std::exception& e) {
@@ -85,13 +87,28 @@ GaitModel loadModel(const ModelSpec& spec, bool* robot_like) {
     // search onto another gait where two lie close: ModelRegistry.TheUniformUrdfIsTable1).
     m.parameters = WalkerParameters::paperUniform();
     m.name = "uniform (Table 1)";
-  } else if (spec.model == "robot") {
-    const std::string path = descriptionUrdf("robot", "walker.urdf");
-    m.parameters = loadWalkerFromUrdfFile(path);
-    m.name = "robot (Table 2 after improvement, " + path + ")";
+  } else if (spec.model == "robot" || spec.model == "identified") {
+    const bool robot = spec.model == "robot";
+    const std::string path =
+        descriptionUrdf(spec.model, robot ? "walker.urdf" : "walker_identified.urdf");
+    // Read as loadWalkerFromUrdfFile reads it (through the limits), and hashed for the provenance.
+    std::string text;
+    const std::string unread =
+        walker_control::readTextFile(path, walker_control::kXmlMaxBytes, &text);
+    if (!unread.empty()) throw UrdfError("URDF file '" + path + "': " + unread);
+    try {
+      m.parameters = loadWalkerFromUrdfString(text);
+    } catch (const UrdfError& e) {
+      throw UrdfError("URDF file '" + path + "': " + e.what());
+    }
+    recordUrdfRead(path, text);
+    m.name =
+        (robot ? "robot (Table 2 after improvement, " : "identified (fitted to Section 5.3, ") +
+        path + ")";
     *robot_like = true;
   } else
-    throw std::invalid_argument("--model: expected 'uniform' or 'robot', got '" + spec.model + "'");
+    throw std::invalid_argument("--model: expected 'uniform', 'robot' or 'identified', got '" +
+                                spec.model + "'");
   return m;
 }
 

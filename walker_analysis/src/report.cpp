@@ -246,6 +246,7 @@ std::string renderJson(const Report& report) {
     }
     all.set(t.name, std::move(rows));
   }
+  if (!report.provenance.isNull()) all.set("provenance", report.provenance);
   return toJson(all, 2) + "\n";
 }
 

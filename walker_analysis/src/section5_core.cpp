@@ -11,8 +11,9 @@
 // It searches a grid of starts (paperInitialState: step length, theta1'/theta0, stance leg) and
 // prints, for the starts that walk, the steady gait: period (two steps), step length, speed.
 //
-// --urdf defaults to walker_description's urdf/walker.urdf, found in the source, devel or install
-// space (walker_sim/package_files.h).
+// --urdf defaults to walker_description's urdf/walker.urdf (--model robot; --model identified:
+// urdf/walker_identified.urdf), found in the source, devel or install space
+// (walker_sim/package_files.h). --version prints the version and the git commit of the build.
 //
 // Every parameter of the model registry (walker_sim/model_registry.h, docs/model.md) is an option
 // --NAME VALUE with the registry's range, as in walker_analysis (--heel-factor is an alias of
@@ -25,7 +26,8 @@
 // (~1 h) even if every one walks on; a larger N, or one that is not an integer >= 1, is refused
 // in one line with exit status 2.
 //
-//   walker_section5_core [--urdf FILE] [--k 7] [--slope-deg 0.8] [--heel-factor 0.94]
+//   walker_section5_core [--model robot|identified | --urdf FILE] [--k 7] [--slope-deg 0.8]
+//   [--heel-factor 0.94]
 //                        [--rotor-inertia 0] [--gear-ratio 10] [--hip-friction-rate-scale 0.01]
 //                        [--knee-free-above 0.02] [--knee-locked-below 0.005]
 //                        [--controller hardware|ideal] [--steps 60] [--verbose]
@@ -39,6 +41,7 @@
 #include <vector>
 
 #include "walker_analysis/cli.h"
+#include "walker_analysis/provenance.h"
 #include "walker_analysis/section5.h"
 #include "walker_control/self_excitation_law.h"
 #include "walker_sim/closed_loop.h"
@@ -64,17 +67,17 @@ constexpr double kMaxFixedSteps = 1e10;
 constexpr double kStepTime_s = walker_sim::analysis::kSection5StepTime_s;
 constexpr double kIntegrationStep_s = walker_sim::analysis::kSection5IntegrationStep_s;
 
-// walker_description's urdf/walker.urdf; false (with a message naming where it looked) if absent.
-bool findRobotUrdf(std::string* urdf) {
+// walker_description's urdf/<file>; false (with a message naming where it looked) if absent.
+bool findRobotUrdf(const std::string& file, std::string* urdf) {
   std::vector<std::string> searched;
-  *urdf = walker_sim::findPackageFile("walker_description", "urdf/walker.urdf", &searched);
+  *urdf = walker_sim::findPackageFile("walker_description", "urdf/" + file, &searched);
   if (!urdf->empty()) return true;
   std::string dirs;
   for (const std::string& dir : searched) dirs += "\n  " + dir;
   std::fprintf(stderr,
-               "walker_section5_core: walker_description's urdf/walker.urdf not found (pass --urdf "
+               "walker_section5_core: walker_description's urdf/%s not found (pass --urdf "
                "FILE or source the workspace's setup.bash); searched:%s\n",
-               dirs.empty() ? " nothing" : dirs.c_str());
+               file.c_str(), dirs.empty() ? " nothing" : dirs.c_str());
   return false;
 }
 
@@ -88,7 +91,8 @@ std::vector<walker_sim::ParameterSetting> section5Defaults() {
 }
 
 struct Options {
-  std::string urdf;  // empty: walker_description's walker.urdf
+  std::string urdf;                       // empty: walker_description's urdf_file
+  std::string urdf_file = "walker.urdf";  // --model robot; identified: walker_identified.urdf
   // Every parameter of the model registry (walker_sim/model_registry.h), as walker_analysis's
   // --NAME VALUE, on top of the URDF's.
   std::vector<walker_sim::ParameterSetting> model = section5Defaults();
@@ -154,7 +158,16 @@ bool parseOptions(int argc, char** argv, Options* o) {
       if (!parseNumber(a, next(), 0.0, 0.5, field)) return false;
     } else if (a == "--urdf")
       o->urdf = next();
-    else if (a == "--controller") {
+    else if (a == "--model") {
+      const std::string m = next();
+      if (m != "robot" && m != "identified") {
+        std::fprintf(stderr,
+                     "walker_section5_core: --model: expected robot or identified, got '%s'\n",
+                     m.c_str());
+        return false;
+      }
+      o->urdf_file = m == "robot" ? "walker.urdf" : "walker_identified.urdf";
+    } else if (a == "--controller") {
       const std::string c = next();
       if (c != "hardware" && c != "ideal") {
         std::fprintf(stderr,
@@ -169,11 +182,12 @@ bool parseOptions(int argc, char** argv, Options* o) {
       o->verbose = true;
     else {
       std::printf(
-          "usage: %s [--urdf FILE] [--k K] [--slope-deg DEG] [--heel-factor F] "
+          "usage: %s [--model robot|identified | --urdf FILE] [--k K] [--slope-deg DEG] "
+          "[--heel-factor F] "
           "[--rotor-inertia KGM2] [--gear-ratio N] [--hip-friction-rate-scale RADPS] "
           "[--NAME VALUE: any parameter of the model registry, docs/model.md] "
           "[--knee-free-above RAD] [--knee-locked-below RAD] "
-          "[--controller hardware|ideal] [--steps N] [--verbose]\n",
+          "[--controller hardware|ideal] [--steps N] [--verbose] [--version]\n",
           argv[0]);
       return false;
     }
@@ -205,9 +219,13 @@ bool walkerFor(const Options& o, walker_sim::WalkerParameters* p, double* k) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 2 && std::strcmp(argv[1], "--version") == 0) {
+    std::printf("%s\n", walker_sim::analysis::versionLine("walker_section5_core").c_str());
+    return 0;
+  }
   Options options;
   if (!parseOptions(argc, argv, &options)) return 2;
-  if (options.urdf.empty() && !findRobotUrdf(&options.urdf)) return 1;
+  if (options.urdf.empty() && !findRobotUrdf(options.urdf_file, &options.urdf)) return 1;
   const std::string& urdf = options.urdf;
   const bool hardware = options.hardware, verbose = options.verbose;
   const int max_steps = options.max_steps;

@@ -90,8 +90,10 @@ TEST(Commands, ModelPrintsTheModelBlockAlone) {
       "--model", "robot", "--hip-damping", "0.05", "--outer-knee-offset-deg", "1.5", "--k", "4"};
   const Value v = runJson("model", options);
   ASSERT_TRUE(v.isObject());
-  ASSERT_EQ(v.asObject().size(), 1u) << toJson(v, 2);
+  // The model block and the provenance every JSON output carries (test_provenance.cpp).
+  ASSERT_EQ(v.asObject().size(), 2u) << toJson(v, 2);
   EXPECT_EQ(v.asObject()[0].first, "model");
+  EXPECT_EQ(v.asObject()[1].first, "provenance");
   EXPECT_EQ(toJson(v["model"], 2), toJson(runJson("limit-cycle", options)["model"], 2));
   EXPECT_DOUBLE_EQ(v["model"]["k"].asNumber(), 4.0);
   EXPECT_DOUBLE_EQ(v["model"]["outer_knee_offset_deg"].asNumber(), 1.5);
@@ -122,7 +124,7 @@ TEST(Commands, LimitCycleJsonHasTheIssueKeys) {
   for (const char* key : {"period_s", "step_length_m", "velocity_mps", "power_paper_w",
                           "power_mechanical_w", "efficiency_paper", "min_clearance_m"})
     expectNumber(v, key);
-  const Value& m = v["floquet_multipliers"];
+  const Value& m = v["floquet_multipliers_abs"];
   ASSERT_EQ(m.size(), 4u);
   for (size_t i = 1; i < m.size(); ++i) EXPECT_GE(m[i - 1].asNumber(), m[i].asNumber());
   ASSERT_EQ(v["fixed_point"]["theta"].size(), 3u);
@@ -249,7 +251,8 @@ TEST(Commands, EveryCommandHasHelp) {
   for (const CommandInfo& c : commands()) {
     const CommandOutput out = runCommand(c.name, {"--help"});
     EXPECT_TRUE(out.help) << c.name;
-    EXPECT_NE(out.help_text.find("--model"), std::string::npos) << c.name;
+    if (c.name != "merge")  // merge reads outputs: no model
+      EXPECT_NE(out.help_text.find("--model"), std::string::npos) << c.name;
     EXPECT_NE(out.help_text.find("--json"), std::string::npos) << c.name;
   }
 }

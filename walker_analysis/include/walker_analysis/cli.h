@@ -37,6 +37,9 @@ class OptionParser {
            const std::string& default_text = "");
   void flag(const std::string& name, const std::string& help);
   void section(const std::string& title);  // a heading in --help
+  // Arguments that are not options are this command's (merge's files), else refused.
+  void positionals(const std::string& metavar, const std::string& help);
+  const std::vector<std::string>& positionalArgs() const { return positional_values_; }
 
   // Throws UsageError for unknown options, missing values and positional arguments.
   void parse(const std::vector<std::string>& args);
@@ -72,6 +75,8 @@ class OptionParser {
   std::vector<Spec> specs_;
   std::vector<std::pair<std::string, std::string>> values_;
   bool help_ = false;
+  std::string positional_metavar_, positional_help_;
+  std::vector<std::string> positional_values_;
 };
 
 }  // namespace analysis

@@ -16,8 +16,8 @@
 namespace walker_sim {
 namespace analysis {
 struct ModelSpec {
-  std::string model =
-      "uniform";          // "uniform" (walker_uniform.urdf, Table 1) or "robot" (walker.urdf)
+  // "uniform" (Table 1), "robot" (walker.urdf) or "identified" (walker_identified.urdf)
+  std::string model = "uniform";
   std::string urdf_path;  // when set, the model comes from this URDF instead
   // The registry's parameters given (model_registry.h), applied in registry order after the link
   // changes below; k unset: the model's (uniform: 6, true theta3; robot: 3, the eq.-10 estimate).

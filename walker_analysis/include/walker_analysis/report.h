@@ -96,6 +96,9 @@ struct Report {
   Value summary = Value::object();
   std::vector<Table> tables;
   std::string csv_table;  // the table --csv prints; empty: the summary as one row
+  // Where the result came from (provenance.h; runCommand sets it): the JSON's last key
+  // "provenance", in neither the table nor the CSV.
+  Value provenance;
 
   Table& table(const std::string& name);  // throws if absent
 };

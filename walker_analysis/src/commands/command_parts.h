@@ -81,7 +81,14 @@ ModelSpec continuationStart(const OptionParser& p);
 // Shared report values (report_values.cpp).
 Value modelSummary(const GaitModel& m);
 Value complexArray(const std::vector<std::complex<double>>& ms);
+// The multipliers' moduli (the JSON's "..._abs"), and their signed real values: a real
+// multiplier's value, NaN (JSON null) for each of a complex pair (its value in "..._complex").
 Value magnitudes(const std::vector<std::complex<double>>& ms);
+double signedMultiplier(const std::complex<double>& m);
+Value signedMultipliers(const std::vector<std::complex<double>>& ms);
+// "<key>" signed, "<key>_abs" moduli, "<key>_complex" [re, im] pairs, in that order.
+void setMultipliers(Value* summary, const std::string& key,
+                    const std::vector<std::complex<double>>& ms);
 Value vector3(const Vector3& v);
 double nanIfInfinite(double x);
 void cycleSummary(const LimitCycle& c, Value* s);  // the keys the issue names, and more
@@ -118,6 +125,8 @@ void timestepOptions(OptionParser& p);
 Report timestep(const OptionParser& p);
 void simulateOptions(OptionParser& p);
 Report simulate(const OptionParser& p);
+void mergeOptions(OptionParser& p);
+Report merge(const OptionParser& p);
 void fitOptions(OptionParser& p);
 Report fit(const OptionParser& p);
 

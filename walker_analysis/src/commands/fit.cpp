@@ -231,7 +231,7 @@ void resultSummary(const FitOptions& o, const FitResult& f, Value* s) {
   s->set("cost", f.cost);
   s->set("stable", f.cycle.has_multipliers && f.cycle.stable);
   s->set("stability", f.cycle.has_multipliers ? stabilityName(f.cycle.stability) : "unknown");
-  s->set("floquet_multipliers", magnitudes(f.cycle.multipliers));
+  setMultipliers(s, "floquet_multipliers", f.cycle.multipliers);
   Value best = Value::object();
   for (size_t j = 0; j < o.free.size(); ++j) best.set(o.free[j].name, f.values[j]);
   s->set("best", best);

@@ -64,8 +64,7 @@ void variationalMultipliers(GaitSystem& system, const LimitCycle& c, const std::
     return;
   }
   const auto mv = multipliersOf(v.jacobian);
-  summary->set("floquet_multipliers_variational", magnitudes(mv));
-  summary->set("floquet_multipliers_variational_complex", complexArray(mv));
+  setMultipliers(summary, "floquet_multipliers_variational", mv);
   if (method == "both" && c.has_multipliers) {
     summary->set("jacobian_max_difference", (v.jacobian - c.jacobian).cwiseAbs().maxCoeff());
     double d = 0.0;
@@ -74,8 +73,7 @@ void variationalMultipliers(GaitSystem& system, const LimitCycle& c, const std::
     summary->set("multiplier_max_difference", d);
   }
   if (method == "variational") {
-    summary->set("floquet_multipliers", magnitudes(mv));
-    summary->set("floquet_multipliers_complex", complexArray(mv));
+    setMultipliers(summary, "floquet_multipliers", mv);
     bool stable = false;
     const Stability st = classify(mv, &stable);
     summary->set("stable", stable);

@@ -87,7 +87,9 @@ std::string metavar(const std::string& unit) {
 
 void addModelOptions(OptionParser& p) {
   p.section("model");
-  p.add("model", "uniform|robot", "Table 1's uniform walker or the robot (walker.urdf, Table 2)",
+  p.add("model", "uniform|robot|identified",
+        "Table 1's uniform walker, the robot (walker.urdf, Table 2) or the robot's identified set "
+        "(walker_identified.urdf, fitted to Section 5.3)",
         "uniform");
   p.add("urdf", "PATH", "load the walker from this URDF instead of --model");
   p.add("theta3", "true|estimate", "theta3 fed back: the true shank angle or eq. (10)",
@@ -108,7 +110,7 @@ void addModelOptions(OptionParser& p) {
 
 ModelSpec modelSpec(const OptionParser& p) {
   ModelSpec s;
-  s.model = p.choice("model", "uniform", {"uniform", "robot"});
+  s.model = p.choice("model", "uniform", {"uniform", "robot", "identified"});
   s.urdf_path = p.text("urdf");
   for (const ModelParameter& r : modelParameters()) {
     std::vector<std::string> names = {r.name};

@@ -66,6 +66,24 @@ Value magnitudes(const std::vector<std::complex<double>>& ms) {
   return a;
 }
 
+double signedMultiplier(const std::complex<double>& m) {
+  // Eigen's eigenvalues of a real matrix: a real one has an imaginary part of exactly 0.
+  return m.imag() == 0.0 ? m.real() : kNotANumber;
+}
+
+Value signedMultipliers(const std::vector<std::complex<double>>& ms) {
+  Value a = Value::array();
+  for (const auto& m : ms) a.push(signedMultiplier(m));
+  return a;
+}
+
+void setMultipliers(Value* summary, const std::string& key,
+                    const std::vector<std::complex<double>>& ms) {
+  summary->set(key, signedMultipliers(ms));
+  summary->set(key + "_abs", magnitudes(ms));
+  summary->set(key + "_complex", complexArray(ms));
+}
+
 Value vector3(const Vector3& v) {
   return Value(Value::Array{Value(v[0]), Value(v[1]), Value(v[2])});
 }
@@ -84,8 +102,7 @@ void cycleSummary(const LimitCycle& c, Value* s) {
   s->set("power_mechanical_w", c.found ? c.power_mechanical_w : kNotANumber);
   s->set("efficiency_paper", c.found ? c.efficiency_paper : kNotANumber);
   s->set("min_clearance_m", c.found ? c.min_clearance_m : kNotANumber);
-  s->set("floquet_multipliers", magnitudes(c.multipliers));
-  s->set("floquet_multipliers_complex", complexArray(c.multipliers));
+  setMultipliers(s, "floquet_multipliers", c.multipliers);
   Value fp = Value::object();
   fp.set("theta", c.found ? vector3(c.start.theta_rad) : Value());
   fp.set("omega", c.found ? vector3(c.start.omega_radps) : Value());

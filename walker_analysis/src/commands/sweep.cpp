@@ -65,6 +65,10 @@ std::vector<std::string> sweepColumns(SweepParameter parameter) {
                         "multiplier_2",
                         "multiplier_3",
                         "multiplier_4",
+                        "multiplier_1_abs",
+                        "multiplier_2_abs",
+                        "multiplier_3_abs",
+                        "multiplier_4_abs",
                         "dominant_real",
                         "dominant_imag",
                         "period_s",
@@ -96,8 +100,12 @@ std::vector<Value> sweepRow(const SweepPoint& pt, bool gain) {
                            leg.shank.mass_kg, pt.range.low, pt.range.high, pt.range.optimum,
                            pt.range.lower.how, pt.range.upper.how, pt.k});
   }
+  // Signed (NaN for each of a complex pair) and moduli; NaN without multipliers.
   auto mult = [&](size_t i) {
-    return i < c.multipliers.size() ? Value(std::abs(c.multipliers[i])) : Value();
+    return i < c.multipliers.size() ? signedMultiplier(c.multipliers[i]) : kNotANumber;
+  };
+  auto modulus = [&](size_t i) {
+    return i < c.multipliers.size() ? std::abs(c.multipliers[i]) : kNotANumber;
   };
   const std::complex<double> dom = c.multipliers.empty()
                                        ? std::complex<double>(kNotANumber, kNotANumber)
@@ -110,6 +118,10 @@ std::vector<Value> sweepRow(const SweepPoint& pt, bool gain) {
                          mult(1),
                          mult(2),
                          mult(3),
+                         modulus(0),
+                         modulus(1),
+                         modulus(2),
+                         modulus(3),
                          dom.real(),
                          dom.imag(),
                          c.found ? c.period_s : kNotANumber,
