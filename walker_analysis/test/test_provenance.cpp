@@ -264,6 +264,21 @@ TEST(Executable, VersionIsOneLine) {
   EXPECT_EQ(argv[0].asString(), WALKER_ANALYSIS_EXE);
   EXPECT_EQ(argv[1].asString(), "model");
 }
+
+#ifdef WALKER_REPO_DIR
+// The scripts' --version: walker_analysis's version and commit under their own name, one line.
+TEST(Executable, TheScriptsPrintTheirVersion) {
+  for (const std::string script : {"walker_plots", "walker_bag_report"}) {
+    int status = -1;
+    const std::string out = run("WALKER_ANALYSIS=" WALKER_ANALYSIS_EXE
+                                " /usr/bin/python3 " WALKER_REPO_DIR "/walker_analysis/scripts/" +
+                                    script + " --version",
+                                &status);
+    EXPECT_EQ(status, 0) << script;
+    EXPECT_EQ(out, versionLine(script) + "\n");
+  }
+}
+#endif
 #endif
 
 // A basin's cells are independent runs: its shards merged are the unsharded basin bit for bit
