@@ -155,7 +155,8 @@ CommandOutput runCommand(const std::string& name, const std::vector<std::string>
 
 namespace {
 // The one-line message on stderr; with --json also one JSON object on stdout, so that a caller
-// that parses stdout always gets an object: {"error": ..., "exit_code": ..., "command": ...}.
+// that parses stdout always gets an object: {"error": ..., "exit_code": ..., "command": ...,
+// "provenance": ...}.
 int failure(const std::string& name, const std::string& message, int exit_code, bool json) {
   std::cerr << kProgram << " " << name << ": " << (exit_code == 1 ? "error: " : "") << message
             << "\n";
@@ -164,6 +165,7 @@ int failure(const std::string& name, const std::string& message, int exit_code, 
     v.set("error", message);
     v.set("exit_code", exit_code);
     v.set("command", name);
+    v.set("provenance", provenance(kProgram, commandLine()));  // the URDFs read before it failed
     std::cout << toJson(v, 2) << "\n";
     std::cout.flush();
   }

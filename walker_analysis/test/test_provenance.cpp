@@ -263,6 +263,12 @@ TEST(Executable, VersionIsOneLine) {
   const Value argv = parseJson(json)["provenance"]["command_line"];
   EXPECT_EQ(argv[0].asString(), WALKER_ANALYSIS_EXE);
   EXPECT_EQ(argv[1].asString(), "model");
+  // The error object too.
+  const Value error = parseJson(
+      run(std::string(WALKER_ANALYSIS_EXE) + " model --k nine --json 2>/dev/null", &status));
+  EXPECT_EQ(status, 2);
+  EXPECT_EQ(error["provenance"]["command_line"][3].asString(), "nine");
+  EXPECT_EQ(error["provenance"]["version"].asString(), packageVersion());
 }
 
 #ifdef WALKER_REPO_DIR
