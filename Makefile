@@ -1,7 +1,7 @@
 # The walker suite's entry points (see README.md):
 #   make demo          install the Debian packages, build, run the main job
 #   make test          install the Debian packages, build, run every check and test
-#   make bench         build and run every benchmark executable (*_bench*)
+#   make bench         build and run every benchmark executable (*_bench*), and the long documented commands
 #   make install       build, then install into PREFIX (default build/install)
 #   make format        clang-format every C++ file;  make format-check  only check
 # Each step is skipped when its inputs did not change, so re-running is fast.
@@ -74,7 +74,9 @@ bench: build
 	for exe in $$(find $(BUILD_DIR)/devel/lib/*/ -maxdepth 1 -type f -name '*_bench*' -perm -u+x 2>/dev/null | sort); do \
 	  found=1; echo "== $$exe"; "$$exe"; \
 	done; \
-	if [ $$found -eq 0 ]; then echo "bench: no benchmark executables (*_bench*) in $(BUILD_DIR)/devel/lib/*/"; fi
+	if [ $$found -eq 0 ]; then echo "bench: no benchmark executables (*_bench*) in $(BUILD_DIR)/devel/lib/*/"; fi; \
+	echo "== the documented commands marked long (docs/doc-commands.yaml)"; \
+	ROS_HOME=$$(mktemp -d) ROS_LOG_DIR=$$(mktemp -d) ROS_IP=127.0.0.1 $(SYSTEM_PYTHON) tools/check-doc-commands.py --long-only
 
 # The install space, as `catkin_make install` makes it: setup.bash, bin/lib/share/include, no
 # path into the source tree or build/. The prefix is a cmake setting (catkin writes it into

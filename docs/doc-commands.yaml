@@ -35,13 +35,17 @@
 - match: '^(rosrun walker_analysis )?walker_section5_core --k 3$'
   check: run
   timeout: 120
-  expect: 'k = 3'
+  expect: '3 of 672 starts walk 60 steps(.|\n)*period 1\.744 s, step 0\.253 m'
 - match: '^(rosrun walker_analysis )?walker_section5_core --k 7 --slope-deg 0 --heel-factor 1\.0$'
   check: run
   timeout: 120
 - match: '^(rosrun walker_analysis )?walker_section5_core --model identified'
   check: run
   timeout: 120
+- match: '^(rosrun walker_analysis )?walker_analysis section5 --k 3$'
+  check: run
+  timeout: 120
+  expect: 'walking \(3 rows\)'
 - match: '^(rosrun walker_analysis )?walker_analysis k-range --model identified'
   check: run
   timeout: 120

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Every documented command runs as written.
 
-  tools/check-doc-commands.py [--list] [--long] [--only REGEX] [--docs-root DIR]
+  tools/check-doc-commands.py [--list] [--long | --long-only] [--only REGEX] [--docs-root DIR]
 
 Reads every shell block (```bash, ```sh, ```console, ```shell) of README.md, docs/*.md and each
 package's README.md, joins a line continued with a backslash, and checks each command the way
@@ -14,7 +14,8 @@ command decides. Kinds:
                 walker_bound): every NAME:= is an argument the file declares (roslaunch
                 --ros-args), and `roslaunch --nodes PKG FILE ARGS` resolves the file with them
                 (no master is started);
-  long          like run, but only with --long (`make bench` runs them): minutes of work;
+  long          like run, but only with --long or --long-only (`make bench` runs them):
+                minutes of work;
   skip          not run, with the reason (`why`: needs the robot, a running walker, a display,
                 root, or it is the set-up this check runs inside).
 A documented command no entry matches fails the check: a new command in the docs needs a line in
@@ -160,6 +161,7 @@ def main():
     ap.add_argument('--docs-root', default=os.path.dirname(here), help='the repository (default: this one)')
     ap.add_argument('--list', action='store_true', help='print each command and its entry, run nothing')
     ap.add_argument('--long', action='store_true', help='run the long commands too')
+    ap.add_argument('--long-only', action='store_true', help='run the long commands alone (make bench)')
     ap.add_argument('--only', help='check only the commands this regex finds')
     args = ap.parse_args()
 
@@ -186,6 +188,8 @@ def main():
         if args.only and not re.search(args.only, command):
             continue
         kind = entry['check']
+        if args.long_only and kind != 'long':
+            continue
         if args.list:
             print('%-6s %s: %s' % (kind, where, command))
             continue
@@ -193,7 +197,7 @@ def main():
             counts['skip'] += 1
             print('skip %s: `%s` (%s)' % (where, command, entry['why']))
             continue
-        if kind == 'long' and not args.long:
+        if kind == 'long' and not (args.long or args.long_only):
             counts['long'] += 1
             print('long %s: `%s` (not run: --long, make bench)' % (where, command))
             continue
@@ -232,7 +236,8 @@ def main():
                 problems += 1
     if not args.list:
         print('%d run, %d launch files resolved, %d long (%s), %d skipped; %d problems' % (
-            counts['run'], counts['launch'], counts['long'], 'run' if args.long else 'not run', counts['skip'],
+            counts['run'], counts['launch'], counts['long'], 'run' if args.long or args.long_only else 'not run',
+            counts['skip'],
             problems))
     return 1 if problems else 0
 

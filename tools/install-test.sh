@@ -13,7 +13,9 @@
 #      10 s of simulated time, with >= 10 steps, no fall and >= 9000 joint states;
 #   4. roslaunch walker_launch hardware.launch emulated:=true model:=uniform (the README's "no
 #      robot: walks"): /joint_states from walker_driver alone and 8 heel strikes of the emulated
-#      robot (its ground truth) without a failure, within 90 s; then Ctrl-C (SIGINT).
+#      robot (its ground truth) without a failure, within 90 s; then Ctrl-C (SIGINT);
+#   5. every command of the docs' shell blocks, as docs/doc-commands.yaml says
+#      (tools/check-doc-commands.py: the same check as make test's doc_commands, in the install space).
 # Each roslaunch starts a master of its own on a free loopback port; when it has ended, no process
 # started in the install space may be left running (else they are killed and the test fails).
 #
@@ -27,7 +29,7 @@ while [[ $# -gt 0 ]]; do
   case $1 in
     --prefix) prefix=$(cd "$2" && pwd) || exit 1; shift 2 ;;
     --keep) keep=1; shift ;;
-    *) sed -n '2,20p' "$0" | sed 's/^# \?//' >&2; exit 2 ;;
+    *) sed -n '2,22p' "$0" | sed 's/^# \?//' >&2; exit 2 ;;
   esac
 done
 
@@ -238,6 +240,17 @@ else
 fi
 kill -INT "$launch_pid" 2>/dev/null
 end_launch "hardware.launch" 30
+
+echo "== 5. the documented commands"
+# As the devel space's doc_commands check, with the install space alone (the script and the docs
+# it reads are the tree's; the commands run in the install space's environment).
+if msg=$(in_install_space 0 "/usr/bin/python3 '$root/tools/check-doc-commands.py' --docs-root '$root'" 2>&1); then
+  pass "the documented commands: $(tail -n 1 <<<"$msg")"
+else
+  grep -A15 '^FAIL' <<<"$msg" | head -n 60
+  fail "the documented commands: $(tail -n 1 <<<"$msg")"
+fi
+if left=$(stop_leftovers); then :; else fail "the documented commands left processes running (killed):"$'\n'"$left"; fi
 
 echo "install test: $((SECONDS - start_s)) s"
 [[ $failed -eq 0 ]]

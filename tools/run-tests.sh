@@ -11,7 +11,8 @@
 #                   simulator and no Ceres, the simulation nodelet no Ceres (ldd);
 #                   tools/check-ros-free-links.py),
 #                   install_test (make install into a temporary prefix, then the install space
-#                   alone: tools/install-test.sh)
+#                   alone: tools/install-test.sh), doc_commands (every command of the docs' shell
+#                   blocks as docs/doc-commands.yaml says: tools/check-doc-commands.py)
 #   <package>/      the packages' catkin tests (gtest, rosunit, roslaunch-check, rostest)
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -95,6 +96,17 @@ echo "== ros_free_links"
 if [[ ${#skip_packages[@]} -eq 0 ]]; then
   "${junit[@]}" "$checks/ros_free_links.xml" walker_checks ros_free_links -- \
     /usr/bin/python3 tools/check-ros-free-links.py "$build_dir"
+else
+  echo "skipped: SKIP_PACKAGES is set"
+fi
+
+echo "== doc_commands"
+# Every command of the docs' shell blocks, from the devel space, as docs/doc-commands.yaml says
+# (run with its exit status and figure, a launch file's arguments resolved, long or skipped).
+if [[ ${#skip_packages[@]} -eq 0 ]]; then
+  (set +u && source "$build_dir/devel/setup.bash" && cd "$(mktemp -d)" &&
+    "${junit[@]}" "$checks/doc_commands.xml" walker_checks doc_commands -- \
+      /usr/bin/python3 "$root/tools/check-doc-commands.py" --docs-root "$root")
 else
   echo "skipped: SKIP_PACKAGES is set"
 fi
