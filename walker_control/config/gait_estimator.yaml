@@ -11,6 +11,7 @@ max_stamp_ahead: 10.0        # s: a joint state stamped further ahead is rejecte
 joint_angle_margin: 0.1      # rad beyond the URDF's joint ranges: rejected (counted)
 joint_velocity_factor: 1.5   # x the URDF's velocity limits: rejected (counted)
 state_source: walker_driver  # the only publishers of joint_states connected; "": every one
+command_source: walker_control  # the only publishers of walker/hip_torque connected; "": every one
 odom_frame: odom            # the leg odometry's frame: parent of base_link on /tf
 publish_tf: true            # odom -> base_link on /tf
 robot_description_param: robot_description  # the URDF

@@ -3,7 +3,8 @@
 //
 // Subscribes  joint_states            sensor_msgs/JointState, from ~state_source only
 //                                     (walker_ros_utils/guarded_subscriber.h)
-//             walker/hip_torque       walker_msgs/HipTorque (the controller's command)
+//             walker/hip_torque       walker_msgs/HipTorque (the controller's command), from
+//                                     ~command_source only
 // Publishes   walker/gait_event       walker_msgs/GaitEvent: KNEE_STRIKE, HEEL_STRIKE (stamped
 //                                     with the located impact, published a fit window later)
 //             walker/estimated_state  walker_msgs/WalkerState, one per joint-state stamp (when
@@ -74,6 +75,17 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
            if (!state_sources_.empty() && ros::this_node::getName() != getName())
              state_sources_.push_back(ros::this_node::getName());
          }},
+        {"command_source",
+         [&] {
+           try {
+             command_sources_ = walker_ros_utils::resolveNodeNames(nh, read.command_source);
+           } catch (const ros::InvalidNameException& e) {
+             p.fail("command_source", "'" + read.command_source +
+                                          "' names something that is not a node name: " + e.what());
+           }
+           if (!command_sources_.empty() && ros::this_node::getName() != getName())
+             command_sources_.push_back(ros::this_node::getName());
+         }},
     };
     walker_ros_utils::readTable(p, gaitEstimatorParams(), &read, checks);
     const std::string description = nh.resolveName(
@@ -118,8 +130,13 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     guarded.topic = "joint_states";
     joint_state_sub_ = walker_ros_utils::GuardedSubscriber<sensor_msgs::JointState>(
         nh, guarded, [this](const auto& e) { return jointStateCallback(e); });
-    torque_sub_ = nh.subscribe("walker/hip_torque", 100, &GaitEstimatorNodelet::torqueCallback,
-                               this, ros::TransportHints().tcpNoDelay());
+    walker_ros_utils::GuardedSubscriptionOptions guarded_torque;
+    guarded_torque.sources = command_sources_;
+    guarded_torque.queue = &state_queue_;
+    guarded_torque.queue_size = 100;
+    guarded_torque.topic = "walker/hip_torque";
+    torque_sub_ = walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque>(
+        nh, guarded_torque, [this](const auto& e) { return torqueCallback(e); });
 
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     updater_->setHardwareID("walker_gait_estimator");
@@ -174,11 +191,13 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  void torqueCallback(const walker_msgs::HipTorque::ConstPtr& msg) {
+  bool torqueCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event) {
     std::string why;
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!logic_->onHipTorque(*msg, &why))
-      NODELET_WARN_THROTTLE(1.0, "walker_gait_estimator: rejected a HipTorque: %s", why.c_str());
+    if (logic_->onHipTorque(*event.getConstMessage(), &why)) return true;
+    NODELET_WARN_THROTTLE(1.0, "walker_gait_estimator: rejected a HipTorque from %s: %s",
+                          event.getPublisherName().c_str(), why.c_str());
+    return false;
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
@@ -222,8 +241,9 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
   std::uint64_t last_rejected_ = 0;
   walker_ros_utils::InlineCallbackQueue state_queue_;
   std::vector<std::string> state_sources_;
+  std::vector<std::string> command_sources_;
   walker_ros_utils::GuardedSubscriber<sensor_msgs::JointState> joint_state_sub_;
-  ros::Subscriber torque_sub_;
+  walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque> torque_sub_;
   ros::Publisher event_pub_, state_pub_;
   ros::SteadyTimer diagnostics_timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;

@@ -51,9 +51,14 @@ const walker_ros_utils::ParamTable& gaitEstimatorParams() {
           .to<O>([](auto& o) -> auto& { return o.margins.velocity_factor; }),
       textParam("state_source", "walker_driver",
                 "node names (space/comma-separated, resolved in the node's namespace) whose "
-                "joint_states are read, no other publisher is connected (walker/hip_torque: any); "
-                "'': every publisher (unsafe)")
+                "joint_states are read, no other publisher is connected; '': every publisher "
+                "(unsafe)")
           .to(&O::state_source),
+      textParam("command_source", "walker_control",
+                "node names (space/comma-separated, resolved in the node's namespace) whose "
+                "walker/hip_torque is read (the estimated state's torque), no other publisher is "
+                "connected; '': every publisher (unsafe)")
+          .to(&O::command_source),
       textParam("odom_frame", "odom",
                 "the leg odometry's frame: the estimated state's hip_position_m, the parent of "
                 "base_link on /tf")

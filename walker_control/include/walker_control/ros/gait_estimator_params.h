@@ -15,6 +15,7 @@ namespace walker_control {
 struct GaitEstimatorNodeOptions {
   GaitEstimatorLogicOptions logic;  // detection, history, max_stamp_ahead
   std::string state_source;         // node names as given; the nodelet resolves them
+  std::string command_source;       // the same, of walker/hip_torque
   PlausibilityMargins margins;      // with the URDF's limits: logic.plausibility
   std::string robot_description_param;
   bool publish_tf = true;
