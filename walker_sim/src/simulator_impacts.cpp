@@ -60,6 +60,7 @@ void Simulator::reset(const HybridState& state) {
       !std::isfinite(state.time_s))
     throw std::invalid_argument("reset: state has non-finite entries");
   state_ = state;
+  trig_cache_.clear();
   input_energy_paper_j_ = 0.0;
   work_mechanical_j_ = 0.0;
   stopped_ = false;

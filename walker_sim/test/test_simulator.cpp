@@ -68,6 +68,33 @@ TEST(Simulator, AdvanceToIsResumable) {
   EXPECT_NEAR((whole.state().theta_rad - pieces.state().theta_rad).norm(), 0.0, 1e-9);
 }
 
+// A run depends on its start alone: the same start in a simulator that ran before (a basin
+// worker's, a sweep's) gives the same run, bit for bit, as in a new one. (The sine and
+// cosine cache's reference used to survive a reset: a basin cell could flip between runs with
+// --threads 2.)
+TEST(Simulator, ARunDependsOnItsStartAloneNotOnTheRunBefore) {
+  const WalkerModel model(uniformParameters());
+  SelfExcitationTorque law(model, lawConfig(6.0));
+  Simulator fresh(model), reused(model);
+  fresh.setTorqueSource(&law);
+  reused.setTorqueSource(&law);
+  const HybridState start = paperInitialState(model, 0.22);
+  // First a run from a start a few mrad away: the cache's reference (that start's angles) would
+  // be near this start, so its series, not sincos, would give this start's sines.
+  reused.reset(paperInitialState(model, 0.23));
+  reused.advanceTo(0.01);
+  fresh.reset(start);
+  reused.reset(start);
+  fresh.advanceTo(2.5);
+  reused.advanceTo(2.5);
+  EXPECT_EQ(fresh.state().step_index, reused.state().step_index);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(fresh.state().theta_rad[i], reused.state().theta_rad[i]) << i;
+    EXPECT_EQ(fresh.state().omega_radps[i], reused.state().omega_radps[i]) << i;
+  }
+  EXPECT_EQ(fresh.state().time_s, reused.state().time_s);
+}
+
 TEST(Simulator, RejectsBadResetsAndOptions) {
   const WalkerModel model(uniformParameters());
   Simulator sim(model);

@@ -43,6 +43,9 @@ class SinCosCache {
  public:
   static constexpr double kMaxIncrement_rad = 0.05;
   void evaluate(const Vector3& theta, double s[3], double c[3]);
+  // Forget the reference: the next evaluation calls sincos (Simulator::reset, so that a run
+  // depends on its start alone, not on the runs before it in the same simulator).
+  void clear() { valid_ = false; }
 
  private:
   Vector3 reference_ = Vector3::Zero();
