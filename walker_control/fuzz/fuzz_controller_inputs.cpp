@@ -9,9 +9,9 @@
 //                                       accepted ones give a finite law torque
 // Properties checked (abort on violation): no exception escapes, nothing non-finite comes out of
 // anything the checks accepted. (The simulator's requests: walker_sim's fuzz_sim_commands.)
-#include <ros/serialization.h>
 #include <sensor_msgs/JointState.h>
 #include <walker_control/ros/controller_logic.h>
+#include <walker_fuzz_support.h>
 
 #include <cmath>
 #include <cstdint>
@@ -22,24 +22,9 @@
 #include <vector>
 
 namespace {
-template <typename M>
-bool deserialize(const std::uint8_t* data, std::size_t size, M* msg) {
-  try {
-    ros::serialization::IStream stream(const_cast<std::uint8_t*>(data),
-                                       static_cast<std::uint32_t>(size));
-    ros::serialization::deserialize(stream, *msg);
-    return true;
-  } catch (const ros::serialization::StreamOverrunException&) {
-    return false;
-  }
-}
-
-void require(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fuzz_controller_inputs: property violated: %s\n", what);
-    std::abort();
-  }
-}
+using walker_fuzz::deserialize;
+using walker_fuzz::require;
+using walker_fuzz::writeSeed;
 
 // roscpp resizes a vector to its length prefix before it checks the bytes are there (a
 // JointState claiming 2^29 positions allocates 4 GB in any subscriber: roscpp's own limit, noted
@@ -100,19 +85,6 @@ void reconfigure(const std::uint8_t* data, std::size_t size) {
     require(std::isfinite(law.swingThighTorque(theta3)), "accepted tunables give finite torques");
 }
 
-template <typename M>
-void writeSeed(const std::string& dir, const char* name, std::uint8_t kind, const M& msg) {
-  const std::uint32_t n = ros::serialization::serializationLength(msg);
-  std::vector<std::uint8_t> buffer(n + 1);
-  buffer[0] = kind;
-  ros::serialization::OStream stream(buffer.data() + 1, n);
-  ros::serialization::serialize(stream, msg);
-  FILE* f = std::fopen((dir + "/" + name).c_str(), "wb");
-  if (!f) return;
-  std::fwrite(buffer.data(), 1, buffer.size(), f);
-  std::fclose(f);
-}
-
 // WALKER_FUZZ_SEEDS=DIR: write one valid example of each message to DIR and exit.
 void writeSeeds(const std::string& dir) {
   sensor_msgs::JointState j;
@@ -125,19 +97,12 @@ void writeSeeds(const std::string& dir) {
   const double tunables[2] = {6.0, 20.0};
   std::vector<std::uint8_t> b(1 + sizeof tunables, 1);
   std::memcpy(b.data() + 1, tunables, sizeof tunables);
-  FILE* f = std::fopen((dir + "/reconfigure").c_str(), "wb");
-  if (f) {
-    std::fwrite(b.data(), 1, b.size(), f);
-    std::fclose(f);
-  }
+  walker_fuzz::writeSeedBytes(dir, "reconfigure", b);
 }
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  if (const char* dir = std::getenv("WALKER_FUZZ_SEEDS")) {
-    writeSeeds(dir);
-    std::exit(0);
-  }
+  walker_fuzz::writeSeedsIfAsked(writeSeeds);
   return 0;
 }
 

@@ -8,7 +8,8 @@
 #                        [LIBS lib...] [MAX_LEN n] [RUNS n] [FUZZER_ARGS arg...])
 #
 # Paths are relative to the calling package. The devel space's include directory (generated
-# messages) is always on the include path.
+# messages) and walker_ros_utils' fuzz/ (walker_fuzz_support.h: what the targets share) are always
+# on the include path.
 function(walker_add_fuzz_test)
   cmake_parse_arguments(F "" "NAME;FUZZER;SEEDER;MAX_LEN;RUNS"
     "SOURCES;INCLUDES;LIBS;FUZZER_ARGS" ${ARGN})
@@ -46,7 +47,8 @@ function(walker_add_fuzz_test)
   endif()
   set(_args --name ${F_NAME} --package ${PROJECT_NAME} --fuzzer ${PROJECT_SOURCE_DIR}/${F_FUZZER}
       --max-len ${F_MAX_LEN} --dir ${PROJECT_BINARY_DIR}/fuzz_${F_NAME}
-      --cxx ${WALKER_FUZZ_CLANGXX} -I ${CATKIN_DEVEL_PREFIX}/include)
+      --cxx ${WALKER_FUZZ_CLANGXX} -I ${CATKIN_DEVEL_PREFIX}/include
+      -I ${walker_ros_utils_SOURCE_PREFIX}/fuzz)
   if(F_SEEDER)
     list(APPEND _args --seeder ${PROJECT_SOURCE_DIR}/${F_SEEDER})
   endif()

@@ -10,9 +10,9 @@
 // larger than 16 x its size + 4 KiB while it is built (the largest ratio seen is printed at exit);
 // a message it refuses is never built. Run with -malloc_limit_mb so that any allocation of the
 // deserialiser that the check should have prevented also fails loudly.
-#include <ros/serialization.h>
 #include <sensor_msgs/JointState.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <walker_fuzz_support.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/WalkerState.h>
@@ -22,11 +22,13 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <string>
 #include <vector>
 
 namespace {
+using walker_fuzz::require;
+using walker_fuzz::writeSeed;
+
 thread_local bool g_tracking = false;
 thread_local std::size_t g_largest = 0;
 double g_worst_ratio = 0.0;
@@ -39,13 +41,6 @@ void onMalloc(const volatile void*, std::size_t n) {
   if (g_tracking && n > g_largest) g_largest = n;
 }
 void onFree(const volatile void*) {}
-
-void require(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fuzz_bounds: property violated: %s\n", what);
-    std::abort();
-  }
-}
 
 walker_ros_utils::MessageLimits limitsFor(int type) {
   walker_ros_utils::MessageLimits limits;  // the nodes' 4096 bytes
@@ -91,17 +86,6 @@ void fuzzType(int type, const std::uint8_t* data, std::size_t size) {
   }
 }
 
-template <class M>
-void writeSeed(const std::string& dir, int type, const M& m, const char* name) {
-  std::vector<std::uint8_t> bytes(1 + ros::serialization::serializationLength(m));
-  bytes[0] = static_cast<std::uint8_t>(type);
-  ros::serialization::OStream out(bytes.data() + 1, static_cast<std::uint32_t>(bytes.size() - 1));
-  ros::serialization::serialize(out, m);
-  std::ofstream(dir + "/" + name, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()),
-             static_cast<std::streamsize>(bytes.size()));
-}
-
 void report() {
   std::fprintf(
       stderr,
@@ -112,28 +96,27 @@ void report() {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  if (const char* dir = std::getenv("WALKER_FUZZ_SEEDS")) {
+  walker_fuzz::writeSeedsIfAsked([](const std::string& dir) {
     sensor_msgs::JointState js;
     js.name = {"hip", "inner_knee", "outer_knee"};
     js.position = {0.1, 0.0, 0.2};
     js.velocity = {1.0, 0.0, -1.0};
     js.effort = {2.0};
-    writeSeed(dir, 0, js, "joint_state");
+    writeSeed(dir, "joint_state", 0, js);
     walker_msgs::HipTorque t;
     t.torque_nm = 1.5;
     t.header.frame_id = "world";
-    writeSeed(dir, 1, t, "hip_torque");
-    writeSeed(dir, 2, walker_msgs::WalkerState(), "walker_state");
+    writeSeed(dir, "hip_torque", 1, t);
+    writeSeed(dir, "walker_state", 2, walker_msgs::WalkerState());
     walker_msgs::GaitEvent e;
     e.description = "heel strike";
-    writeSeed(dir, 3, e, "gait_event");
+    writeSeed(dir, "gait_event", 3, e);
     visualization_msgs::MarkerArray a;
     a.markers.resize(2);
     a.markers[0].points.resize(3);
     a.markers[1].text = "phase 1";
-    writeSeed(dir, 4, a, "markers");
-    std::exit(0);
-  }
+    writeSeed(dir, "markers", 4, a);
+  });
   __sanitizer_install_malloc_and_free_hooks(onMalloc, onFree);
   std::atexit(report);
   return 0;

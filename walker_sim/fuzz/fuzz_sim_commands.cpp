@@ -7,7 +7,7 @@
 //                                       into the simulator and integrated 5 ms: it stays finite
 // Properties checked (abort on violation): no exception escapes, nothing non-finite comes out of
 // anything the checks accepted. (The controller's inputs: walker_control's fuzz_controller_inputs.)
-#include <ros/serialization.h>
+#include <walker_fuzz_support.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/Reset.h>
 #include <walker_sim/ros/command_checks.h>
@@ -23,24 +23,9 @@
 #include <vector>
 
 namespace {
-template <typename M>
-bool deserialize(const std::uint8_t* data, std::size_t size, M* msg) {
-  try {
-    ros::serialization::IStream stream(const_cast<std::uint8_t*>(data),
-                                       static_cast<std::uint32_t>(size));
-    ros::serialization::deserialize(stream, *msg);
-    return true;
-  } catch (const ros::serialization::StreamOverrunException&) {
-    return false;
-  }
-}
-
-void require(bool ok, const char* what) {
-  if (!ok) {
-    std::fprintf(stderr, "fuzz_sim_commands: property violated: %s\n", what);
-    std::abort();
-  }
-}
+using walker_fuzz::deserialize;
+using walker_fuzz::require;
+using walker_fuzz::writeSeed;
 
 const walker_sim::WalkerModel& model() {
   static const walker_sim::WalkerModel m(walker_sim::WalkerParameters::paperUniform());
@@ -91,19 +76,6 @@ void resetRequest(const std::uint8_t* data, std::size_t size) {
   require(walker_sim::isFinite(sim.state()), "an accepted reset state integrates to finite states");
 }
 
-template <typename M>
-void writeSeed(const std::string& dir, const char* name, std::uint8_t kind, const M& msg) {
-  const std::uint32_t n = ros::serialization::serializationLength(msg);
-  std::vector<std::uint8_t> buffer(n + 1);
-  buffer[0] = kind;
-  ros::serialization::OStream stream(buffer.data() + 1, n);
-  ros::serialization::serialize(stream, msg);
-  FILE* f = std::fopen((dir + "/" + name).c_str(), "wb");
-  if (!f) return;
-  std::fwrite(buffer.data(), 1, buffer.size(), f);
-  std::fclose(f);
-}
-
 // WALKER_FUZZ_SEEDS=DIR: write one valid example of each message to DIR and exit.
 void writeSeeds(const std::string& dir) {
   walker_msgs::HipTorque t;
@@ -122,10 +94,7 @@ void writeSeeds(const std::string& dir) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  if (const char* dir = std::getenv("WALKER_FUZZ_SEEDS")) {
-    writeSeeds(dir);
-    std::exit(0);
-  }
+  walker_fuzz::writeSeedsIfAsked(writeSeeds);
   return 0;
 }
 
