@@ -39,6 +39,9 @@ catkin_package(
 # joints' plausibility check (joint_plausibility.h), the controller's and the driver's, and the
 # heel- and knee-strike detection from the encoders (gait_detection.h), the gait estimator's and
 # walker_analysis fit --bag's.
+# The ROS-free libraries take walker_ros_utils' headers alone (angles.h), not ${catkin_INCLUDE_DIRS},
+# which would put roscpp's on their path: catkin_lint's duplicate-path warning does not apply.
+#catkin_lint: ignore duplicate_include_path
 add_library(walker_control_law src/gait_detection.cpp src/joint_plausibility.cpp
   src/self_excitation_law.cpp)
 target_include_directories(walker_control_law PUBLIC include)
@@ -58,7 +61,7 @@ target_compile_options(walker_control_urdf PRIVATE -Wall -Wextra)
 # The gait estimator (ROS-free): the heel and knee strikes with their step figures, the state from
 # the knees (walker_gait_estimator's logic; walker_sim's and walker_emulator's tests).
 add_library(walker_control_gait src/gait_estimator.cpp)
-target_include_directories(walker_control_gait PUBLIC include)
+target_include_directories(walker_control_gait PUBLIC include PRIVATE ${walker_ros_utils_INCLUDE_DIRS})
 target_link_libraries(walker_control_gait walker_control_urdf walker_control_law)
 target_compile_options(walker_control_gait PRIVATE -Wall -Wextra)
 

@@ -16,6 +16,7 @@ install(DIRECTORY launch rviz urdf
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(urdfdom REQUIRED)
+  find_package(walker_ros_utils REQUIRED)  # its header-only angles.h
 
   # Every launch file resolves (packages, nodes, args).
   roslaunch_add_file_check(launch USE_TEST_DEPENDENCIES)
@@ -25,7 +26,8 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_urdf_test)
     set_target_properties(${PROJECT_NAME}_urdf_test PROPERTIES
       CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
-    target_include_directories(${PROJECT_NAME}_urdf_test SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+    target_include_directories(${PROJECT_NAME}_urdf_test SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS}
+      ${walker_ros_utils_INCLUDE_DIRS})
     target_compile_definitions(${PROJECT_NAME}_urdf_test PRIVATE
       WALKER_DESCRIPTION_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     target_compile_options(${PROJECT_NAME}_urdf_test PRIVATE -Wall -Wextra -Werror)

@@ -21,6 +21,7 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>urdfdom</test_depend>
+  <test_depend>walker_ros_utils</test_depend>
   <test_depend>liburdfdom-tools</test_depend>
   <test_depend>imagemagick</test_depend>
   <test_depend>xvfb</test_depend>

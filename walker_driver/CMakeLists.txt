@@ -45,7 +45,11 @@ set(WALKER_DRIVER_PROTOCOL_SOURCES
   src/protocol.cpp
   src/units.cpp
 )
-include_directories(include)
+# The ROS-free libraries take walker_ros_utils' headers alone (angles.h), not ${catkin_INCLUDE_DIRS},
+# which would put roscpp's on their path: catkin_lint's duplicate-path warning does not apply.
+#catkin_lint: ignore duplicate_include_path
+# (walker_ros_utils: its header-only angles.h, the suite's kPi.)
+include_directories(include ${walker_ros_utils_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_protocol ${WALKER_DRIVER_PROTOCOL_SOURCES})
 target_compile_options(${PROJECT_NAME}_protocol PRIVATE -Wall -Wextra -Wpedantic -Wconversion -Wshadow)
 

@@ -34,7 +34,12 @@ catkin_package(
   DEPENDS EIGEN3 urdfdom
 )
 
-include_directories(include ${EIGEN3_INCLUDE_DIRS})
+# The ROS-free libraries take walker_ros_utils' headers alone (angles.h), not ${catkin_INCLUDE_DIRS},
+# which would put roscpp's on their path: catkin_lint's duplicate-path warning does not apply.
+#catkin_lint: ignore duplicate_include_path
+# (walker_ros_utils: its header-only angles.h, the suite's kPi, under walker_sim/constants.h; no
+# library of it is linked.)
+include_directories(include ${EIGEN3_INCLUDE_DIRS} ${walker_ros_utils_INCLUDE_DIRS})
 
 # walker_control's two ROS-free libraries, each alone (walker_control_LIBRARIES holds both): the
 # law, and the URDF's safe reading (its text limits, xml_limits.h).
@@ -86,7 +91,7 @@ target_compile_options(walker_sim_gait PRIVATE -Wall -Wextra)
 add_executable(walker_gait_reference src/gait/gait_reference_main.cpp)
 target_include_directories(walker_gait_reference PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(walker_gait_reference walker_sim_gait walker_sim_urdf walker_sim_closed_loop
-  walker_sim_core ${walker_control_LIBRARIES})
+  walker_sim_core)
 target_compile_options(walker_gait_reference PRIVATE -Wall -Wextra)
 set_target_properties(walker_gait_reference PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -5,6 +5,7 @@
 
 #include "walker_analysis/model_options.h"
 #include "walker_analysis/studies.h"
+#include "walker_sim/constants.h"
 #include "walker_sim/gait/gait.h"
 
 using namespace walker_sim;
@@ -30,12 +31,12 @@ TEST(StepMap, SectionStateHasTheSwingFootOnTheFloorBehind) {
   GaitSystem system(WalkerParameters::paperUniform(), control(6.0));
   for (double offset_deg : {0.0, 2.0}) {
     WalkerParameters p = WalkerParameters::paperUniform();
-    for (auto& leg : p.legs) leg.knee_offset_rad = offset_deg * M_PI / 180.0;
+    for (auto& leg : p.legs) leg.knee_offset_rad = offset_deg * kRadPerDeg;
     GaitSystem s(p, control(6.0));
     const HybridState h = s.stateFromSection(Section(3.0, 0.8, 0.3, 1.0));
     EXPECT_NEAR(s.model().swingTipPosition(h.stance, h.theta_rad).y(), 0.0, 1e-13);
     EXPECT_GT(s.model().swingTipPosition(h.stance, h.theta_rad).x(), 0.0);
-    EXPECT_NEAR(h.theta_rad[2] - h.theta_rad[1], -offset_deg * M_PI / 180.0, 1e-15);
+    EXPECT_NEAR(h.theta_rad[2] - h.theta_rad[1], -offset_deg * kRadPerDeg, 1e-15);
   }
   EXPECT_TRUE(system.symmetric());
   EXPECT_EQ(system.mapSteps(), 1);

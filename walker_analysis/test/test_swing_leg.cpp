@@ -7,6 +7,7 @@
 #include <complex>
 
 #include "walker_analysis/swing_leg.h"
+#include "walker_sim/constants.h"
 
 using namespace walker_sim::analysis;
 
@@ -43,7 +44,7 @@ TEST(SwingLinear, RouthHurwitzBoundaryAgreesWithEigenvalues) {
   // At the boundary the critical pair sits on the imaginary axis at the reported frequency.
   const auto e = m.eigenvalues(a.k_critical_positive, m.parameters().knee_damping_nms);
   EXPECT_NEAR(e[0].real(), 0.0, 1e-9);
-  EXPECT_NEAR(std::abs(e[0].imag()) / (2.0 * M_PI), a.frequency_hz_positive, 1e-9);
+  EXPECT_NEAR(std::abs(e[0].imag()) / (2.0 * walker_sim::kPi), a.frequency_hz_positive, 1e-9);
 }
 
 TEST(SwingLinear, CriticalGainDoesNotDependOnDamping) {
@@ -92,7 +93,7 @@ TEST(SwingLinear, UndampedFlutterRange) {
 TEST(SwingLinear, ModeRatioSatisfiesBothRowsOfEquationFour) {
   const SwingLegModel m(SwingLegParameters::paper());
   const SwingLinearAnalysis a = m.analyseLinear();
-  const double w = 2.0 * M_PI * a.frequency_hz_positive;
+  const double w = 2.0 * walker_sim::kPi * a.frequency_hz_positive;
   const std::complex<double> l(0.0, w);
   const Eigen::Matrix2cd d = m.massMatrix().cast<std::complex<double>>() * l * l +
                              m.dampingMatrix().cast<std::complex<double>>() * l +
@@ -132,7 +133,8 @@ TEST(SwingSim, LinearGrowthRateAtSmallAmplitude) {
   const double rate = std::log(w.growth_per_cycle) / w.period_s;
   // (The window's crossings are taken about its mean, which a growing oscillation biases a little.)
   EXPECT_NEAR(rate, m.growthRate(6.0, 0.15), 0.02 * m.growthRate(6.0, 0.15));
-  EXPECT_NEAR(2.0 * M_PI / w.period_s, std::abs(m.eigenvalues(6.0, 0.15)[0].imag()), 0.1);
+  EXPECT_NEAR(2.0 * walker_sim::kPi / w.period_s, std::abs(m.eigenvalues(6.0, 0.15)[0].imag()),
+              0.1);
 }
 
 TEST(SwingSim, StopperHoldsTheKneeAndDissipates) {

@@ -6,10 +6,11 @@
 #include <stdexcept>
 
 #include "walker_control/joint_names.h"
+#include "walker_ros_utils/angles.h"
 
 namespace walker_control {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using walker_angles::kPi;
 
 SwingLeg otherLeg(SwingLeg leg) {
   return leg == SwingLeg::kInner ? SwingLeg::kOuter : SwingLeg::kInner;

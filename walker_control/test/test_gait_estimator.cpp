@@ -12,10 +12,11 @@
 #include "walker_control/gait_estimator.h"
 #include "walker_control/joint_names.h"
 #include "walker_control/ros/gait_estimator_logic.h"
+#include "walker_ros_utils/angles.h"
 
 namespace walker_control {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using walker_angles::kPi;
 const HeelStrikeOptions kEncoders;
 
 double quantized(double x, double count) { return std::round(x / count) * count; }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
+#include <walker_ros_utils/angles.h>
 
 #include <algorithm>
 #include <array>
@@ -22,7 +23,7 @@ namespace walker_description {
 namespace {
 
 constexpr double kExact = 1e-9;
-constexpr double kPi = 3.14159265358979323846;
+using walker_angles::kPi;
 constexpr double kSegmentLengthM = 0.40;
 constexpr double kOuterLateralOffsetM = 0.12;
 constexpr double kKneeDampingNmsPerRad = 0.15;

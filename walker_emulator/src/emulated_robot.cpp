@@ -6,11 +6,12 @@
 #include <stdexcept>
 
 #include "walker_sim/closed_loop.h"
+#include "walker_sim/constants.h"
 
 namespace walker_emulator {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kTwoPi = 2.0 * walker_sim::kPi;
 
 walker_sim::SimulatorOptions simulatorOptions(double step_s) {
   walker_sim::SimulatorOptions o;

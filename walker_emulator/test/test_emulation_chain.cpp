@@ -19,6 +19,7 @@
 #include "walker_emulator/device_logic.h"
 #include "walker_emulator/emulated_robot.h"
 #include "walker_sim/closed_loop.h"
+#include "walker_sim/constants.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace walker_emulator {
@@ -72,7 +73,7 @@ struct ChainResult {
 walker_sim::WalkerParameters chainWalker(const ChainOptions& o) {
   walker_sim::WalkerParameters p =
       walker_sim::loadWalkerFromUrdfFile(std::string(WALKER_URDF_DIR) + "/" + o.urdf);
-  p.slope_rad = o.slope_deg * 3.14159265358979 / 180.0;
+  p.slope_rad = o.slope_deg * walker_sim::kRadPerDeg;
   p.heel_strike_velocity_factor = o.heel_strike_factor;
   return p;
 }

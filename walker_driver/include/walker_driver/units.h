@@ -4,13 +4,13 @@
 // Calibration offsets (the robot has no absolute angle sensor) belong to the driver.
 #pragma once
 
+#include <walker_ros_utils/angles.h>
+
 #include <cstdint>
 
 namespace walker_driver::protocol {
 
-// The driver's own (its protocol library does not depend on the simulator's
-// walker_sim/constants.h).
-constexpr double kPi = 3.14159265358979323846;
+using walker_angles::kPi;
 
 constexpr double kKneeEncoderPulsesPerRev = 1000.0;  // optical encoder lines
 constexpr double kQuadratureFactor = 4.0;            // the device counts every edge of A and B

@@ -1,9 +1,10 @@
-// Constants shared by the walker packages' C++ code.
+// The angle constants of walker_ros_utils/angles.h, under the core's namespace.
 #pragma once
 
+#include <walker_ros_utils/angles.h>
+
 namespace walker_sim {
-constexpr double kPi = 3.14159265358979323846;
-// The one way to say degrees: x_deg * kRadPerDeg is in rad, x_rad * kDegPerRad in deg.
-constexpr double kRadPerDeg = kPi / 180.0;
-constexpr double kDegPerRad = 180.0 / kPi;
+using walker_angles::kDegPerRad;
+using walker_angles::kPi;
+using walker_angles::kRadPerDeg;
 }  // namespace walker_sim

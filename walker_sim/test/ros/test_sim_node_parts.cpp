@@ -51,7 +51,7 @@ TEST(WorldGeometry, FeetFromBaseLinkAndJointsMatchTheCore) {
       const WorldGeometry world(model);
       HybridState s;
       s.stance = stance;
-      s.theta_rad = Vector3(3.141592653589793 - 0.12, 0.25, 0.55);  // swing knee bent
+      s.theta_rad = Vector3(kPi - 0.12, 0.25, 0.55);  // swing knee bent
       s.stance_foot_m = 1.7;
       Eigen::Vector3d inner, outer;
       feetThroughUrdf(model, world, s, &inner, &outer);
