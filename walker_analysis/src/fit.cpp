@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -287,11 +288,25 @@ void checkFreeParameters(const GaitModel& base, const std::vector<FreeParameter>
   }
 }
 
+Eigen::MatrixXd FitData::errorMap() const {
+  const Eigen::Index m = static_cast<Eigen::Index>(size());
+  return Eigen::MatrixXd::Identity(m, m);
+}
+
 Identifiability identifiability(const Eigen::MatrixXd& j, const std::vector<double>& ranges,
-                                double sigma) {
+                                double sigma, const Eigen::MatrixXd& error_map) {
   const Eigen::Index n = j.cols();
   Identifiability id;
-  const Eigen::MatrixXd jtj = j.transpose() * j;
+  // The information J^T W J with W the pseudo-inverse of the residuals' error covariance E E^T
+  // (sigma^2 apart): a residual whose error is a combination of others' adds nothing.
+  Eigen::MatrixXd jtj;
+  if (error_map.size() == 0) {
+    jtj = j.transpose() * j;
+  } else {
+    const Eigen::MatrixXd w =
+        (error_map * error_map.transpose()).completeOrthogonalDecomposition().pseudoInverse();
+    jtj = j.transpose() * w * j;
+  }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(jtj);
   const Eigen::VectorXd lambda = eig.eigenvalues();
   const double largest = std::max(lambda.maxCoeff(), 0.0);
@@ -304,6 +319,10 @@ Identifiability identifiability(const Eigen::MatrixXd& j, const std::vector<doub
     const Eigen::VectorXd v = eig.eigenvectors().col(k);
     if (largest > 0.0 && lambda[k] > kUnidentifiableRatio * largest) {
       pinv += v * v.transpose() / lambda[k];
+      id.determined_combinations.insert(id.determined_combinations.begin(),
+                                        std::vector<double>(v.data(), v.data() + n));
+      id.determined_combination_errors.insert(id.determined_combination_errors.begin(),
+                                              sigma / std::sqrt(lambda[k]));
       continue;
     }
     id.null_combinations.emplace_back(v.data(), v.data() + n);
@@ -354,7 +373,8 @@ void describeOptimum(const Evaluator& e, const std::vector<double>& u, const Sec
   }
   r->jacobian = ju;
   for (size_t j = 0; j < ranges.size(); ++j) r->jacobian.col(j) /= ranges[j];
-  r->identity = identifiability(ju, ranges, e.data().inSigmaUnits() ? 1.0 : o.target_sigma);
+  r->identity = identifiability(ju, ranges, e.data().inSigmaUnits() ? 1.0 : o.target_sigma,
+                                e.data().errorMap());
 }
 }  // namespace
 
@@ -383,6 +403,7 @@ FitResult fitModel(const GaitModel& base, const FitData& data, const FitOptions&
   checkFreeParameters(base, o.free);
   FitResult r;
   r.targets = data.targets();
+  r.dependent = data.dependentResiduals();
   const Evaluator e(base, data, o);
   std::vector<double> start_u;
   for (const FreeParameter& f : o.free) {

@@ -106,6 +106,72 @@ std::vector<double> GaitFigureData::simulated(const GaitModel&, const LimitCycle
   return v;
 }
 
+namespace {
+// Which targets are functions of others: the mean step length of both legs' (when both are
+// targets), the velocity of the period and the mean step length (when both are available).
+struct FigureDependence {
+  int period = -1, mean = -1, inner = -1, outer = -1, velocity = -1;
+  bool mean_dependent = false, velocity_dependent = false;
+};
+
+FigureDependence figureDependence(const std::vector<GaitFigureTarget>& targets) {
+  FigureDependence d;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const std::string& n = targets[i].name;
+    int* slot = n == "period"              ? &d.period
+                : n == "step-length"       ? &d.mean
+                : n == "step-length-inner" ? &d.inner
+                : n == "step-length-outer" ? &d.outer
+                : n == "velocity"          ? &d.velocity
+                                           : nullptr;
+    if (slot && *slot < 0) *slot = static_cast<int>(i);
+  }
+  const bool both_legs = d.inner >= 0 && d.outer >= 0;
+  d.mean_dependent = d.mean >= 0 && both_legs;
+  d.velocity_dependent = d.velocity >= 0 && d.period >= 0 && (d.mean >= 0 || both_legs);
+  return d;
+}
+}  // namespace
+
+Eigen::MatrixXd GaitFigureData::errorMap() const {
+  const FigureDependence d = figureDependence(targets_);
+  const Eigen::Index m = static_cast<Eigen::Index>(targets_.size());
+  std::vector<Eigen::Index> column(targets_.size(), -1);
+  Eigen::Index n = 0;
+  for (size_t i = 0; i < targets_.size(); ++i) {
+    const int row = static_cast<int>(i);
+    if ((d.mean_dependent && row == d.mean) || (d.velocity_dependent && row == d.velocity))
+      continue;
+    column[i] = n++;
+  }
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(m, n);
+  for (size_t i = 0; i < targets_.size(); ++i)
+    if (column[i] >= 0) e(static_cast<Eigen::Index>(i), column[i]) = 1.0;
+  // Relative errors: the mean's is the legs' weighted by their lengths; the velocity's (2 mean /
+  // period) is the mean's less the period's.
+  Eigen::RowVectorXd mean_error = Eigen::RowVectorXd::Zero(n);
+  if (d.inner >= 0 && d.outer >= 0 && (d.mean < 0 || d.mean_dependent)) {
+    const double si = targets_[d.inner].value, so = targets_[d.outer].value;
+    mean_error = (si * e.row(d.inner) + so * e.row(d.outer)) / (si + so);
+    if (d.mean_dependent) e.row(d.mean) = mean_error;
+  } else if (d.mean >= 0) {
+    mean_error = e.row(d.mean);
+  }
+  if (d.velocity_dependent) e.row(d.velocity) = mean_error - e.row(d.period);
+  return e;
+}
+
+std::vector<std::pair<std::string, std::string>> GaitFigureData::dependentResiduals() const {
+  const FigureDependence d = figureDependence(targets_);
+  std::vector<std::pair<std::string, std::string>> out;
+  const std::string legs_mean = "(step-length-inner + step-length-outer) / 2";
+  if (d.mean_dependent) out.emplace_back("step-length", legs_mean);
+  if (d.velocity_dependent)
+    out.emplace_back("velocity", d.mean >= 0 ? "2 step-length / period"
+                                             : "(step-length-inner + step-length-outer) / period");
+  return out;
+}
+
 bool GaitFigureData::residuals(const GaitModel&, const LimitCycle& cycle, double* out) const {
   for (size_t i = 0; i < targets_.size(); ++i) {
     out[i] = (gaitFigure(cycle, targets_[i].name) - targets_[i].value) / targets_[i].value;

@@ -54,7 +54,7 @@ TEST(Fit, RecoversAKnownHipDampingFromTheGaitFigures) {
   ASSERT_EQ(f.identity.determined.size(), 1u);
   EXPECT_TRUE(f.identity.determined[0]);
   EXPECT_GT(f.identity.standard_error[0], 0.0);
-  EXPECT_TRUE(f.identity.identified[0]);  // 0.008 of a 0.2 box
+  EXPECT_TRUE(f.identity.identified[0]);  // 0.011 of a 0.2 box
   EXPECT_TRUE(f.cycle.has_multipliers);
 }
 
@@ -85,6 +85,80 @@ TEST(Fit, DependentColumnsAreReportedAsOneCombination) {
   EXPECT_NEAR(ok.condition_number, 4.0, 1e-12);
   EXPECT_NEAR(ok.standard_error[0], 0.01 * 0.5, 1e-12);  // sigma / |J col| * range
   EXPECT_NEAR(ok.standard_error[1], 0.01 / 2.0 * 2.0, 1e-12);
+}
+
+// The velocity is 2 step-length / period: with both as targets it is a function of them and adds
+// no information. Fitted with and without it, the uniform model's hip and knee damping get the
+// same standard errors (measured: equal to 5e-8; counted as a third measurement, as before, they
+// came out 25 % and 22 % smaller: 0.094 and 0.136 against 0.126 and 0.174).
+TEST(Fit, ADependentVelocityTargetLeavesTheStandardErrorsAsPeriodAndStepGiveThem) {
+  const LimitCycle truth = uniformGait(0.05);
+  ASSERT_TRUE(truth.found) << truth.failure;
+  FitOptions o;
+  o.free = {{"hip-damping", 0.0, 0.2}, {"gamma", 0.1, 0.2}};
+  o.samples = 8;
+  o.refine_starts = 1;
+  o.threads = 2;
+  const GaitFigureData with({{"period", truth.period_s},
+                             {"step-length", truth.step_length_m},
+                             {"velocity", truth.velocity_mps}});
+  const GaitFigureData without({{"period", truth.period_s}, {"step-length", truth.step_length_m}});
+  const FitResult a = fitModel(buildModel(ModelSpec()), with, o);
+  const FitResult b = fitModel(buildModel(ModelSpec()), without, o);
+  ASSERT_TRUE(a.found) << a.failure;
+  ASSERT_TRUE(b.found) << b.failure;
+  ASSERT_EQ(a.dependent.size(), 1u);
+  EXPECT_EQ(a.dependent[0].first, "velocity");
+  EXPECT_TRUE(b.dependent.empty());
+  for (size_t j = 0; j < 2; ++j) {
+    ASSERT_TRUE(a.identity.determined[j] && b.identity.determined[j]);
+    EXPECT_NEAR(a.identity.standard_error[j] / b.identity.standard_error[j], 1.0, 1e-5) << j;
+  }
+  ASSERT_EQ(a.identity.determined_combinations.size(), 2u);
+  EXPECT_NEAR(
+      a.identity.determined_combination_errors[0] / b.identity.determined_combination_errors[0],
+      1.0, 1e-5);
+  // As an independent third measurement, the velocity would shrink them.
+  const Identifiability naive =
+      identifiability(a.jacobian * Eigen::DiagonalMatrix<double, 2>(0.2, 0.1), {0.2, 0.1}, 0.01);
+  EXPECT_LT(naive.standard_error[0], 0.9 * a.identity.standard_error[0]);
+}
+
+// The error map: the mean step length of both legs' and the velocity of the period and that
+// mean are dependent; a Jacobian whose rows follow the map has the information of its
+// independent rows alone.
+TEST(Fit, GaitFigureErrorMapMakesTheMeanAndTheVelocityDependent) {
+  const GaitFigureData data({{"period", 1.8},
+                             {"step-length-inner", 0.25},
+                             {"step-length-outer", 0.30},
+                             {"step-length", 0.275},
+                             {"velocity", 0.3},
+                             {"clearance", 0.004}});
+  const Eigen::MatrixXd e = data.errorMap();
+  ASSERT_EQ(e.rows(), 6);
+  ASSERT_EQ(e.cols(), 4);  // period, the two legs, clearance
+  EXPECT_NEAR(e(3, 1), 0.25 / 0.55, 1e-15);
+  EXPECT_NEAR(e(3, 2), 0.30 / 0.55, 1e-15);
+  EXPECT_NEAR(e(4, 0), -1.0, 1e-15);
+  EXPECT_NEAR(e(4, 1), 0.25 / 0.55, 1e-15);
+  const auto dependent = data.dependentResiduals();
+  ASSERT_EQ(dependent.size(), 2u);
+  EXPECT_EQ(dependent[0].first, "step-length");
+  EXPECT_EQ(dependent[1].first, "velocity");
+
+  Eigen::MatrixXd independent(4, 3);
+  independent << 1.0, 0.2, -0.3, 0.1, 0.9, 0.4, -0.5, 0.3, 1.1, 0.2, -0.1, 0.6;
+  const Eigen::MatrixXd j = e * independent;  // every row a combination of the independent ones
+  const Identifiability mapped = identifiability(j, {1.0, 1.0, 1.0}, 0.01, e);
+  const Identifiability alone = identifiability(independent, {1.0, 1.0, 1.0}, 0.01);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(mapped.standard_error[k], alone.standard_error[k], 1e-12 * alone.standard_error[k]);
+    EXPECT_NEAR(mapped.eigenvalues[k], alone.eigenvalues[k], 1e-12 * alone.eigenvalues[2]);
+  }
+  // A figure no other determines stays independent: period, velocity and the legs, no mean.
+  const GaitFigureData legs({{"period", 1.8}, {"velocity", 0.3}, {"step-length-inner", 0.25}});
+  EXPECT_EQ(legs.errorMap().cols(), 3);
+  EXPECT_TRUE(legs.dependentResiduals().empty());
 }
 
 // Two free parameters and one target: the data fix one combination of them only, and the

@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "walker_analysis/model_options.h"
@@ -60,6 +61,13 @@ class FitData {
   // True when the residuals are already in units of their uncertainty: the standard errors then
   // use sigma 1 instead of FitOptions::target_sigma.
   virtual bool inSigmaUnits() const { return false; }
+  // How the residuals' errors come from independent measurement errors of one sigma each (rows:
+  // residuals, columns: the independent errors): the identity, unless a residual is a function of
+  // others (GaitFigureData's velocity of period and step length). The standard errors and J^T J
+  // weigh the residuals by the pseudo-inverse of E E^T, so that a dependent figure adds nothing.
+  virtual Eigen::MatrixXd errorMap() const;
+  // Each residual that is a function of others, with what it is a function of (for the report).
+  virtual std::vector<std::pair<std::string, std::string>> dependentResiduals() const { return {}; }
 };
 
 struct GaitFigureTarget {
@@ -71,7 +79,10 @@ struct GaitFigureTarget {
 const std::vector<std::string>& gaitFigureNames();
 double gaitFigure(const LimitCycle& cycle, const std::string& name);  // NaN when not found
 
-// Residual i = (simulated - target) / target.
+// Residual i = (simulated - target) / target. Dependent figures: the velocity is 2 step-length /
+// period (a cycle's distance over its time) when the period and the mean step length (or both
+// legs' step lengths) are targets too, and the mean step length is the legs' mean when both legs'
+// are targets; their errors are then those of the figures they come from (errorMap).
 class GaitFigureData : public FitData {
  public:
   explicit GaitFigureData(std::vector<GaitFigureTarget> targets) : targets_(std::move(targets)) {}
@@ -79,6 +90,8 @@ class GaitFigureData : public FitData {
   bool residuals(const GaitModel& model, const LimitCycle& cycle, double* out) const override;
   std::vector<double> simulated(const GaitModel& model, const LimitCycle& cycle) const override;
   std::vector<double> targets() const override;
+  Eigen::MatrixXd errorMap() const override;
+  std::vector<std::pair<std::string, std::string>> dependentResiduals() const override;
 
  private:
   std::vector<GaitFigureTarget> targets_;
@@ -121,6 +134,10 @@ struct Identifiability {
   // Eigenvectors of eigenvalues below kUnidentifiableRatio times the largest: the parameter
   // combinations the data do not determine (components in range-scaled units).
   std::vector<std::vector<double>> null_combinations;
+  // The others, largest eigenvalue first: the combinations the data determine, each with its
+  // standard error in range-scaled units (sigma / sqrt(eigenvalue)).
+  std::vector<std::vector<double>> determined_combinations;
+  std::vector<double> determined_combination_errors;
   std::vector<bool> determined;        // per parameter: no weight in a null combination
   std::vector<double> standard_error;  // physical units; NaN where not determined
   // Determined, and its standard error at most kIdentifiedFraction of its box: the data pin it
@@ -130,9 +147,11 @@ struct Identifiability {
 };
 constexpr double kUnidentifiableRatio = 1e-8;
 constexpr double kIdentifiedFraction = 0.1;
-// From the Jacobian of the residuals in range-scaled units (rows: residuals, columns: parameters).
+// From the Jacobian of the residuals in range-scaled units (rows: residuals, columns: parameters)
+// and the residuals' error map (FitData::errorMap; empty: the identity).
 Identifiability identifiability(const Eigen::MatrixXd& scaled_jacobian,
-                                const std::vector<double>& ranges, double sigma);
+                                const std::vector<double>& ranges, double sigma,
+                                const Eigen::MatrixXd& error_map = Eigen::MatrixXd());
 
 struct FitResult {
   bool found = false;  // a limit cycle at the reported parameters
@@ -141,7 +160,8 @@ struct FitResult {
   std::vector<double> values;
   double cost = 0.0;
   std::vector<double> residuals, simulated, targets;
-  LimitCycle cycle;          // with multipliers
+  std::vector<std::pair<std::string, std::string>> dependent;  // FitData::dependentResiduals
+  LimitCycle cycle;                                            // with multipliers
   Eigen::MatrixXd jacobian;  // d residual / d parameter, physical units
   Identifiability identity;
   std::vector<FitSample> samples;  // this shard's global stage

@@ -171,6 +171,19 @@ void identifiabilitySummary(const FitOptions& o, const Identifiability& id, Valu
       if (std::abs(id.correlation(a, b)) > 0.95)
         pairs.push(Value(Value::Array{Value(o.free[a].name), Value(o.free[b].name),
                                       Value(id.correlation(a, b))}));
+  // The combinations the data determine, best first, with their standard errors (range-scaled).
+  Value determined = Value::array();
+  for (size_t k = 0; k < id.determined_combinations.size(); ++k) {
+    Value c = Value::object();
+    Value components = Value::object();
+    const std::vector<double>& v = id.determined_combinations[k];
+    for (size_t j = 0; j < v.size(); ++j)
+      if (std::abs(v[j]) > 0.1) components.set(o.free[j].name, v[j]);
+    c.set("components", components);
+    c.set("standard_error", id.determined_combination_errors[k]);
+    determined.push(c);
+  }
+  s->set("determined_combinations", determined);
   s->set("condition_number",
          std::isfinite(id.condition_number) ? Value(id.condition_number) : Value("inf"));
   s->set("jtj_eigenvalues", Value::numbers(id.eigenvalues));
@@ -236,6 +249,11 @@ void resultSummary(const FitOptions& o, const FitResult& f, Value* s) {
   for (size_t j = 0; j < o.free.size(); ++j) best.set(o.free[j].name, f.values[j]);
   s->set("best", best);
   identifiabilitySummary(o, f.identity, s);
+  // A target that is a function of others is fitted, but adds no information: its error is
+  // theirs (the standard errors and J^T J count it so).
+  Value dependent = Value::object();
+  for (const auto& d : f.dependent) dependent.set(d.first, d.second);
+  s->set("dependent_targets", dependent);
   if (!f.failure.empty()) s->set("warning", f.failure);
   s->set("sample_count", f.samples.size());
   s->set("samples_with_gait", f.samples_found);
