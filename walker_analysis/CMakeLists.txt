@@ -103,6 +103,8 @@ add_library(walker_analysis_fitting
   src/recorded_walk_data.cpp
   src/commands/fit.cpp
   src/commands/fit_bag.cpp
+  src/bag_steps.cpp
+  src/commands/bag_steps.cpp
 )
 target_link_libraries(walker_analysis_fitting walker_analysis_studies ${WALKER_SIM_GAIT_LIBRARIES}
   ${WALKER_CONTROL_LAW_LIBRARIES} Threads::Threads nlohmann_json::nlohmann_json Ceres::ceres)
@@ -146,6 +148,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_fit.cpp
     test/test_paper_readings.cpp
     test/test_fit_bag.cpp
+    test/test_bag_steps.cpp
     test/test_model_registry.cpp
     test/test_provenance.cpp
   )

@@ -5,12 +5,14 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/JointState.h>
 #include <walker_control/joint_names.h>
+#include <walker_msgs/GaitEvent.h>
 #include <walker_ros_utils/message_bounds.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <set>
 #include <stdexcept>
 
@@ -136,6 +138,56 @@ std::vector<JointSample> readJointStatesBag(const std::string& path, const std::
     }
   } catch (const ros::Exception& e) {
     throw std::invalid_argument(what + ": cannot read the bag (" + e.what() + ")");
+  }
+  return out;
+}
+
+std::vector<RecordedHeelStrike> readGaitEventsBag(const std::string& path,
+                                                  const std::string& topic) {
+  const std::string what = "--bag " + path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument(what + ": no such file (or not a regular file)");
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const ros::Exception& e) {
+    throw std::invalid_argument(what + ": not a readable bag (" + e.what() + ")");
+  }
+  std::vector<RecordedHeelStrike> out;
+  const std::string where = what + ": " + topic;
+  try {
+    rosbag::View view(bag, rosbag::TopicQuery(topic));
+    size_t number = 0;
+    for (const rosbag::MessageInstance& mi : view) {
+      ++number;
+      const std::string message = where + " message #" + std::to_string(number);
+      if (mi.getDataType() != ros::message_traits::datatype<walker_msgs::GaitEvent>() ||
+          mi.getMD5Sum() != ros::message_traits::md5sum<walker_msgs::GaitEvent>())
+        throw std::invalid_argument(where + " is of type " + mi.getDataType() +
+                                    ", not this build's walker_msgs/GaitEvent");
+      walker_msgs::GaitEvent::ConstPtr m;
+      try {
+        m = mi.instantiate<walker_msgs::GaitEvent>();
+      } catch (const ros::Exception& e) {
+        throw std::invalid_argument(message + " does not decode (" + e.what() + ")");
+      }
+      if (!m) throw std::invalid_argument(message + " does not decode");
+      if (m->type != walker_msgs::GaitEvent::HEEL_STRIKE) continue;
+      const double t = m->header.stamp.isZero() ? mi.getTime().toSec() : m->header.stamp.toSec();
+      if (!std::isfinite(m->step_length_m) || !std::isfinite(m->step_duration_s))
+        throw std::invalid_argument(message + ": a heel strike of non-finite length or duration");
+      if (m->stance_leg > 1)
+        throw std::invalid_argument(message + ": stance_leg " + std::to_string(m->stance_leg) +
+                                    " is neither inner (0) nor outer (1)");
+      out.push_back({t, m->stance_leg == 0 ? Leg::kInner : Leg::kOuter, m->step_length_m,
+                     m->step_duration_s});
+    }
+  } catch (const ros::Exception& e) {
+    throw std::invalid_argument(what + ": cannot read the bag (" + e.what() + ")");
+  } catch (const std::bad_alloc&) {
+    throw std::invalid_argument(where +
+                                ": a message does not decode (it declares more than it holds)");
   }
   return out;
 }

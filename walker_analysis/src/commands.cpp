@@ -33,6 +33,18 @@ void fitOptionsHook(OptionParser& p) {
   fitHandlers().options(p);
 }
 Report fitHook(const OptionParser& p) { return fitHandlers().run(p); }
+// bag-steps reads bags (rosbag): walker_analysis_fit's as well.
+CommandHandlers& bagStepsHandlers() {
+  static CommandHandlers h;
+  return h;
+}
+void bagStepsOptionsHook(OptionParser& p) {
+  if (!bagStepsHandlers().options)
+    throw std::logic_error(
+        "bag-steps is not in this program (walker_analysis_fitting is not linked)");
+  bagStepsHandlers().options(p);
+}
+Report bagStepsHook(const OptionParser& p) { return bagStepsHandlers().run(p); }
 
 const std::vector<Command>& table() {
   using namespace command;
@@ -93,6 +105,10 @@ const std::vector<Command>& table() {
         "free model parameters within bounds fitted to gait figures (global sample, then Ceres)"},
        fitOptionsHook,
        fitHook},
+      {{"bag-steps",
+        "a recorded walk's steps: from its gait events, else its /joint_states (heel strikes)"},
+       bagStepsOptionsHook,
+       bagStepsHook},
   };
   return t;
 }
@@ -112,6 +128,7 @@ std::string toolHelp() {
 }  // namespace
 
 void setFitCommand(const CommandHandlers& handlers) { fitHandlers() = handlers; }
+void setBagStepsCommand(const CommandHandlers& handlers) { bagStepsHandlers() = handlers; }
 
 const std::vector<CommandInfo>& commands() {
   static std::vector<CommandInfo> infos;

@@ -1,6 +1,7 @@
 // walker_analysis: the gait-analysis tool (rosrun walker_analysis walker_analysis --help).
-// `fit` (Ceres; rosbag for --bag) is walker_analysis_fit, beside this program: this one hands a
-// fit over to it with execv, so the other commands map neither library at start-up.
+// `fit` (Ceres; rosbag for --bag) and `bag-steps` (rosbag) are walker_analysis_fit, beside this
+// program: this one hands them over to it with execv, so the other commands map neither library
+// at start-up.
 #include <unistd.h>
 
 #include <cerrno>
@@ -29,7 +30,7 @@ void fitUnavailable(walker_sim::analysis::OptionParser&) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 1 && std::strcmp(argv[1], "fit") == 0) {
+  if (argc > 1 && (std::strcmp(argv[1], "fit") == 0 || std::strcmp(argv[1], "bag-steps") == 0)) {
     const std::string fit = walker_ros_utils::siblingExecutable(kFitProgram);
     if (!fit.empty()) execv(fit.c_str(), argv);
     const int error = errno;
@@ -38,11 +39,13 @@ int main(int argc, char** argv) {
                            " (the directory of this program is unknown: /proc/self/exe "
                            "cannot be read)"
                      : "cannot run " + fit + " (" + std::strerror(error) + ")") +
-        ": walker_analysis fit runs that program, which belongs beside walker_analysis: rebuild "
+        ": walker_analysis " + argv[1] +
+        " runs that program, which belongs beside walker_analysis: rebuild "
         "or reinstall walker_analysis";
     walker_sim::analysis::CommandHandlers unavailable;
     unavailable.options = fitUnavailable;
     walker_sim::analysis::setFitCommand(unavailable);
+    walker_sim::analysis::setBagStepsCommand(unavailable);
   }
   return walker_sim::analysis::walkerAnalysisMain(argc, argv);
 }

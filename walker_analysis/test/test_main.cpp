@@ -5,5 +5,6 @@
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   walker_sim::analysis::registerFitCommand();
+  walker_sim::analysis::registerBagStepsCommand();
   return RUN_ALL_TESTS();
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "walker_analysis/bag_steps.h"
 #include "walker_analysis/recorded_walk.h"
 
 namespace walker_sim {
@@ -20,6 +21,13 @@ const std::vector<std::string>& walkerJointNames();
 // names found and the ones needed), fewer positions than names, a non-finite angle (the
 // message's number and time).
 std::vector<JointSample> readJointStatesBag(const std::string& path, const std::string& topic);
+
+// The HEEL_STRIKE walker_msgs/GaitEvents of `topic` in the bag at `path`, in the order recorded,
+// their time the header stamp; none when the bag has no such topic. Throws std::invalid_argument
+// naming --bag and the file or topic: not a bag, a message of another type or that does not
+// decode, a non-finite time, length or duration, a stance leg other than inner or outer.
+std::vector<RecordedHeelStrike> readGaitEventsBag(const std::string& path,
+                                                  const std::string& topic);
 
 }  // namespace analysis
 }  // namespace walker_sim

@@ -32,6 +32,8 @@ struct CommandHandlers {
 };
 // `fit`'s handlers (walker_analysis_fitting's registerFitCommand() sets them).
 void setFitCommand(const CommandHandlers& handlers);
+// `bag-steps`' handlers (walker_analysis_fitting's registerBagStepsCommand() sets them).
+void setBagStepsCommand(const CommandHandlers& handlers);
 
 // Throws UsageError (bad options) or std::invalid_argument (bad model values); both name the
 // option.

@@ -6,5 +6,8 @@
 namespace walker_sim {
 namespace analysis {
 void registerFitCommand();
+// `bag-steps` (the bag reader it needs is walker_analysis_bag's: set with setJointStateReader and
+// setGaitEventReader), in the same library.
+void registerBagStepsCommand();
 }  // namespace analysis
 }  // namespace walker_sim
