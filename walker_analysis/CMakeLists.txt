@@ -173,10 +173,13 @@ if(CATKIN_ENABLE_TESTING)
   # bag_report_errors (walker_bag_report on bad bags, outputs and options; ~45 s),
   # bag_report_events (every GaitEvent type named, every failure a fall; ~2 s),
   # bag_report_geometry (the stick figure's link lengths from `walker_analysis model`; ~5 s),
-  # bag_report_figures (--format, the phase plane's and the stick figure's make-up; ~5 s; the
-  # four share test/scripts/bag_report_support.py: the script's run, the bags they write);
+  # bag_report_figures (--format, the phase plane's and the stick figure's make-up; ~5 s),
+  # bag_report_joint_states (a bag without gait events: its steps from /joint_states through
+  # `walker_analysis bag-steps`, against the simulator's; ~20 s; the five share
+  # test/scripts/bag_report_support.py: the script's run, the bags they write);
   # plots (walker_plots: --only, --format, what its figures are made of; ~30 s).
   foreach(_test bag_report_errors:360 bag_report_events:120 bag_report_geometry:120 bag_report_figures:120
+          bag_report_joint_states:120
           plots:300)
     string(REPLACE ":" ";" _test "${_test}")
     list(GET _test 0 _name)
@@ -191,6 +194,9 @@ if(CATKIN_ENABLE_TESTING)
   # limit cycle of walker_analysis.
   find_package(rostest REQUIRED)
   add_rostest(test/ros/bag_record.test DEPENDENCIES walker_analysis)
+  # hardware_bag: a bag of the emulated robot (walker_emulator), its ground truth filtered out, with
+  # and without the gait estimator's events: walker_bag_report against the ground truth.
+  add_rostest(test/ros/hardware_bag.test DEPENDENCIES walker_analysis)
 endif()
 
 # Google Benchmark: rosrun walker_analysis walker_analysis_bench

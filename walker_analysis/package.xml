@@ -43,6 +43,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>walker_emulator</test_depend>
   <test_depend>rospy</test_depend>
   <!-- bag_record: the simulator's /diagnostics -->
   <test_depend>diagnostic_msgs</test_depend>

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """walker_bag_report's stick figure reads each leg's link lengths and knee offset from the URDF
 through walker_analysis's `model` command (the model block, no gait computed: it used to run
-limit-cycle and solve a gait for nothing): the one call it makes, with --urdf and --json (a
-walker_analysis wrapper logs it), the values it gets for walker.urdf and walker_uniform.urdf, and
+limit-cycle and solve a gait for nothing): the one call of it for the stick figure, with --urdf
+and --json (a walker_analysis wrapper logs the calls; the bag, without gait events, has its steps
+from `bag-steps` too), the values it gets for walker.urdf and walker_uniform.urdf, and
 a URDF the C++ reader refuses (no stick figure, one line naming why, the rest of the report as
 it is). The bag is made here with the rosbag API (1 s of /joint_states at 1 kHz). No master, no
 node: rosunit runs it (catkin's run_tests)."""
@@ -56,6 +57,10 @@ class BagReportGeometry(BagReportTestCase):
         if os.path.exists(self.log):
             os.remove(self.log)
 
+    def bag_steps(self, model):
+        """The call of `walker_analysis bag-steps` for this bag (no gait events in it)."""
+        return 'bag-steps --bag %s --steps-from joint_states --skip-steps 10 --json %s' % (self.bag, model)
+
     def calls(self):
         with open(self.log) as f:
             return f.read().splitlines()
@@ -72,7 +77,8 @@ class BagReportGeometry(BagReportTestCase):
         self.assertEqual(p.stderr, '')
         self.assertEqual(sorted(os.listdir(out)), PNGS)
         self.assertEqual(json.loads(p.stdout)['plots'], [os.path.join(out, f) for f in PNGS])
-        self.assertEqual(self.calls(), ['model --urdf %s --json' % urdf])
+        # A bag without gait events: its steps from /joint_states (bag-steps), then the model block.
+        self.assertEqual(self.calls(), [self.bag_steps('--model robot'), 'model --urdf %s --json' % urdf])
 
     def test_the_link_lengths_and_knee_offsets_of_the_urdfs(self):
         for model, offset_deg in (('robot', 2.0), ('uniform', 0.0)):
@@ -96,7 +102,7 @@ class BagReportGeometry(BagReportTestCase):
         self.assertTrue(lines[0].startswith('walker_bag_report: no stick figure: walker_analysis: --urdf %s: XML nested'
                                             % deep), lines[0])
         self.assertEqual(sorted(os.listdir(out)), PNGS)  # the stick figure's panel says why it is empty
-        self.assertEqual(self.calls(), ['model --urdf %s --json' % deep])
+        self.assertEqual(self.calls(), [self.bag_steps('--urdf ' + deep), 'model --urdf %s --json' % deep])
 
 
 if __name__ == '__main__':
