@@ -195,7 +195,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/ros/bag_record.test DEPENDENCIES walker_analysis)
   # hardware_bag: a bag of the emulated robot (walker_emulator), its ground truth filtered out, with
-  # and without the gait estimator's events: walker_bag_report against the ground truth.
+  # and without the gait estimator's events: walker_bag_report against the ground truth (~65 s:
+  # ~20 s of walking, the emulator's start, two reports of ~5 s).
   add_rostest(test/ros/hardware_bag.test DEPENDENCIES walker_analysis)
 endif()
 

@@ -6,7 +6,10 @@ each must name its step source (gait_event, joint_states) and find, over its ste
 ground truth's heel strikes in the same time window:
   - the period within 1 %, the mean step length within 1 cm (each stance leg's too),
   - the mechanical power from /joint_states (hip effort x hip rate) within 5 % of the ground
-    truth's T2 (theta2' - theta1') over that window."""
+    truth's T2 (theta2' - theta1') over that window.
+Measured (three runs, ~20 s of walking, ~65 s in all): without gait events period -0.005 to
+-0.19 %, step length +0.8 to +1.7 mm, power +0.41 to +0.43 %; with the estimator's events period
+within 0.004 %, step length -0.5 to -0.6 mm, power +0.41 to +0.43 %."""
 import json
 import os
 import signal
