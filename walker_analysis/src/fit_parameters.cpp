@@ -59,7 +59,8 @@ const FitParameter* findFitParameter(const std::string& name) {
 
 const std::vector<std::string>& gaitFigureNames() {
   static const std::vector<std::string> names = {
-      "period", "step-length", "step-length-inner", "step-length-outer", "velocity", "clearance"};
+      "period",   "step-length",         "step-length-inner",   "step-length-outer",
+      "velocity", "step-duration-inner", "step-duration-outer", "clearance"};
   return names;
 }
 
@@ -75,6 +76,18 @@ double legStepLength(const LimitCycle& c, Leg stance) {
     }
   return n > 0 ? sum / n : c.step_length_m;
 }
+
+// The mean duration of the cycle's steps with `stance` standing (half the period without one).
+double legStepDuration(const LimitCycle& c, Leg stance) {
+  double sum = 0.0;
+  int n = 0;
+  for (const StepRecord& s : c.steps)
+    if (s.stance == stance) {
+      sum += s.duration_s;
+      ++n;
+    }
+  return n > 0 ? sum / n : 0.5 * c.period_s;
+}
 }  // namespace
 
 double gaitFigure(const LimitCycle& c, const std::string& name) {
@@ -84,6 +97,8 @@ double gaitFigure(const LimitCycle& c, const std::string& name) {
   if (name == "step-length-inner") return legStepLength(c, Leg::kInner);
   if (name == "step-length-outer") return legStepLength(c, Leg::kOuter);
   if (name == "velocity") return c.velocity_mps;
+  if (name == "step-duration-inner") return legStepDuration(c, Leg::kInner);
+  if (name == "step-duration-outer") return legStepDuration(c, Leg::kOuter);
   if (name == "clearance") return c.min_clearance_m;
   return std::numeric_limits<double>::quiet_NaN();
 }
@@ -107,28 +122,35 @@ std::vector<double> GaitFigureData::simulated(const GaitModel&, const LimitCycle
 }
 
 namespace {
-// Which targets are functions of others: the mean step length of both legs' (when both are
-// targets), the velocity of the period and the mean step length (when both are available).
+// Which targets are functions of others: the period of both legs' step durations, the mean step
+// length of both legs' step lengths (when both legs' are targets), and the velocity of the period
+// and the mean step length (when both are available, as targets or from the legs').
 struct FigureDependence {
   int period = -1, mean = -1, inner = -1, outer = -1, velocity = -1;
-  bool mean_dependent = false, velocity_dependent = false;
+  int duration_inner = -1, duration_outer = -1;
+  bool period_dependent = false, mean_dependent = false, velocity_dependent = false;
 };
 
 FigureDependence figureDependence(const std::vector<GaitFigureTarget>& targets) {
   FigureDependence d;
   for (size_t i = 0; i < targets.size(); ++i) {
     const std::string& n = targets[i].name;
-    int* slot = n == "period"              ? &d.period
-                : n == "step-length"       ? &d.mean
-                : n == "step-length-inner" ? &d.inner
-                : n == "step-length-outer" ? &d.outer
-                : n == "velocity"          ? &d.velocity
-                                           : nullptr;
+    int* slot = n == "period"                ? &d.period
+                : n == "step-length"         ? &d.mean
+                : n == "step-length-inner"   ? &d.inner
+                : n == "step-length-outer"   ? &d.outer
+                : n == "velocity"            ? &d.velocity
+                : n == "step-duration-inner" ? &d.duration_inner
+                : n == "step-duration-outer" ? &d.duration_outer
+                                             : nullptr;
     if (slot && *slot < 0) *slot = static_cast<int>(i);
   }
-  const bool both_legs = d.inner >= 0 && d.outer >= 0;
-  d.mean_dependent = d.mean >= 0 && both_legs;
-  d.velocity_dependent = d.velocity >= 0 && d.period >= 0 && (d.mean >= 0 || both_legs);
+  const bool both_lengths = d.inner >= 0 && d.outer >= 0;
+  const bool both_durations = d.duration_inner >= 0 && d.duration_outer >= 0;
+  d.period_dependent = d.period >= 0 && both_durations;
+  d.mean_dependent = d.mean >= 0 && both_lengths;
+  d.velocity_dependent =
+      d.velocity >= 0 && (d.period >= 0 || both_durations) && (d.mean >= 0 || both_lengths);
   return d;
 }
 }  // namespace
@@ -140,35 +162,50 @@ Eigen::MatrixXd GaitFigureData::errorMap() const {
   Eigen::Index n = 0;
   for (size_t i = 0; i < targets_.size(); ++i) {
     const int row = static_cast<int>(i);
-    if ((d.mean_dependent && row == d.mean) || (d.velocity_dependent && row == d.velocity))
+    if ((d.period_dependent && row == d.period) || (d.mean_dependent && row == d.mean) ||
+        (d.velocity_dependent && row == d.velocity))
       continue;
     column[i] = n++;
   }
   Eigen::MatrixXd e = Eigen::MatrixXd::Zero(m, n);
   for (size_t i = 0; i < targets_.size(); ++i)
     if (column[i] >= 0) e(static_cast<Eigen::Index>(i), column[i]) = 1.0;
-  // Relative errors: the mean's is the legs' weighted by their lengths; the velocity's (2 mean /
-  // period) is the mean's less the period's.
+  // Relative errors: a sum's (the period of two steps, twice the mean step) is its parts'
+  // weighted by their values; the velocity's (2 mean / period) is the mean's less the period's.
+  auto sumError = [&](int a, int b) {
+    const double va = targets_[a].value, vb = targets_[b].value;
+    return Eigen::RowVectorXd((va * e.row(a) + vb * e.row(b)) / (va + vb));
+  };
+  Eigen::RowVectorXd period_error = Eigen::RowVectorXd::Zero(n);
+  if (d.duration_inner >= 0 && d.duration_outer >= 0) {
+    period_error = sumError(d.duration_inner, d.duration_outer);
+    if (d.period_dependent) e.row(d.period) = period_error;
+  } else if (d.period >= 0) {
+    period_error = e.row(d.period);
+  }
   Eigen::RowVectorXd mean_error = Eigen::RowVectorXd::Zero(n);
-  if (d.inner >= 0 && d.outer >= 0 && (d.mean < 0 || d.mean_dependent)) {
-    const double si = targets_[d.inner].value, so = targets_[d.outer].value;
-    mean_error = (si * e.row(d.inner) + so * e.row(d.outer)) / (si + so);
+  if (d.inner >= 0 && d.outer >= 0) {
+    mean_error = sumError(d.inner, d.outer);
     if (d.mean_dependent) e.row(d.mean) = mean_error;
   } else if (d.mean >= 0) {
     mean_error = e.row(d.mean);
   }
-  if (d.velocity_dependent) e.row(d.velocity) = mean_error - e.row(d.period);
+  if (d.velocity_dependent) e.row(d.velocity) = mean_error - period_error;
   return e;
 }
 
 std::vector<std::pair<std::string, std::string>> GaitFigureData::dependentResiduals() const {
   const FigureDependence d = figureDependence(targets_);
   std::vector<std::pair<std::string, std::string>> out;
-  const std::string legs_mean = "(step-length-inner + step-length-outer) / 2";
-  if (d.mean_dependent) out.emplace_back("step-length", legs_mean);
-  if (d.velocity_dependent)
-    out.emplace_back("velocity", d.mean >= 0 ? "2 step-length / period"
-                                             : "(step-length-inner + step-length-outer) / period");
+  const std::string durations = "step-duration-inner + step-duration-outer";
+  const std::string lengths = "step-length-inner + step-length-outer";
+  if (d.period_dependent) out.emplace_back("period", durations);
+  if (d.mean_dependent) out.emplace_back("step-length", "(" + lengths + ") / 2");
+  if (d.velocity_dependent) {
+    const std::string distance = d.mean >= 0 ? "2 step-length" : "(" + lengths + ")";
+    const std::string time = d.period >= 0 ? "period" : "(" + durations + ")";
+    out.emplace_back("velocity", distance + " / " + time);
+  }
   return out;
 }
 

@@ -161,6 +161,31 @@ TEST(Fit, GaitFigureErrorMapMakesTheMeanAndTheVelocityDependent) {
   EXPECT_TRUE(legs.dependentResiduals().empty());
 }
 
+// The legs' step durations are figures of their own, and with both the period is their sum:
+// dependent, as is a velocity then (its time from them). At the uniform model's gait (symmetric)
+// each leg's step lasts half the period.
+TEST(Fit, StepDurationsPerLegMakeThePeriodDependent) {
+  const LimitCycle truth = uniformGait(0.0);
+  ASSERT_TRUE(truth.found) << truth.failure;
+  EXPECT_NEAR(gaitFigure(truth, "step-duration-inner") + gaitFigure(truth, "step-duration-outer"),
+              truth.period_s, 1e-12);
+  const GaitFigureData data({{"step-duration-inner", 0.9},
+                             {"step-duration-outer", 1.0},
+                             {"period", 1.9},
+                             {"step-length", 0.28},
+                             {"velocity", 0.29}});
+  const Eigen::MatrixXd e = data.errorMap();
+  ASSERT_EQ(e.cols(), 3);  // the two durations and the step length
+  EXPECT_NEAR(e(2, 0), 0.9 / 1.9, 1e-15);
+  EXPECT_NEAR(e(2, 1), 1.0 / 1.9, 1e-15);
+  EXPECT_NEAR(e(4, 2), 1.0, 1e-15);
+  EXPECT_NEAR(e(4, 0), -0.9 / 1.9, 1e-15);
+  const auto dependent = data.dependentResiduals();
+  ASSERT_EQ(dependent.size(), 2u);
+  EXPECT_EQ(dependent[0].first, "period");
+  EXPECT_EQ(dependent[1].first, "velocity");
+}
+
 // Two free parameters and one target: the data fix one combination of them only, and the
 // report says which; and the report's keys.
 TEST(Fit, MoreParametersThanTargetsLeaveACombinationUndetermined) {

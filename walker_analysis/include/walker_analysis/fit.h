@@ -75,14 +75,16 @@ struct GaitFigureTarget {
   double value = 0.0;
 };
 // period (s, two steps), step-length (m, mean), step-length-inner / -outer (m, the steps with
-// that leg standing), velocity (m/s), clearance (m, the least swing-tip height).
+// that leg standing), velocity (m/s), step-duration-inner / -outer (s, the steps with that leg
+// standing), clearance (m, the least swing-tip height).
 const std::vector<std::string>& gaitFigureNames();
 double gaitFigure(const LimitCycle& cycle, const std::string& name);  // NaN when not found
 
-// Residual i = (simulated - target) / target. Dependent figures: the velocity is 2 step-length /
-// period (a cycle's distance over its time) when the period and the mean step length (or both
-// legs' step lengths) are targets too, and the mean step length is the legs' mean when both legs'
-// are targets; their errors are then those of the figures they come from (errorMap).
+// Residual i = (simulated - target) / target. Dependent figures: the period is the sum of both
+// legs' step durations when they are targets; the mean step length the legs' mean when both legs'
+// are; the velocity 2 step-length / period (a cycle's distance over its time) when the period and
+// the mean step length are available (as targets, or from the legs'). Their errors are then those
+// of the figures they come from (errorMap).
 class GaitFigureData : public FitData {
  public:
   explicit GaitFigureData(std::vector<GaitFigureTarget> targets) : targets_(std::move(targets)) {}

@@ -54,10 +54,11 @@ std::vector<GaitFigureTarget> targets(const OptionParser& p) {
   std::vector<GaitFigureTarget> t;
   const auto& known = gaitFigureNames();
   for (const auto& [name, text] : items(p, "target", "FIGURE=VALUE[,FIGURE=VALUE..]")) {
-    if (std::find(known.begin(), known.end(), name) == known.end())
-      throw UsageError("--target: unknown figure '" + name +
-                       "' (period, step-length, step-length-inner, step-length-outer, "
-                       "velocity, clearance)");
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw UsageError("--target: unknown figure '" + name + "' (" + list + ")");
+    }
     const double v = decimalOf(text, "--target " + name);
     if (!(v > 0.0)) throw UsageError("--target: " + name + " must be > 0");
     for (const GaitFigureTarget& other : t)
@@ -207,7 +208,10 @@ void fitOptions(OptionParser& p) {
             names);
   p.add("target", "FIGURE=V[,..]",
         "gait figures to match: period (s, two steps), step-length, step-length-inner, "
-        "step-length-outer (m), velocity (m/s), clearance (m)");
+        "step-length-outer (m), velocity (m/s), step-duration-inner, step-duration-outer (s, "
+        "the steps with that leg standing), clearance (m); one that is a function of others "
+        "(the period of both durations, the velocity of period and step length) adds no "
+        "information to the standard errors");
   addRecordedWalkOptions(p);
   p.add("samples", "N", "points of the global stage (a Halton sample of the box)", "256");
   p.add("refine", "N", "best points refined by least squares (Ceres)", "3");
