@@ -47,6 +47,18 @@ class BagReportEvents(BagReportTestCase):
                     messages.append(('/walker/gait_event', event(ms, event_type, description)))
                     times.append(stamp(i))
         write_bag(cls.bag, messages, times)
+        # 300 states, 5 of them sent twice (as the simulator resends in lockstep when no answer
+        # comes): the same stamp under a new header.seq, since roscpp numbers every publish.
+        cls.resend_bag = os.path.join(cls.dir, 'resends.bag')
+        messages, times, seq = [], [], 0
+        for i in range(300):
+            for _ in range(2 if i % 60 == 30 else 1):
+                m = joint_state(i, [0.1, 0.0, 0.2], [0.0, 0.0, 0.0], [0.5, 0.0, 0.0])
+                m.header.seq = seq
+                seq += 1
+                messages.append(('/joint_states', m))
+                times.append(stamp(i))
+        write_bag(cls.resend_bag, messages, times)
 
     def run_report(self, *args):
         p = run_report([self.bag, '--no-plots', '--skip-steps', '0'] + list(args), shown=None)
@@ -68,6 +80,16 @@ class BagReportEvents(BagReportTestCase):
         self.assertEqual([(f['time_s'], f['type'], f['description']) for f in m['falls']], falls)
         self.assertIn((1.0 + (600 + 10 * GaitEvent.INTEGRATION_FAILED) / 1000.0, 'integration failed',
                        'a INTEGRATION_FAILED here'), [(f['time_s'], f['type'], f['description']) for f in m['falls']])
+
+    def test_a_resent_state_is_a_duplicate_not_a_state(self):
+        # Found by its stamp (before, by its seq: a bag with resends had more states than the
+        # simulator published, and bag_record failed so under load).
+        p = run_report([self.resend_bag, '--no-plots', '--json'], shown=None)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        m = json.loads(p.stdout)
+        self.assertEqual(m['joint_states'], 305)
+        self.assertEqual(m['joint_state_duplicates'], 5)
+        self.assertEqual(m['joint_state_seq_gaps'], 0)
 
     def test_text_lists_the_integration_failure_as_a_fall(self):
         text = self.run_report()
