@@ -64,6 +64,7 @@ StepStatistics stepStatistics(const std::vector<StepRecord>& records) {
   }
   if (!records.empty()) {
     s.length_mean_m = lsum / records.size();
+    s.duration_mean_s = tt / records.size();
     s.length_min_m = lmin;
     s.length_max_m = lmax;
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "walker_analysis/gait_statistics.h"
 #include "walker_sim/closed_loop.h"
 #include "walker_sim/constants.h"
 #include "walker_sim/simulator.h"
@@ -80,14 +81,11 @@ Section5Outcome runSection5Start(const WalkerModel& model, double k, bool hardwa
   o.reason = sim.stopped() ? eventName(sim.stopReason()) : "";
   const std::size_t n = std::min<std::size_t>(10, steps.size() / 2);
   if (n >= 2) {
-    double duration = 0.0, length = 0.0;
-    for (std::size_t i = steps.size() - n; i < steps.size(); ++i) {
-      duration += steps[i].duration_s;
-      length += steps[i].length_m;
-    }
-    o.period_s = 2.0 * duration / n;
-    o.step_m = length / n;
-    o.speed_mps = length / duration;
+    const StepStatistics last(
+        stepStatistics({steps.end() - static_cast<std::ptrdiff_t>(n), steps.end()}));
+    o.period_s = 2.0 * last.duration_mean_s;
+    o.step_m = last.length_mean_m;
+    o.speed_mps = last.velocity_mps;
   }
   return o;
 }

@@ -34,9 +34,11 @@ struct StepStatistics {
   // NaN when there is no pair (periods) or no step (the rest).
   double period_mean_s = kNotANumber, period_min_s = kNotANumber, period_max_s = kNotANumber;
   double length_mean_m = kNotANumber, length_min_m = kNotANumber, length_max_m = kNotANumber;
-  double velocity_mps = kNotANumber;   // total length over total duration
-  double power_paper_w = kNotANumber;  // total input energy (the paper's) over total duration
+  double duration_mean_s = kNotANumber;  // of a step (a period of an odd count: twice this)
+  double velocity_mps = kNotANumber;     // total length over total duration
+  double power_paper_w = kNotANumber;    // total input energy (the paper's) over total duration
 };
+// Of a walk's steps (the session's, a study's, a bag's, Section 5's): the one implementation.
 StepStatistics stepStatistics(const std::vector<StepRecord>& steps);
 
 // How many values differ from every one before them by at least `tolerance` (1: period 1, ...).

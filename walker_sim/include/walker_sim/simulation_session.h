@@ -78,7 +78,9 @@ struct IntegrationFailure {
   HybridState last_good;  // where the walker stays
 };
 
-struct StepStatistics {
+// The steps since the last reset and the latest ones, for the node's diagnostics and rviz text
+// (the statistics of a walk are walker_analysis' stepStatistics).
+struct RecentSteps {
   int steps_since_reset = 0;
   double last_length_m = 0.0;
   double last_durations_s[2] = {0.0, 0.0};  // the last two
@@ -122,7 +124,7 @@ class SimulationSession {
   const std::string& autoResetMessage() const { return auto_reset_message_; }
   const std::string& stopReason() const { return stop_reason_; }
   bool stoppedWithError() const { return stopped_with_error_; }
-  const StepStatistics& steps() const { return steps_; }
+  const RecentSteps& steps() const { return steps_; }
 
   long long tick() const { return tick_; }
   double tickSeconds(long long tick) const {
@@ -164,7 +166,7 @@ class SimulationSession {
   std::string auto_reset_message_;
   std::string stop_reason_;
   bool stopped_with_error_ = false;
-  StepStatistics steps_;
+  RecentSteps steps_;
 };
 
 }  // namespace walker_sim

@@ -134,7 +134,7 @@ void SimNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
   std::lock_guard<std::mutex> lock(mutex_);
   summarize(status, publishers, foreign_source, foreign_recently);
   const HybridState& s = session_->walkerState();
-  const StepStatistics& steps = session_->steps();
+  const RecentSteps& steps = session_->steps();
   status.add("mode", lockstep() ? "lockstep" : "realtime");
   status.add("sim time (s)", session_->timeS());
   status.add("step index", s.step_index);
