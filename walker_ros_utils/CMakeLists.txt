@@ -11,18 +11,20 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS roscpp xmlrpcpp)
+find_package(catkin REQUIRED COMPONENTS roscpp xmlrpcpp geometry_msgs visualization_msgs)
 
-# Most helpers are header-only. Two libraries: walker_message_bounds (ROS-free: a serialised
-# message checked against its layout and limits before it is built; also for bag readers) and
+# Most helpers are header-only. Three libraries: walker_message_bounds (ROS-free: a serialised
+# message checked against its layout and limits before it is built; also for bag readers),
 # walker_ros_utils (roscpp: the subscription that connects only to accepted
-# publishers and checks every message; the status a node's process exits with). libwalker_bind.so is preloaded by walker_bound, never
+# publishers and checks every message; the status a node's process exits with) and
+# walker_gait_markers (visualization_msgs: the rviz gait view's markers, the simulator's and the
+# gait estimator's). libwalker_bind.so is preloaded by walker_bound, never
 # linked: not exported.
 #catkin_lint: ignore missing_export_lib
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES walker_message_bounds walker_ros_utils
-  CATKIN_DEPENDS roscpp xmlrpcpp
+  LIBRARIES walker_message_bounds walker_ros_utils walker_gait_markers
+  CATKIN_DEPENDS roscpp xmlrpcpp geometry_msgs visualization_msgs
   CFG_EXTRAS walker_fuzz-extras.cmake
 )
 
@@ -34,6 +36,12 @@ add_library(walker_ros_utils src/guarded_subscription.cpp src/process_exit.cpp)
 target_include_directories(walker_ros_utils PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_compile_options(walker_ros_utils PRIVATE -Wall -Wextra)
 target_link_libraries(walker_ros_utils walker_message_bounds ${catkin_LIBRARIES})
+# The rviz gait view's markers from points in their frame (messages only: no node handle).
+add_library(walker_gait_markers src/gait_markers.cpp)
+target_include_directories(walker_gait_markers PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(walker_gait_markers PRIVATE -Wall -Wextra)
+target_link_libraries(walker_gait_markers ${catkin_LIBRARIES})
+add_dependencies(walker_gait_markers ${catkin_EXPORTED_TARGETS})
 # ROS_INFO & co. carry __FILE__: relative to the workspace, so that the installed libraries name
 # no path of the machine that built them (tools/install-test.sh checks).
 foreach(_target walker_message_bounds walker_ros_utils)
@@ -42,7 +50,7 @@ foreach(_target walker_message_bounds walker_ros_utils)
     -fmacro-prefix-map=${CATKIN_DEVEL_PREFIX}/=)
 endforeach()
 
-install(TARGETS walker_message_bounds walker_ros_utils
+install(TARGETS walker_message_bounds walker_ros_utils walker_gait_markers
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -91,10 +99,9 @@ if(CATKIN_ENABLE_TESTING)
 
   # A serialised message checked against its layout before it is built.
   find_package(sensor_msgs REQUIRED)
-  find_package(visualization_msgs REQUIRED)
   catkin_add_gtest(test_message_bounds test/test_message_bounds.cpp test/gtest_main.cpp)
   target_include_directories(test_message_bounds PRIVATE include ${catkin_INCLUDE_DIRS}
-    ${sensor_msgs_INCLUDE_DIRS} ${visualization_msgs_INCLUDE_DIRS})
+    ${sensor_msgs_INCLUDE_DIRS})
   target_link_libraries(test_message_bounds walker_message_bounds ${catkin_LIBRARIES})
 
   # libFuzzer: the bounds every guarded subscription checks before a message is built; no
@@ -110,6 +117,10 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET walker_ros_utils_fuzz_bounds AND TARGET walker_msgs_generate_messages_cpp)
     add_dependencies(walker_ros_utils_fuzz_bounds walker_msgs_generate_messages_cpp)
   endif()
+
+  # The gait view's markers: the floor under the stance foot with its slope, footprints, paths.
+  catkin_add_gtest(test_gait_markers test/test_gait_markers.cpp test/gtest_main.cpp)
+  target_link_libraries(test_gait_markers walker_gait_markers)
 
   # The inline and polling callback queues of the state -> command loop.
   catkin_add_gtest(test_callback_queues test/test_callback_queues.cpp)

@@ -6,10 +6,10 @@
 find_package(pluginlib REQUIRED)
 
 # walker_sim_ros_messages: the suite's messages filled from the core's state and events
-# (JointState, WalkerState, GaitEvent, the world -> base_link transform, the rviz markers) and the
-# world geometry they use. The simulator and walker_emulator both publish through it.
+# (JointState, WalkerState, GaitEvent, the world -> base_link transform, the rviz markers' points:
+# walker_ros_utils' walker_gait_markers builds them) and the world geometry they use. The
+# simulator and walker_emulator both publish through it.
 add_library(walker_sim_ros_messages
-  src/nodes/gait_markers.cpp
   src/nodes/ros_messages.cpp
   src/nodes/world_geometry.cpp
 )

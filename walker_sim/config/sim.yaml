@@ -37,6 +37,7 @@ path_sample_period: 0.02     # s between points of the hip and swing-tip paths
 path_points: 1000            # points kept per path
 footprints: 100              # footprints kept
 reference_k: 6.0             # N m/rad: the gain of the limit cycle that MODE_LIMIT_CYCLE resets to
-world_frame: world
+world_frame: world           # walker/state, walker/gait_event; world -> odom on /tf (static, identity)
+odom_frame: odom             # REP 105: odom -> base_link on /tf (the ground truth), walker/markers
 base_frame: base_link
 robot_description_param: robot_description

@@ -52,6 +52,19 @@ void fillWalkerState(const WalkerModel& model, const WorldGeometry& world, const
   msg->slope_rad = model.parameters().slope_rad;
 }
 
+geometry_msgs::Point toPoint(const Eigen::Vector3d& p) {
+  geometry_msgs::Point q;
+  q.x = p.x();
+  q.y = p.y();
+  q.z = p.z();
+  return q;
+}
+
+walker_ros_utils::FootprintLeg footprintLeg(Leg leg) {
+  return leg == Leg::kInner ? walker_ros_utils::FootprintLeg::kInner
+                            : walker_ros_utils::FootprintLeg::kOuter;
+}
+
 geometry_msgs::Transform toTransform(const Eigen::Isometry3d& pose) {
   geometry_msgs::Transform t;
   t.translation.x = pose.translation().x();

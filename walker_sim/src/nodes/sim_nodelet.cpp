@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "walker_sim/constants.h"
+#include "walker_sim/ros/ros_messages.h"
 #include "walker_sim/urdf_loader.h"
 
 namespace walker_sim {
@@ -116,8 +117,8 @@ void SimNodelet::buildSession() {
   world_ = std::make_unique<WorldGeometry>(*model_);
   session_ = std::make_unique<SimulationSession>(*model_, sim_options, session, initial);
   session_->onEvent([this](const GaitEventRecord& r, double t) { onGaitEvent(r, t); });
-  markers_ = std::make_unique<GaitMarkers>(*world_, options_.world_frame, options_.path_points,
-                                           options_.footprints);
+  markers_ = std::make_unique<walker_ros_utils::GaitMarkers>(
+      options_.odom_frame, options_.path_points, options_.footprints, world_->slope());
 
   epoch_ = lockstep() ? ros::Time(1.0) : ros::Time::now();
   epoch_ns_ = static_cast<long long>(epoch_.toNSec());
@@ -142,6 +143,15 @@ void SimNodelet::advertise() {
   marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("walker/markers", 10);
   if (lockstep()) clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
   tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+  // REP 105 as on the robot: odom -> base_link places the walker (here: the ground truth, so
+  // odom is the world), world -> odom fixed.
+  static_tf_broadcaster_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+  geometry_msgs::TransformStamped world_to_odom;
+  world_to_odom.header.stamp = epoch_;
+  world_to_odom.header.frame_id = options_.world_frame;
+  world_to_odom.child_frame_id = options_.odom_frame;
+  world_to_odom.transform.rotation.w = 1.0;
+  static_tf_broadcaster_->sendTransform(world_to_odom);
 
   // Commands on a queue of their own: served by the loop (lockstep) or called inline (realtime).
   ros::NodeHandle command_nh(nh);
@@ -193,10 +203,11 @@ void SimNodelet::afterReset() {
   next_path_sample_s_ = session_->timeS();
   markers_->clear();
   const HybridState& now = session_->walkerState();
-  markers_->addFootprint(now.stance_foot_m, now.stance);
+  markers_->addFootprint(now.stance_foot_m, footprintLeg(now.stance));
   // The swing foot's place along the floor, where it starts on the floor.
   const Vector2 tip = model_->swingTipPosition(now.stance, now.theta_rad);
-  if (std::abs(tip.y()) < 1e-6) markers_->addFootprint(now.stance_foot_m - tip.x(), now.swing());
+  if (std::abs(tip.y()) < 1e-6)
+    markers_->addFootprint(now.stance_foot_m - tip.x(), footprintLeg(now.swing()));
 }
 
 bool SimNodelet::resetService(walker_msgs::Reset::Request& req, walker_msgs::Reset::Response& res) {

@@ -288,7 +288,7 @@ void SimNodelet::onGaitEvent(const GaitEventRecord& r, double tick_time_s) {
   pending_events_.push_back(msg);
   if (r.type == EventType::kHeelStrike) {
     const HybridState& s = session_->walkerState();  // already after the impact
-    markers_->addFootprint(s.stance_foot_m, s.stance);
+    markers_->addFootprint(s.stance_foot_m, footprintLeg(s.stance));
   }
 }
 
@@ -312,18 +312,18 @@ void SimNodelet::buildMessages(const TickOutcome& outcome) {
   send_tf_ = tf_every_ > 0 && tick % tf_every_ == 0;
   if (send_tf_) {
     base_tf_.header.stamp = stamp;
-    base_tf_.header.frame_id = options_.world_frame;
+    base_tf_.header.frame_id = options_.odom_frame;  // world -> odom: identity
     base_tf_.child_frame_id = options_.base_frame;
     base_tf_.transform = toTransform(world_->basePose(s));
   }
   if (s.time_s >= next_path_sample_s_ && outcome.advanced) {
-    markers_->addSample(s);
+    markers_->addSample(toPoint(world_->hip(s)), toPoint(world_->swingTip(s)), s.step_index);
     next_path_sample_s_ = s.time_s + options_.path_sample_period_s;
   }
   marker_msg_.reset();
   if (marker_every_ > 0 && tick % marker_every_ == 0 && marker_pub_.getNumSubscribers() > 0)
     marker_msg_ = boost::make_shared<visualization_msgs::MarkerArray>(
-        markers_->build(s, stamp, session_->statusText()));
+        markers_->build(toPoint(world_->hip(s)), s.stance_foot_m, stamp, session_->statusText()));
   send_clock_ = lockstep() && clock_every_ > 0 && tick % clock_every_ == 0;
 }
 

@@ -132,7 +132,7 @@ const walker_ros_utils::ParamTable& simParams() {
                        "realtime: hold the start pose until the first command arrives")
               .to(&SimNodeOptions::wait_for_command),
           numberParam("tf_rate", d.tf_rate_hz, 0.0, 10000.0, "Hz (0: no /tf)",
-                      "(sim time) of world -> base_link on /tf")
+                      "(sim time) of odom_frame -> base_frame on /tf")
               .to(&SimNodeOptions::tf_rate_hz),
           numberParam("marker_rate", d.marker_rate_hz, 0.0, 1000.0, "Hz (0: no markers)",
                       "(sim time) of walker/markers")
@@ -150,8 +150,14 @@ const walker_ros_utils::ParamTable& simParams() {
           numberParam("reference_k", d.reference_gain_nm_per_rad, 0.0, 15.0, "N m/rad",
                       "the gain of the limit cycle that MODE_LIMIT_CYCLE resets to")
               .to(&SimNodeOptions::reference_gain_nm_per_rad),
-          textParam("world_frame", d.world_frame.c_str(), "the fixed frame")
+          textParam("world_frame", d.world_frame.c_str(),
+                    "the fixed frame (of walker/state, walker/gait_event; world_frame -> "
+                    "odom_frame on /tf, static identity)")
               .to(&SimNodeOptions::world_frame),
+          textParam("odom_frame", d.odom_frame.c_str(),
+                    "REP 105's odom, as on the robot: the parent of base_frame on /tf (the ground "
+                    "truth) and the frame of walker/markers")
+              .to(&SimNodeOptions::odom_frame),
           textParam("base_frame", d.base_frame.c_str(), "the walker's frame on /tf")
               .to(&SimNodeOptions::base_frame),
           textParam("robot_description_param", d.robot_description_param.c_str(),
@@ -188,8 +194,12 @@ void checkTogether(ParamChecker& p, const SimNodeOptions& o) {
     p.fail("hip_torque_limit", "= " + std::to_string(o.hip_torque_limit_nm) +
                                    " N m must not exceed ~max_hip_torque (" +
                                    std::to_string(o.max_hip_torque_nm) + " N m)");
-  if (o.world_frame.empty() || o.base_frame.empty() || o.world_frame == o.base_frame)
-    p.fail("world_frame", "and ~base_frame must be two different, non-empty frame names");
+  if (o.world_frame.empty() || o.odom_frame.empty() || o.base_frame.empty() ||
+      o.world_frame == o.base_frame || o.world_frame == o.odom_frame ||
+      o.odom_frame == o.base_frame)
+    p.fail("world_frame",
+           ", ~odom_frame and ~base_frame must be three different, non-empty frame "
+           "names");
 }
 }  // namespace
 

@@ -6,8 +6,9 @@
 //                                  rad/s; effort: the hip motor torque acting, N m), every tick
 //             /walker/state        walker_msgs/WalkerState (ground truth), every tick
 //             /walker/gait_event   walker_msgs/GaitEvent, when one happens
-//             /walker/markers      visualization_msgs/MarkerArray (frame world), ~marker_rate
-//             /tf                  world -> base_link, ~tf_rate
+//             /walker/markers      visualization_msgs/MarkerArray (frame odom), ~marker_rate
+//             /tf                  odom -> base_link (the ground truth), ~tf_rate
+//             /tf_static           world -> odom (identity: REP 105 as on the robot)
 //             /clock               rosgraph_msgs/Clock (lockstep only)
 //             /diagnostics         1 Hz (wall)
 // Subscribes  /walker/hip_torque   walker_msgs/HipTorque (tcpNoDelay)
@@ -32,12 +33,14 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <walker_msgs/GaitEvent.h>
 #include <walker_msgs/HipTorque.h>
 #include <walker_msgs/Reset.h>
 #include <walker_msgs/WalkerState.h>
 #include <walker_ros_utils/callback_queues.h>
+#include <walker_ros_utils/gait_markers.h>
 #include <walker_ros_utils/guarded_subscriber.h>
 #include <walker_ros_utils/realtime_buffer.h>
 
@@ -52,7 +55,6 @@
 
 #include "walker_sim/gait/gait.h"
 #include "walker_sim/ros/command_checks.h"
-#include "walker_sim/ros/gait_markers.h"
 #include "walker_sim/ros/latency_stats.h"
 #include "walker_sim/ros/sim_options.h"
 #include "walker_sim/ros/world_geometry.h"
@@ -142,7 +144,7 @@ class SimNodelet : public nodelet::Nodelet {
   std::unique_ptr<WalkerModel> model_;
   std::unique_ptr<WorldGeometry> world_;
   std::unique_ptr<SimulationSession> session_;  // under mutex_
-  std::unique_ptr<GaitMarkers> markers_;
+  std::unique_ptr<walker_ros_utils::GaitMarkers> markers_;
 
   // ---- The loop's state; mutex_ guards it (and session_) against services and diagnostics.
   mutable std::mutex mutex_;
@@ -215,6 +217,7 @@ class SimNodelet : public nodelet::Nodelet {
   ros::Publisher joint_state_pub_, walker_state_pub_, event_pub_, marker_pub_, clock_pub_;
   walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque> command_sub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_broadcaster_;
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_broadcaster_;
   ros::ServiceServer reset_srv_, pause_srv_, resume_srv_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
   ros::SteadyTimer diagnostics_timer_;

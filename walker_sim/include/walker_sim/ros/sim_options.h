@@ -59,6 +59,7 @@ struct SimNodeOptions {
   int footprints = 100;
   double reference_gain_nm_per_rad = 6.0;  // MODE_LIMIT_CYCLE resets: the law's k
   std::string world_frame = "world";
+  std::string odom_frame = "odom";
   std::string base_frame = "base_link";
   std::string robot_description_param = "robot_description";
 

@@ -1,16 +1,16 @@
-#include "walker_sim/ros/gait_markers.h"
+#include "walker_ros_utils/gait_markers.h"
 
-#include <Eigen/Geometry>
+#include <cmath>
 
-namespace walker_sim {
+namespace walker_ros_utils {
 namespace {
 enum MarkerId { kFloor = 0, kFootprints, kHipPath, kTipPath, kText, kCount };
 
-geometry_msgs::Point point(const Eigen::Vector3d& p) {
+geometry_msgs::Point point(double x, double y, double z) {
   geometry_msgs::Point q;
-  q.x = p.x();
-  q.y = p.y();
-  q.z = p.z();
+  q.x = x;
+  q.y = y;
+  q.z = z;
   return q;
 }
 
@@ -28,9 +28,12 @@ const std_msgs::ColorRGBA kInnerColour = colour(1.0f, 0.35f, 0.0f);
 const std_msgs::ColorRGBA kOuterColour = colour(0.0f, 0.45f, 1.0f);
 }  // namespace
 
-GaitMarkers::GaitMarkers(const WorldGeometry& world, const std::string& frame, int path_points,
-                         int footprints)
-    : world_(world), frame_(frame), path_points_(path_points), footprints_(footprints) {
+GaitMarkers::GaitMarkers(const std::string& frame, int path_points, int footprints,
+                         double slope_rad)
+    : frame_(frame),
+      path_points_(static_cast<std::size_t>(path_points > 0 ? path_points : 0)),
+      footprints_(static_cast<std::size_t>(footprints > 0 ? footprints : 0)),
+      slope_rad_(slope_rad) {
   array_.markers.resize(kCount);
   const char* names[kCount] = {"floor", "footprints", "hip_path", "swing_tip_path", "text"};
   for (int i = 0; i < kCount; ++i) {
@@ -72,20 +75,24 @@ GaitMarkers::GaitMarkers(const WorldGeometry& world, const std::string& frame, i
   text.color = colour(1, 1, 1);
 }
 
+geometry_msgs::Point GaitMarkers::floorPoint(double along_m) const {
+  // The floor's direction (walking sense): +x turned down by the slope about +y.
+  return point(along_m * std::cos(slope_rad_), 0.0, -along_m * std::sin(slope_rad_));
+}
+
 void GaitMarkers::clear() {
   hip_path_.clear();
   tip_segments_.clear();
   footprints_list_.clear();
   have_tip_ = false;
   tip_step_ = -1;
-  cleared_ = true;
 }
 
-void GaitMarkers::addSample(const HybridState& s) {
-  hip_path_.push_back(world_.hip(s));
+void GaitMarkers::addSample(const geometry_msgs::Point& hip, const geometry_msgs::Point& tip,
+                            long step_index) {
+  hip_path_.push_back(hip);
   while (hip_path_.size() > path_points_) hip_path_.pop_front();
-  const Eigen::Vector3d tip = world_.swingTip(s);
-  if (have_tip_ && tip_step_ == s.step_index) {
+  if (have_tip_ && tip_step_ == step_index) {
     tip_segments_.push_back(last_tip_);
     tip_segments_.push_back(tip);
     while (tip_segments_.size() > 2 * path_points_) {
@@ -95,30 +102,32 @@ void GaitMarkers::addSample(const HybridState& s) {
   }
   last_tip_ = tip;
   have_tip_ = true;
-  tip_step_ = s.step_index;
+  tip_step_ = step_index;
 }
 
-void GaitMarkers::addFootprint(double along_floor_m, Leg leg) {
+void GaitMarkers::addFootprint(double along_floor_m, FootprintLeg leg) {
   if (footprints_ == 0) return;
   footprints_list_.push_back(Footprint{along_floor_m, leg});
   while (footprints_list_.size() > footprints_) footprints_list_.pop_front();
 }
 
-const visualization_msgs::MarkerArray& GaitMarkers::build(const HybridState& s,
+const visualization_msgs::MarkerArray& GaitMarkers::build(const geometry_msgs::Point& hip_now,
+                                                          double stance_foot_along_m,
                                                           const ros::Time& stamp,
                                                           const std::string& text) {
   for (auto& m : array_.markers) m.header.stamp = stamp;
-  const Eigen::Quaterniond tilt(Eigen::AngleAxisd(world_.slope(), Eigen::Vector3d::UnitY()));
 
-  // The floor: a thin slab whose top face is the floor plane, centred under the stance foot.
+  // The floor: a thin slab whose top face is the floor plane, centred under the stance foot; the
+  // slope a rotation about +y (its upward normal: (sin, 0, cos)).
   visualization_msgs::Marker& floor = array_.markers[kFloor];
-  const Eigen::Vector3d centre =
-      world_.floorPoint(s.stance_foot_m) - 0.5 * floor.scale.z * world_.floorNormal();
-  floor.pose.position = point(centre);
-  floor.pose.orientation.x = tilt.x();
-  floor.pose.orientation.y = tilt.y();
-  floor.pose.orientation.z = tilt.z();
-  floor.pose.orientation.w = tilt.w();
+  const geometry_msgs::Point on_floor = floorPoint(stance_foot_along_m);
+  const double half = 0.5 * floor.scale.z;
+  floor.pose.position = point(on_floor.x - half * std::sin(slope_rad_), on_floor.y,
+                              on_floor.z - half * std::cos(slope_rad_));
+  floor.pose.orientation.x = 0.0;
+  floor.pose.orientation.y = std::sin(0.5 * slope_rad_);
+  floor.pose.orientation.z = 0.0;
+  floor.pose.orientation.w = std::cos(0.5 * slope_rad_);
 
   visualization_msgs::Marker& feet = array_.markers[kFootprints];
   feet.pose.orientation = floor.pose.orientation;
@@ -127,14 +136,14 @@ const visualization_msgs::MarkerArray& GaitMarkers::build(const HybridState& s,
   for (const Footprint& f : footprints_list_) {
     // CUBE_LIST points are in the marker's (tilted) pose frame: along the floor, on it.
     const double c = f.along_m;
-    const double side = f.leg == Leg::kInner ? 0.0 : 0.12;
+    const double side = f.leg == FootprintLeg::kInner ? 0.0 : 0.12;
     for (double y : {side, -side}) {
       geometry_msgs::Point p;
       p.x = c;
       p.y = y;
       p.z = 0.002;
       feet.points.push_back(p);
-      feet.colors.push_back(f.leg == Leg::kInner ? kInnerColour : kOuterColour);
+      feet.colors.push_back(f.leg == FootprintLeg::kInner ? kInnerColour : kOuterColour);
       if (side == 0.0) break;
     }
   }
@@ -144,22 +153,19 @@ const visualization_msgs::MarkerArray& GaitMarkers::build(const HybridState& s,
     feet.action = visualization_msgs::Marker::ADD;
 
   visualization_msgs::Marker& hip = array_.markers[kHipPath];
-  hip.points.clear();
-  for (const auto& p : hip_path_) hip.points.push_back(point(p));
+  hip.points.assign(hip_path_.begin(), hip_path_.end());
   hip.action =
       hip.points.size() >= 2 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
 
   visualization_msgs::Marker& tip = array_.markers[kTipPath];
-  tip.points.clear();
-  for (const auto& p : tip_segments_) tip.points.push_back(point(p));
+  tip.points.assign(tip_segments_.begin(), tip_segments_.end());
   tip.action =
       tip.points.size() >= 2 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
 
   visualization_msgs::Marker& label = array_.markers[kText];
-  label.pose.position = point(world_.hip(s) + Eigen::Vector3d(0.0, 0.0, 0.25));
+  label.pose.position = point(hip_now.x, hip_now.y, hip_now.z + 0.25);
   label.text = text;
-  cleared_ = false;
   return array_;
 }
 
-}  // namespace walker_sim
+}  // namespace walker_ros_utils
