@@ -17,6 +17,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp
   sensor_msgs
   tf2_ros
+  visualization_msgs
   walker_msgs
   walker_ros_utils
 )

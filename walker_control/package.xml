@@ -17,6 +17,7 @@
   <build_depend>sensor_msgs</build_depend>
   <build_depend>geometry_msgs</build_depend>
   <build_depend>tf2_ros</build_depend>
+  <build_depend>visualization_msgs</build_depend>  <!-- walker/markers (walker_ros_utils' walker_gait_markers) -->
   <build_depend>walker_msgs</build_depend>
   <build_depend>walker_ros_utils</build_depend>
   <exec_depend>roscpp</exec_depend>
@@ -27,6 +28,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>walker_msgs</exec_depend>
   <exec_depend>walker_ros_utils</exec_depend>
   <build_depend>eigen</build_depend>  <!-- gait_detection.cpp's least squares; not in a header -->

@@ -14,4 +14,12 @@ state_source: walker_driver  # the only publishers of joint_states connected; ""
 command_source: walker_control  # the only publishers of walker/hip_torque connected; "": every one
 odom_frame: odom            # the leg odometry's frame: parent of base_link on /tf
 publish_tf: true            # odom -> base_link on /tf
+imu_topic: ""                # sensor_msgs/Imu whose orientation gives the odometry's pitch; "": none (eq. 10's -hip/2)
+imu_source: ""               # the only publishers of imu_topic connected; "": every one
+imu_timeout: 0.1             # s: the IMU's pitch is used while its last sample is this recent
+imu_max_pitch_rate: 10.0     # rad/s: an IMU sample turning faster since the last one is rejected (counted)
+marker_rate: 10.0            # Hz (the joint states' time) of walker/markers, the gait view's; 0: none
+path_sample_period: 0.02     # s between points of the hip and swing-foot paths
+path_points: 1000            # points kept per path
+footprints: 100              # footprints kept
 robot_description_param: robot_description  # the URDF

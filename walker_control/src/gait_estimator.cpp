@@ -82,6 +82,18 @@ void estimateAngles(const JointAngles& q, const JointAngles& v, SwingLeg swing,
   (*omega)[2] = 0.5 * alpha_dot + beta_dot;
 }
 
+ImuPitchError GaitEstimator::addImuPitch(double t_s, double pitch_rad) {
+  if (!std::isfinite(t_s) || !std::isfinite(pitch_rad)) return ImuPitchError::kNonFinite;
+  if (have_imu_ && t_s < imu_t_s_) return ImuPitchError::kOutOfOrder;
+  if (have_imu_ && std::abs(pitch_rad - imu_pitch_rad_) >
+                       options_.imu_max_pitch_rate_radps * (t_s - imu_t_s_) + 1e-3)
+    return ImuPitchError::kTooFast;
+  have_imu_ = true;
+  imu_t_s_ = t_s;
+  imu_pitch_rad_ = pitch_rad;
+  return ImuPitchError::kNone;
+}
+
 GaitEstimator::GaitEstimator(const GaitEstimatorOptions& options, const FootPositions& feet)
     : options_(options),
       feet_(feet),
@@ -97,13 +109,31 @@ void GaitEstimator::add(double t_s, const JointAngles& position, const JointAngl
                 &heel_buffer_, &knee_buffer_);
   GaitEstimate& e = estimate_;
   e.t_s = t_s;
+  // The pitch: the IMU's while its last sample is recent, else eq. (10)'s (the thighs symmetric
+  // about the vertical).
+  const bool use_imu = have_imu_ && std::abs(t_s - imu_t_s_) <= options_.imu_timeout_s;
+  const double eq10_pitch = -0.5 * position.hip_rad;
+  const double pitch = use_imu ? imu_pitch_rad_ : eq10_pitch;
   // The hip from the stance foot: hip = foot - R_y(pitch) * (the foot in base_link).
-  e.pitch_rad = -0.5 * position.hip_rad;
-  const double c = std::cos(e.pitch_rad), s = std::sin(e.pitch_rad);
-  auto rotated = [&](const std::array<double, 2>& b) {
-    return std::array<double, 2>{c * b[0] + s * b[1], -s * b[0] + c * b[1]};
+  auto rotation = [](double angle) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    return [c, s](const std::array<double, 2>& b) {
+      return std::array<double, 2>{c * b[0] + s * b[1], -s * b[0] + c * b[1]};
+    };
   };
-  const std::array<double, 2> stance_foot = rotated(feet_.foot(position, e.stance));
+  const auto rotated = rotation(pitch);
+  const std::array<double, 2> stance_in_base = feet_.foot(position, e.stance);
+  if (detector_.samples() > 1 && use_imu != e.pitch_from_imu) {
+    // The source changes: the hip where the last source puts it now; the stance foot anew from it.
+    const std::array<double, 2> before = rotation(e.pitch_rad)(stance_in_base);
+    const std::array<double, 2> after = rotated(stance_in_base);
+    const double hip_x = e.stance_foot_x_m - before[0], hip_z = e.stance_foot_z_m - before[1];
+    e.stance_foot_x_m = hip_x + after[0];
+    e.stance_foot_z_m = hip_z + after[1];
+  }
+  e.pitch_from_imu = use_imu;
+  e.pitch_rad = pitch;
+  const std::array<double, 2> stance_foot = rotated(stance_in_base);
   e.hip_x_m = e.stance_foot_x_m - stance_foot[0];
   e.hip_z_m = e.stance_foot_z_m - stance_foot[1];
   // The new swing leg: a knee that starts to flex (after the stream's first sample); the other
@@ -118,6 +148,9 @@ void GaitEstimator::add(double t_s, const JointAngles& position, const JointAngl
         e.stance_foot_z_m = e.hip_z_m + foot[1];
       }
   const SwingLeg swing = otherLeg(e.stance);
+  const std::array<double, 2> swing_foot = rotated(feet_.foot(position, swing));
+  e.swing_foot_x_m = e.hip_x_m + swing_foot[0];
+  e.swing_foot_z_m = e.hip_z_m + swing_foot[1];
   e.swing_knee_free = detector_.flexed(swing);
   estimateAngles(position, velocity, swing, &e.theta_rad, &e.omega_radps);
 

@@ -1,11 +1,16 @@
 // The gait estimator on a synthetic walk (two knee flexions after kinks of the hip): the stream
 // detector finds what the batch form (walker_analysis fit --bag's) finds, bit for bit; the logic
 // refuses hostile joint states (NaN, missing joints, far-future and out-of-order stamps), counts
-// them, and they change no event and no output.
+// them, and they change no event and no output; an IMU's pitch replaces eq. (10)'s in the
+// odometry without a jump (at its start and when it stops), and hostile IMU samples (NaN, non-unit
+// or missing orientations, far-future, unstamped and backwards stamps, turns too fast) are refused,
+// counted and change nothing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "walker_control/gait_detection.h"
@@ -197,6 +202,159 @@ TEST(GaitEstimatorLogic, OfStatesStampedAlikeTheNewestIsFed) {
     EXPECT_NEAR((batched_events[k].header.stamp - clean_events[k].header.stamp).toSec(), 0.0, 1e-3);
     EXPECT_NEAR(batched_events[k].step_length_m, clean_events[k].step_length_m, 1e-3);
   }
+}
+
+// The largest move of the hip between two estimates, m, and whether every estimate is finite.
+struct Path {
+  double max_step_m = 0.0;
+  bool finite = true;
+  double last_x = std::nan(""), last_z = std::nan("");
+  void add(const GaitEstimate& e) {
+    finite = finite && std::isfinite(e.hip_x_m) && std::isfinite(e.hip_z_m) &&
+             std::isfinite(e.pitch_rad) && std::isfinite(e.swing_foot_x_m) &&
+             std::isfinite(e.stance_foot_x_m);
+    if (std::isfinite(last_x))
+      max_step_m = std::max(max_step_m, std::hypot(e.hip_x_m - last_x, e.hip_z_m - last_z));
+    last_x = e.hip_x_m;
+    last_z = e.hip_z_m;
+  }
+};
+
+TEST(GaitEstimator, AnImuGivingEq10sPitchChangesNothing) {
+  const FootPositions feet = FootPositions::fromUrdf(readFile(kUrdf));
+  GaitEstimatorOptions o;
+  o.locked = lockedReadings(syntheticWalk());
+  GaitEstimator plain(o, feet), imu(o, feet);
+  for (const JointSample& s : syntheticWalk()) {
+    const JointAngles q{s.hip_rad, s.inner_knee_rad, s.outer_knee_rad};
+    ASSERT_EQ(imu.addImuPitch(s.t_s, -0.5 * s.hip_rad), ImuPitchError::kNone);
+    plain.add(s.t_s, q, JointAngles(), nullptr);
+    imu.add(s.t_s, q, JointAngles(), nullptr);
+    EXPECT_TRUE(imu.estimate().pitch_from_imu);
+    EXPECT_FALSE(plain.estimate().pitch_from_imu);
+    EXPECT_NEAR(imu.estimate().hip_x_m, plain.estimate().hip_x_m, 1e-12);
+    EXPECT_NEAR(imu.estimate().hip_z_m, plain.estimate().hip_z_m, 1e-12);
+  }
+  EXPECT_EQ(imu.heelStrikes(), 2u);
+  EXPECT_GT(plain.estimate().hip_x_m, 0.1);  // it walked forward
+}
+
+// The body leaning 0.1 rad forward of eq. (10)'s symmetry, from 0.5 s to 1.5 s only (then the IMU
+// falls silent): the odometry takes the IMU's pitch while it is recent, and the hip never jumps,
+// at the IMU's first sample, nor when it stops (the fallback after imu_timeout).
+TEST(GaitEstimator, TheImusPitchIsUsedWhileRecentAndTheHipNeverJumps) {
+  const FootPositions feet = FootPositions::fromUrdf(readFile(kUrdf));
+  GaitEstimatorOptions o;
+  o.locked = lockedReadings(syntheticWalk());
+  GaitEstimator plain(o, feet), imu(o, feet);
+  Path plain_path, imu_path;
+  int with_imu = 0;
+  double last_imu_pitch = std::nan("");
+  for (const JointSample& s : syntheticWalk()) {
+    const JointAngles q{s.hip_rad, s.inner_knee_rad, s.outer_knee_rad};
+    if (s.t_s >= 0.5 && s.t_s <= 1.5) {
+      last_imu_pitch = -0.5 * s.hip_rad + 0.1;
+      ASSERT_EQ(imu.addImuPitch(s.t_s, last_imu_pitch), ImuPitchError::kNone);
+    }
+    plain.add(s.t_s, q, JointAngles(), nullptr);
+    imu.add(s.t_s, q, JointAngles(), nullptr);
+    plain_path.add(plain.estimate());
+    imu_path.add(imu.estimate());
+    if (std::abs(s.t_s - (1.5 + o.imu_timeout_s)) < 1e-6) continue;  // at the timeout: either
+    const bool expected = s.t_s >= 0.5 && s.t_s <= 1.5 + o.imu_timeout_s;
+    EXPECT_EQ(imu.estimate().pitch_from_imu, expected) << s.t_s;
+    if (expected) {
+      ++with_imu;
+      EXPECT_EQ(imu.estimate().pitch_rad, last_imu_pitch);  // after 1.5 s: the last sample's
+    } else {
+      EXPECT_DOUBLE_EQ(imu.estimate().pitch_rad, -0.5 * s.hip_rad);
+    }
+  }
+  EXPECT_GT(with_imu, 1000);
+  EXPECT_TRUE(imu_path.finite);
+  // 1 kHz: the hip moves well under 2 mm a sample; a jump at a change of source would be the foot's
+  // 0.8 m times the 0.1 rad: 80 mm.
+  EXPECT_LT(plain_path.max_step_m, 2e-3);
+  EXPECT_LT(imu_path.max_step_m, 2e-3);
+  EXPECT_EQ(imu.heelStrikes(), plain.heelStrikes());
+}
+
+TEST(GaitEstimator, ImuPitchesNotFiniteBackwardsOrTurningTooFastAreRefused) {
+  const FootPositions feet = FootPositions::fromUrdf(readFile(kUrdf));
+  GaitEstimatorOptions o;
+  GaitEstimator e(o, feet);
+  EXPECT_EQ(e.addImuPitch(1.0, std::nan("")), ImuPitchError::kNonFinite);
+  EXPECT_EQ(e.addImuPitch(std::nan(""), 0.0), ImuPitchError::kNonFinite);
+  EXPECT_EQ(e.addImuPitch(1.0, 0.1), ImuPitchError::kNone);
+  EXPECT_EQ(e.addImuPitch(0.999, 0.1), ImuPitchError::kOutOfOrder);
+  // 10 rad/s: 0.01 rad in 1 ms (plus 1 mrad) is allowed, 0.1 rad is not.
+  EXPECT_EQ(e.addImuPitch(1.001, 0.2), ImuPitchError::kTooFast);
+  EXPECT_EQ(e.addImuPitch(1.001, 0.11), ImuPitchError::kNone);
+  EXPECT_EQ(e.addImuPitch(std::numeric_limits<double>::infinity(), 0.11),
+            ImuPitchError::kNonFinite);
+}
+
+sensor_msgs::Imu imuMessage(double t_s, double pitch_rad) {
+  sensor_msgs::Imu m;
+  m.header.stamp.fromSec(100.0 + t_s);
+  m.orientation.y = std::sin(0.5 * pitch_rad);
+  m.orientation.w = std::cos(0.5 * pitch_rad);
+  return m;
+}
+
+// The logic as the nodelet runs it, with ~imu_topic: before each good IMU sample one hostile one of
+// each kind; the odometry the same as with the good ones alone, finite, never jumping.
+TEST(GaitEstimatorLogic, HostileImuSamplesAreRefusedCountedAndChangeNothing) {
+  GaitEstimatorLogicOptions o;
+  GaitEstimatorLogic clean(o, FootPositions::fromUrdf(readFile(kUrdf)));
+  GaitEstimatorLogic hostile(o, FootPositions::fromUrdf(readFile(kUrdf)));
+  const ros::Time now(103.5);
+  std::vector<walker_msgs::GaitEvent> clean_events, hostile_events;
+  std::string why;
+  Path path;
+  std::uint64_t refused = 0;
+  for (const JointSample& s : syntheticWalk()) {
+    const sensor_msgs::Imu good = imuMessage(s.t_s, -0.5 * s.hip_rad + 0.05);
+    EXPECT_TRUE(clean.onImu(good, now, &why)) << why;
+    sensor_msgs::Imu nan = good, long_q = good, none = good, future = good, unstamped = good,
+                     old = good, fast = good;
+    nan.orientation.x = std::nan("");
+    long_q.orientation.w *= 1.1;
+    none.orientation_covariance[0] = -1.0;
+    future.header.stamp = now + ros::Duration(3600.0);
+    unstamped.header.stamp = ros::Time();
+    old.header.stamp = good.header.stamp - ros::Duration(0.0015);
+    fast = imuMessage(s.t_s, -0.5 * s.hip_rad + 0.05 + 0.5);
+    std::vector<const sensor_msgs::Imu*> bad = {&nan, &long_q, &none, &future, &unstamped};
+    if (s.t_s > 0.0) bad.push_back(&old);
+    if (s.t_s > 0.0) bad.push_back(&fast);
+    for (const sensor_msgs::Imu* b : bad) {
+      why.clear();
+      EXPECT_FALSE(hostile.onImu(*b, now, &why));
+      EXPECT_FALSE(why.empty());
+      ++refused;
+    }
+    EXPECT_TRUE(hostile.onImu(good, now, &why)) << why;
+    walker_msgs::WalkerState a, b;
+    clean.onJointState(message(s), now, &clean_events, &a, &why);
+    const auto verdict = hostile.onJointState(message(s), now, &hostile_events, &b, &why);
+    EXPECT_EQ(a.hip_position_m.x, b.hip_position_m.x);
+    EXPECT_EQ(a.hip_position_m.z, b.hip_position_m.z);
+    if (verdict == GaitEstimatorLogic::Verdict::kUsed) path.add(hostile.estimator().estimate());
+  }
+  const GaitEstimatorCounters& c = hostile.counters();
+  EXPECT_EQ(c.rejectedImus(), refused);
+  EXPECT_EQ(c.rejected_imu_orientations, 3u * 3001u);
+  EXPECT_EQ(c.rejected_imu_stamps, 2u * 3001u);
+  EXPECT_EQ(c.rejected_imu_out_of_order, 3000u);
+  EXPECT_EQ(c.rejected_imu_too_fast, 3000u);
+  EXPECT_EQ(c.imus, 3001u);
+  EXPECT_EQ(c.rejectedTotal(), 0u);  // the joint states' count: none refused
+  EXPECT_TRUE(hostile.estimator().estimate().pitch_from_imu);
+  EXPECT_TRUE(path.finite);
+  EXPECT_LT(path.max_step_m, 2e-3);
+  EXPECT_EQ(hostile_events.size(), clean_events.size());
+  EXPECT_EQ(hostile_events.size(), 4u);
 }
 }  // namespace
 }  // namespace walker_control

@@ -6,7 +6,11 @@
 // the leg odometry (REP 105's odom -> base_link): the stance foot fixed on the floor, the hip
 // placed from it through the encoders with base_link's pitch from the same symmetry; at each new
 // stance leg (its knee's flexion onset) the new stance foot is placed where the hip puts it, so the
-// hip's path never jumps. The ROS wiring: walker_control::GaitEstimatorNodelet
+// hip's path never jumps. An IMU may give the pitch instead (addImuPitch: its samples refused
+// when not finite, older than the last or turning faster than a bound); while its last sample is
+// recent the odometry takes its pitch, else eq. (10)'s, and at each change of source the hip stays
+// where it is and the stance foot is placed anew from it, so the path never jumps then either.
+// The ROS wiring: walker_control::GaitEstimatorNodelet
 // (walker_gait_estimator).
 #pragma once
 
@@ -40,7 +44,14 @@ struct GaitEstimatorOptions {
   // stoppers as the URDF's lower limits).
   KneeLockedReadings locked;
   double history_s = 2.0;  // how long a flexion's samples are kept (gait_detection.h)
+  // The IMU's pitch is used while its last sample is at most this far from the joint state's
+  // time, s; a sample that turns faster than imu_max_pitch_rate_radps since the last one
+  // accepted (plus 1 mrad) is refused.
+  double imu_timeout_s = 0.1;
+  double imu_max_pitch_rate_radps = 10.0;
 };
+
+enum class ImuPitchError : std::uint8_t { kNone, kNonFinite, kOutOfOrder, kTooFast };
 
 enum class GaitEventKind : std::uint8_t { kKneeStrike, kHeelStrike };
 
@@ -65,9 +76,12 @@ struct GaitEstimate {
   double last_step_length_m = 0.0, last_step_duration_s = 0.0;  // the last heel strike's
   // The odometry in odom (x forward along the floor, z up; the first stance foot at the origin):
   // the hip (base_link's origin) and base_link's rotation about +y (-hip / 2: the thighs
-  // symmetric about the vertical), the stance foot.
+  // symmetric about the vertical; or the IMU's, pitch_from_imu), the stance foot and the swing
+  // foot (the swing leg's foot link).
   double hip_x_m = 0.0, hip_z_m = 0.0, pitch_rad = 0.0;
+  bool pitch_from_imu = false;
   double stance_foot_x_m = 0.0, stance_foot_z_m = 0.0;
+  double swing_foot_x_m = 0.0, swing_foot_z_m = 0.0;
 };
 
 class GaitEstimator {
@@ -78,6 +92,11 @@ class GaitEstimator {
   // does). Appends the events it completes to *events (a heel strike a fit window after it).
   void add(double t_s, const JointAngles& position, const JointAngles& velocity,
            std::vector<EstimatedGaitEvent>* events);
+
+  // An IMU's body pitch at t_s (base_link's rotation about +y, rad), used by the next add()s while
+  // recent (options' imu_timeout_s). Refused (nothing changes): non-finite, stamped before the last
+  // one accepted, or turning faster than imu_max_pitch_rate_radps since it.
+  ImuPitchError addImuPitch(double t_s, double pitch_rad);
 
   const GaitEstimate& estimate() const { return estimate_; }
   std::uint64_t heelStrikes() const { return heel_strikes_; }
@@ -94,6 +113,8 @@ class GaitEstimator {
   double last_heel_strike_s_ = 0.0;
   std::vector<DetectedHeelStrike> heel_buffer_;
   std::vector<DetectedKneeStrike> knee_buffer_;
+  bool have_imu_ = false;
+  double imu_t_s_ = 0.0, imu_pitch_rad_ = 0.0;
 };
 
 // Eq. (10)'s angles and rates for the joints, `swing` swinging.

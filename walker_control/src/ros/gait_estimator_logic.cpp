@@ -1,5 +1,6 @@
 #include "walker_control/ros/gait_estimator_logic.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -105,6 +106,62 @@ GaitEstimatorLogic::Verdict GaitEstimatorLogic::onJointState(
     state->input_power_mechanical_w = t2 * (g.omega_radps[1] - g.omega_radps[0]);
   }
   return Verdict::kUsed;
+}
+
+bool GaitEstimatorLogic::onImu(const sensor_msgs::Imu& msg, const ros::Time& now,
+                               std::string* why) {
+  const walker_ros_utils::StampVerdict verdict =
+      walker_ros_utils::checkStamp(msg.header.stamp, now, options_.stamp_window);
+  if (!walker_ros_utils::stampAccepted(verdict) ||
+      verdict == walker_ros_utils::StampVerdict::kUnstamped) {
+    ++counters_.rejected_imu_stamps;
+    if (why)
+      *why = "Imu " +
+             walker_ros_utils::describeStamp(msg.header.stamp, now, options_.stamp_window, verdict);
+    return false;
+  }
+  const auto& q = msg.orientation;
+  const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  // sensor_msgs/Imu: orientation_covariance[0] = -1 says there is no orientation.
+  if (msg.orientation_covariance[0] == -1.0 || !std::isfinite(norm) ||
+      std::abs(norm - 1.0) > 1e-3) {
+    ++counters_.rejected_imu_orientations;
+    if (why) {
+      std::ostringstream s;
+      s << "Imu orientation (" << q.x << ", " << q.y << ", " << q.z << ", " << q.w << ")"
+        << (msg.orientation_covariance[0] == -1.0 ? " not given (covariance[0] = -1)"
+                                                  : " is not a unit quaternion");
+      *why = s.str();
+    }
+    return false;
+  }
+  // base_link's rotation about +y: the pitch of the Z-Y-X (yaw, pitch, roll) angles.
+  const double sin_pitch = 2.0 * (q.w * q.y - q.z * q.x) / (norm * norm);
+  const double pitch = std::asin(std::max(-1.0, std::min(1.0, sin_pitch)));
+  const ImuPitchError error = estimator_.addImuPitch(msg.header.stamp.toSec(), pitch);
+  if (error == ImuPitchError::kNone) {
+    ++counters_.imus;
+    last_imu_stamp_ = msg.header.stamp;
+    return true;
+  }
+  std::ostringstream s;
+  if (error == ImuPitchError::kNonFinite) {
+    ++counters_.rejected_imu_orientations;
+    s << "Imu pitch " << pitch << " rad at " << msg.header.stamp << " s is not finite";
+  } else if (error == ImuPitchError::kOutOfOrder) {
+    ++counters_.rejected_imu_out_of_order;
+    s << "Imu stamped " << msg.header.stamp << " s, before the last one accepted ("
+      << last_imu_stamp_ << " s)";
+  } else {
+    ++counters_.rejected_imu_too_fast;
+    s << "Imu pitch " << pitch << " rad at " << msg.header.stamp
+      << " s turns faster than imu_max_pitch_rate ("
+      << estimator_.options().imu_max_pitch_rate_radps << " rad/s) since the last one ("
+      << estimator_.estimate().pitch_rad << " rad used now, last IMU at " << last_imu_stamp_
+      << " s)";
+  }
+  if (why) *why = s.str();
+  return false;
 }
 
 bool GaitEstimatorLogic::onHipTorque(const walker_msgs::HipTorque& msg, std::string* why) {

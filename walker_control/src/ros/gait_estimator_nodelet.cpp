@@ -5,11 +5,17 @@
 //                                     (walker_ros_utils/guarded_subscriber.h)
 //             walker/hip_torque       walker_msgs/HipTorque (the controller's command), from
 //                                     ~command_source only
+//             ~imu_topic              sensor_msgs/Imu (optional, '' none): the body pitch of the
+//                                     odometry instead of eq. (10)'s, from ~imu_source only
 // Publishes   walker/gait_event       walker_msgs/GaitEvent: KNEE_STRIKE, HEEL_STRIKE (stamped
 //                                     with the located impact, published a fit window later)
 //             walker/estimated_state  walker_msgs/WalkerState, one per joint-state stamp (when
 //                                     the next stamp comes)
 //             tf                      ~odom_frame -> base_link (the leg odometry; ~publish_tf)
+//             walker/markers          visualization_msgs/MarkerArray in ~odom_frame, ~marker_rate:
+//                                     the gait view's floor, footprints, hip and swing-foot paths
+//                                     and text from the estimate alone (walker_ros_utils'
+//                                     GaitMarkers, the simulator's too)
 //             diagnostics             diagnostic_msgs/DiagnosticArray (1 Hz, wall clock)
 // Parameters: the table in gait_estimator_params.h (walker_control/README.md). The URDF gives the
 // knee stoppers (the knees' locked readings), the joints' limits and the links to the feet.
@@ -23,6 +29,7 @@
 #include <walker_msgs/WalkerState.h>
 
 #include <boost/make_shared.hpp>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -33,6 +40,7 @@
 #include "walker_control/knee_stoppers.h"
 #include "walker_control/ros/gait_estimator_params.h"
 #include "walker_ros_utils/callback_queues.h"
+#include "walker_ros_utils/gait_markers.h"
 #include "walker_ros_utils/guarded_subscriber.h"
 #include "walker_ros_utils/master_watch.h"
 #include "walker_ros_utils/param_checks.h"
@@ -43,6 +51,7 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
   ~GaitEstimatorNodelet() override {
     state_queue_.disable();
     joint_state_sub_.shutdown();
+    imu_sub_.shutdown();
     diagnostics_timer_.stop();
   }
 
@@ -74,6 +83,17 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
            }
            if (!state_sources_.empty() && ros::this_node::getName() != getName())
              state_sources_.push_back(ros::this_node::getName());
+         }},
+        {"imu_source",
+         [&] {
+           try {
+             imu_sources_ = walker_ros_utils::resolveNodeNames(nh, read.imu_source);
+           } catch (const ros::InvalidNameException& e) {
+             p.fail("imu_source", "'" + read.imu_source +
+                                      "' names something that is not a node name: " + e.what());
+           }
+           if (!imu_sources_.empty() && ros::this_node::getName() != getName())
+             imu_sources_.push_back(ros::this_node::getName());
          }},
         {"command_source",
          [&] {
@@ -119,6 +139,12 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
       throw std::runtime_error(
           walker_ros_utils::notStartingBecause("walker_gait_estimator", p.errorText()));
     logic_ = std::make_unique<GaitEstimatorLogic>(read.logic, *feet);
+    options_ = read;
+    if (read.marker_rate_hz > 0.0) {
+      markers_ = std::make_unique<walker_ros_utils::GaitMarkers>(read.logic.odom_frame,
+                                                                 read.path_points, read.footprints);
+      marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("walker/markers", 10);
+    }
     if (read.publish_tf) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
     event_pub_ = nh.advertise<walker_msgs::GaitEvent>("walker/gait_event", 100);
@@ -138,6 +164,16 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     torque_sub_ = walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque>(
         nh, guarded_torque, [this](const auto& e) { return torqueCallback(e); });
 
+    if (!read.imu_topic.empty()) {
+      walker_ros_utils::GuardedSubscriptionOptions guarded_imu;
+      guarded_imu.sources = imu_sources_;
+      guarded_imu.queue = &state_queue_;
+      guarded_imu.queue_size = 1000;
+      guarded_imu.topic = read.imu_topic;
+      imu_sub_ = walker_ros_utils::GuardedSubscriber<sensor_msgs::Imu>(
+          nh, guarded_imu, [this](const auto& e) { return imuCallback(e); });
+    }
+
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     updater_->setHardwareID("walker_gait_estimator");
     updater_->add("gait estimator", this, &GaitEstimatorNodelet::diagnose);
@@ -146,10 +182,14 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     walker_ros_utils::MasterWatch::instance();
     NODELET_INFO(
         "walker_gait_estimator: knee stoppers inner %.4f / outer %.4f rad, heel strikes published "
-        "%.3f s after the knee's first flexed sample",
+        "%.3f s after the knee's first flexed sample; the pitch %s",
         read.logic.estimator.locked.inner_rad, read.logic.estimator.locked.outer_rad,
         std::max(read.logic.estimator.detection.knee_window_after_s,
-                 read.logic.estimator.detection.hip_window_after_s));
+                 read.logic.estimator.detection.hip_window_after_s),
+        read.imu_topic.empty() ? "from eq. (10), -hip/2 (no ~imu_topic)"
+                               : ("from the IMU on " + nh.resolveName(read.imu_topic) +
+                                  " while it is recent, else eq. (10)'s")
+                                     .c_str());
   }
 
   bool jointStateCallback(const ros::MessageEvent<sensor_msgs::JointState const>& event) {
@@ -159,6 +199,7 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     GaitEstimatorLogic::Verdict verdict;
     std::uint64_t rejected;
     double pitch_rad;
+    boost::shared_ptr<visualization_msgs::MarkerArray> markers;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       const ros::Time reference = walker_ros_utils::stampReference(
@@ -167,6 +208,8 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
           logic_->onJointState(*event.getConstMessage(), reference, &events, state.get(), &why);
       rejected = logic_->counters().rejectedTotal();
       pitch_rad = logic_->estimator().estimate().pitch_rad;
+      if (verdict == GaitEstimatorLogic::Verdict::kUsed && markers_)
+        markers = updateMarkers(state->header.stamp);
     }
     if (verdict == GaitEstimatorLogic::Verdict::kHeld) return true;
     if (verdict == GaitEstimatorLogic::Verdict::kRefused) {
@@ -188,7 +231,69 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
       t.transform.rotation.w = std::cos(0.5 * pitch_rad);
       tf_->sendTransform(t);
     }
+    if (markers) marker_pub_.publish(markers);
     return true;
+  }
+
+  // Under mutex_, after a state used: the footprints (each new stance foot where the odometry
+  // places it), the paths, and the array when one is due and someone listens.
+  boost::shared_ptr<visualization_msgs::MarkerArray> updateMarkers(const ros::Time& stamp) {
+    const GaitEstimate& g = logic_->estimator().estimate();
+    auto leg = [](SwingLeg l) {
+      return l == SwingLeg::kInner ? walker_ros_utils::FootprintLeg::kInner
+                                   : walker_ros_utils::FootprintLeg::kOuter;
+    };
+    auto point = [](double x, double z) {
+      geometry_msgs::Point p;
+      p.x = x;
+      p.z = z;
+      return p;
+    };
+    if (!marker_started_ || g.step_index != marker_step_) {
+      markers_->addFootprint(g.stance_foot_x_m, leg(g.stance));
+      marker_step_ = g.step_index;
+    }
+    if (!marker_started_) {
+      marker_started_ = true;
+      marker_start_s_ = g.t_s;
+      next_path_sample_s_ = next_marker_s_ = g.t_s;
+    }
+    const geometry_msgs::Point hip = point(g.hip_x_m, g.hip_z_m);
+    if (g.t_s >= next_path_sample_s_) {
+      markers_->addSample(hip, point(g.swing_foot_x_m, g.swing_foot_z_m), g.step_index);
+      next_path_sample_s_ = g.t_s + options_.path_sample_period_s;
+    }
+    if (g.t_s < next_marker_s_) return nullptr;
+    next_marker_s_ = g.t_s + 1.0 / options_.marker_rate_hz;
+    if (marker_pub_.getNumSubscribers() == 0) return nullptr;
+    const double speed =
+        g.last_step_duration_s > 0.0 ? g.last_step_length_m / g.last_step_duration_s : 0.0;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "%s | %s leg stands\nstep %u | %.3f m/s | t = %.1f s\n(estimated%s)",
+                  g.swing_knee_free ? "phase 1: swing knee free" : "phase 2: swing knee locked",
+                  g.stance == SwingLeg::kInner ? "inner" : "outer", g.step_index, speed,
+                  g.t_s - marker_start_s_, g.pitch_from_imu ? ", pitch from the IMU" : "");
+    return boost::make_shared<visualization_msgs::MarkerArray>(
+        markers_->build(hip, g.stance_foot_x_m, stamp, text));
+  }
+
+  bool imuCallback(const ros::MessageEvent<sensor_msgs::Imu const>& event) {
+    std::string why;
+    std::uint64_t rejected;
+    bool ok;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const ros::Time reference = walker_ros_utils::stampReference(
+          ros::Time::now(), logic_->haveState() ? logic_->lastStamp() : ros::Time());
+      ok = logic_->onImu(*event.getConstMessage(), reference, &why);
+      rejected = logic_->counters().rejectedImus();
+    }
+    if (ok) return true;
+    NODELET_WARN_THROTTLE(
+        1.0, "walker_gait_estimator: rejected an Imu from %s: %s (%llu rejected so far)",
+        event.getPublisherName().c_str(), why.c_str(), static_cast<unsigned long long>(rejected));
+    return false;
   }
 
   bool torqueCallback(const ros::MessageEvent<walker_msgs::HipTorque const>& event) {
@@ -204,13 +309,16 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     const walker_ros_utils::GuardedSubscriptionCounters bounds = joint_state_sub_.counters();
     std::lock_guard<std::mutex> lock(mutex_);
     const GaitEstimatorCounters& c = logic_->counters();
-    const std::uint64_t rejected =
-        c.rejectedTotal() + bounds.rejected_too_large + bounds.rejected_malformed;
+    const walker_ros_utils::GuardedSubscriptionCounters imu_bounds = imu_sub_.counters();
+    const std::uint64_t rejected = c.rejectedTotal() + bounds.rejected_too_large +
+                                   bounds.rejected_malformed + c.rejectedImus() +
+                                   imu_bounds.rejected_too_large + imu_bounds.rejected_malformed;
     if (!logic_->haveState())
       status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "waiting for joint states");
     else if (rejected > last_rejected_)
-      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                     "rejecting malformed, implausible or out-of-order joint states");
+      status.summary(
+          diagnostic_msgs::DiagnosticStatus::WARN,
+          "rejecting malformed, implausible or out-of-order joint states or IMU samples");
     else
       status.summary(diagnostic_msgs::DiagnosticStatus::OK, "running");
     last_rejected_ = rejected;
@@ -234,6 +342,20 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     status.add("rejected: counts beyond the bytes", bounds.rejected_malformed);
     status.add("rejected hip torques", c.rejected_hip_torques);
     status.add("state source", joint_state_sub_.sourcesText());
+    status.add("pitch", imu_sub_
+                            ? (g.pitch_from_imu ? "the IMU's" : "eq. (10)'s (no recent IMU sample)")
+                            : "eq. (10)'s (no ~imu_topic)");
+    if (imu_sub_) {
+      status.add("IMU samples accepted", c.imus);
+      status.add("rejected IMU: stamp out of range", c.rejected_imu_stamps);
+      status.add("rejected IMU: orientation (none, non-finite, not unit)",
+                 c.rejected_imu_orientations);
+      status.add("rejected IMU: out of order", c.rejected_imu_out_of_order);
+      status.add("rejected IMU: turning too fast", c.rejected_imu_too_fast);
+      status.add("rejected IMU: message too large", imu_bounds.rejected_too_large);
+      status.add("rejected IMU: counts beyond the bytes", imu_bounds.rejected_malformed);
+      status.add("IMU source", imu_sub_.sourcesText());
+    }
   }
 
   std::mutex mutex_;
@@ -242,6 +364,14 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
   walker_ros_utils::InlineCallbackQueue state_queue_;
   std::vector<std::string> state_sources_;
   std::vector<std::string> command_sources_;
+  std::vector<std::string> imu_sources_;
+  walker_ros_utils::GuardedSubscriber<sensor_msgs::Imu> imu_sub_;
+  GaitEstimatorNodeOptions options_;
+  std::unique_ptr<walker_ros_utils::GaitMarkers> markers_;
+  ros::Publisher marker_pub_;
+  bool marker_started_ = false;
+  std::uint32_t marker_step_ = 0;
+  double marker_start_s_ = 0.0, next_path_sample_s_ = 0.0, next_marker_s_ = 0.0;
   walker_ros_utils::GuardedSubscriber<sensor_msgs::JointState> joint_state_sub_;
   walker_ros_utils::GuardedSubscriber<walker_msgs::HipTorque> torque_sub_;
   ros::Publisher event_pub_, state_pub_;

@@ -3,6 +3,7 @@
 namespace walker_control {
 const walker_ros_utils::ParamTable& gaitEstimatorParams() {
   using walker_ros_utils::booleanParam;
+  using walker_ros_utils::integerParam;
   using walker_ros_utils::numberParam;
   using walker_ros_utils::textParam;
   constexpr walker_ros_utils::ParamBound kOpen = walker_ros_utils::ParamBound::kOpen;
@@ -67,6 +68,34 @@ const walker_ros_utils::ParamTable& gaitEstimatorParams() {
                    "publish odom_frame -> base_link on /tf (false where another node owns "
                    "base_link's parent)")
           .to(&O::publish_tf),
+      textParam("imu_topic", "",
+                "sensor_msgs/Imu (resolved in the node's namespace) whose orientation (the IMU "
+                "mounted as base_link) gives the odometry's pitch instead of eq. (10)'s -hip/2; "
+                "'': none")
+          .to(&O::imu_topic),
+      textParam("imu_source", "",
+                "node names (space/comma-separated, resolved in the node's namespace) whose "
+                "imu_topic is read, no other publisher is connected; '': every publisher (unsafe)")
+          .to(&O::imu_source),
+      numberParam("imu_timeout", 0.1, 0.0, 10.0, "s",
+                  "the IMU's pitch is used while its last sample is at most this far from the "
+                  "joint state's stamp (else eq. (10)'s; at each change the hip stays put)",
+                  kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.imu_timeout_s; }),
+      numberParam("imu_max_pitch_rate", 10.0, 0.0, 1000.0, "rad/s",
+                  "an IMU sample turning faster than this since the last one accepted (plus 1 "
+                  "mrad) is rejected (counted)",
+                  kOpen)
+          .to<O>([](auto& o) -> auto& { return o.logic.estimator.imu_max_pitch_rate_radps; }),
+      numberParam("marker_rate", 10.0, 0.0, 1000.0, "Hz (0: no markers)",
+                  "(the joint states' time) of walker/markers: the gait view's floor, footprints, "
+                  "paths and text from the estimate, in odom_frame")
+          .to(&O::marker_rate_hz),
+      numberParam("path_sample_period", 0.02, 1e-4, 1.0, "s",
+                  "between points of the hip and swing-foot paths")
+          .to(&O::path_sample_period_s),
+      integerParam("path_points", 1000, 2, 100000, "points kept per path").to(&O::path_points),
+      integerParam("footprints", 100, 0, 10000, "footprints kept").to(&O::footprints),
       textParam("robot_description_param", "robot_description",
                 "the parameter holding the URDF (the knee stoppers, the joints' limits, the links "
                 "from the hip to the feet: the step length)")

@@ -19,6 +19,13 @@ struct GaitEstimatorNodeOptions {
   PlausibilityMargins margins;      // with the URDF's limits: logic.plausibility
   std::string robot_description_param;
   bool publish_tf = true;
+  std::string imu_topic;   // "": no IMU (eq. 10's pitch)
+  std::string imu_source;  // node names of imu_topic's publishers
+  // walker/markers (the gait view's, from the estimate): Hz of the joint states' time (0: none).
+  double marker_rate_hz = 10.0;
+  double path_sample_period_s = 0.02;
+  int path_points = 1000;
+  int footprints = 100;
 };
 
 const walker_ros_utils::ParamTable& gaitEstimatorParams();
