@@ -42,6 +42,7 @@
   <!-- launch/hardware.launch: walker_control's common.launch (robot_description, robot_state_publisher) -->
   <exec_depend>walker_description</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>  <!-- hardware.launch rviz:=true: the gait view -->
 
   <!-- Optional, found with find_package(benchmark QUIET): Google Benchmark (Debian's
        libbenchmark-dev) for walker_driver_protocol_bench; clang with libFuzzer (clang,

@@ -150,4 +150,6 @@ if(CATKIN_ENABLE_TESTING)
       hil_gait_estimator)
     add_rostest(test/hil/${t}.test DEPENDENCIES ${_hil_dependencies})
   endforeach()
+  # rviz under Xvfb: the gait view of the emulated robot, from walker_gait_estimator alone.
+  add_rostest(test/hil/hil_rviz_gait_view.test DEPENDENCIES ${_hil_dependencies})
 endif()

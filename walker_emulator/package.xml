@@ -53,4 +53,11 @@
   <test_depend>rosunit</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
+  <!-- test/hil/test_rviz_gait_view.py: rviz under Xvfb (walker_sim's screenshot test's helpers) -->
+  <test_depend>rviz</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>tf2_msgs</test_depend>
+  <test_depend>visualization_msgs</test_depend>
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>python3-yaml</test_depend>
 </package>

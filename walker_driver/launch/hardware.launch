@@ -21,9 +21,11 @@
      Emulated, on loopback only (ROS_MASTER_URI=http://127.0.0.1:11311 ROS_IP=127.0.0.1):
        rosrun walker_ros_utils walker_bound roslaunch walker_launch hardware.launch emulated:=true model:=uniform
        roslaunch walker_launch hardware.launch emulated:=true slope_deg:=0.8 heel_strike_velocity_factor:=0.94
-     To see it: rosrun rviz rviz -d $(rospack find walker_description)/rviz/walker.rviz; the
-     robot's place: walker_gait_estimator's leg odometry, odom -> base_link (emulated, also world ->
-     odom, and the emulator's ground truth world -> base_link_ground_truth). -->
+     To see it: rviz:=true here (or rosrun rviz rviz -d $(rospack find walker_description)/rviz/walker_gait.rviz
+     on another machine): the gait view walker_sim.launch shows too, fixed frame odom; the robot's
+     place, its footprints, paths and status text from walker_gait_estimator alone (its leg
+     odometry odom -> base_link, its walker/markers); emulated, also world -> odom and the
+     emulator's ground truth world -> base_link_ground_truth. -->
 <launch>
   <arg name="port" default="/dev/ttyUSB0" doc="the robot's serial device (emulated:=true uses emulator_link instead)"/>
   <arg name="baud" default="921600" doc="8N1 baud rate of the link"/>
@@ -58,6 +60,10 @@
     <rosparam ns="walker_gait_estimator" command="load" file="$(find walker_control)/config/gait_estimator.yaml"/>
     <node name="walker_gait_estimator" pkg="walker_control" type="walker_gait_estimator" output="screen"/>
   </group>
+
+  <arg name="rviz" default="false" doc="start rviz with the gait view (walker_description's walker_gait.rviz, as walker_sim.launch: fixed frame odom; needs a display)"/>
+  <arg name="rviz_config" default="$(find walker_description)/rviz/walker_gait.rviz" doc="the rviz configuration (rviz:=true)"/>
+  <node if="$(arg rviz)" name="walker_rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)"/>
 
   <include file="$(find walker_driver)/launch/driver.launch">
     <arg name="port" value="$(eval emulator_link if emulated else port)"/>

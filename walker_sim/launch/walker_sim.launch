@@ -84,7 +84,7 @@
     <arg name="recorder" value="walker"/>
   </include>
 
-  <arg name="rviz_config" default="$(find walker_sim)/config/walker_gait.rviz"
-       doc="the gait view: fixed frame world, the robot, TF, the markers, a camera that follows the hip"/>
+  <arg name="rviz_config" default="$(find walker_description)/rviz/walker_gait.rviz"
+       doc="the gait view (the robot's too: walker_driver's hardware.launch rviz:=true): fixed frame odom, the robot, TF, the markers, a camera that follows the hip"/>
   <node if="$(arg rviz)" name="walker_rviz" pkg="rviz" type="rviz" args="-d $(arg rviz_config)"/>
 </launch>

@@ -3,10 +3,12 @@
 start pose.
 
 The suite starts paused (real time). This node starts its own Xvfb (a free display, -displayfd)
-and rviz with the gait view (walker_sim/config/walker_gait.rviz) turned into a fixed camera (world
-frame, no markers, so that only the robot has the legs' colours), waits until rviz draws the robot
-(the URDF's inner and outer leg colours), takes a screenshot at the start pose, resumes the walk,
-and once world -> base_link says it walked ~walk_m (1.5 m) takes another. The robot's pixels must
+and rviz with the gait view (walker_description/rviz/walker_gait.rviz, the robot's too: fixed
+frame odom) turned into a fixed camera (in odom, no markers, so that only the robot has the legs'
+colours), waits until rviz draws the robot (the URDF's inner and outer leg colours), takes a
+screenshot at the start pose, resumes the walk, and once odom -> base_link (the simulator's ground
+truth; world -> odom is the identity, as the emulated robot's) says it walked ~walk_m (1.5 m) takes
+another. The robot's pixels must
 have moved right (the walking direction) by at least ~min_shift_px (80, about 0.7 m).
 A third screenshot with the gait view itself (the camera follows the hip) is kept for people.
 Screenshots: $WALKER_SCREENSHOT_DIR, or screenshots/ beside the test's result file.
@@ -133,7 +135,7 @@ class Display:
 
 
 def fixed_view_config(gait_config, path):
-    """The gait view with the camera fixed in the world and without the markers."""
+    """The gait view with the camera fixed in odom and without the markers."""
     with open(gait_config) as f:
         cfg = yaml.safe_load(f)
     vm = cfg['Visualization Manager']
@@ -150,7 +152,7 @@ class RvizScreenshot(unittest.TestCase):
         walk_m = rospy.get_param('~walk_m', 1.5)
         min_shift = rospy.get_param('~min_shift_px', 80)
         out = artifact_dir()
-        gait_config = os.path.join(rospkg.RosPack().get_path('walker_sim'), 'config', 'walker_gait.rviz')
+        gait_config = os.path.join(rospkg.RosPack().get_path('walker_description'), 'rviz', 'walker_gait.rviz')
         display = Display()
         try:
             fixed = os.path.join(display.tmp, 'fixed_view.rviz')
@@ -171,12 +173,16 @@ class RvizScreenshot(unittest.TestCase):
             time.sleep(2.0)  # let rviz settle on the paused robot, then take the start pose again
             start_img = display.screenshot(os.path.join(out, 'gait_start.png'))
             n_in, n_out, start_x = robot_pixels(start_img)
-            base0 = buffer.lookup_transform('world', 'base_link', rospy.Time(0), rospy.Duration(10.0))
+            base0 = buffer.lookup_transform('odom', 'base_link', rospy.Time(0), rospy.Duration(10.0))
+            # REP 105 as on the robot: world -> odom fixed, the identity.
+            world_odom = buffer.lookup_transform('world', 'odom', rospy.Time(0), rospy.Duration(10.0))
+            self.assertEqual(world_odom.transform.rotation.w, 1.0)
+            self.assertEqual(world_odom.transform.translation.x, 0.0)
             rospy.ServiceProxy('/walker/resume', Trigger)()
-            # Walk ~walk_m along x (the walking direction) as world -> base_link says, then look.
+            # Walk ~walk_m along x (the walking direction) as odom -> base_link says, then look.
             started = time.monotonic()
             while True:
-                base = buffer.lookup_transform('world', 'base_link', rospy.Time(0), rospy.Duration(10.0))
+                base = buffer.lookup_transform('odom', 'base_link', rospy.Time(0), rospy.Duration(10.0))
                 if base.transform.translation.x - base0.transform.translation.x >= walk_m:
                     break
                 self.assertLess(time.monotonic() - started, 60.0, 'the walker did not walk %.1f m' % walk_m)
@@ -185,7 +191,7 @@ class RvizScreenshot(unittest.TestCase):
             time.sleep(0.5)  # rviz draws at 30 fps: let it catch up with the transform
             end_img = display.screenshot(os.path.join(out, 'gait_walked.png'))
             m_in, m_out, end_x = robot_pixels(end_img)
-            base1 = buffer.lookup_transform('world', 'base_link', rospy.Time(0), rospy.Duration(10.0))
+            base1 = buffer.lookup_transform('odom', 'base_link', rospy.Time(0), rospy.Duration(10.0))
             walked = base1.transform.translation.x - base0.transform.translation.x
             print('[ MEASURED ] start: %d/%d leg pixels at column %.1f; after %.1f s: %d/%d at column %.1f '
                   '(%.1f px right); base_link walked %.3f m' % (n_in, n_out, start_x, walk_s, m_in, m_out, end_x,
