@@ -147,7 +147,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t hil_walk hil_corrupt_bytes hil_disconnect hil_services
       hil_bad_parameters hil_controller_killed hil_section5 hil_section5_k7 hil_identified_k7
       hil_hostile_stamp hil_second_publisher hil_estop_release hil_encoder_fault
-      hil_gait_estimator)
+      hil_gait_estimator hil_gait_estimator_imu)
     add_rostest(test/hil/${t}.test DEPENDENCIES ${_hil_dependencies})
   endforeach()
   # rviz under Xvfb: the gait view of the emulated robot, from walker_gait_estimator alone.

@@ -5,6 +5,8 @@
 // observes the emulator's ground truth (~ground_truth, ~gait_event: the device's view, which the
 // driver never uses), /joint_states, walker/hip_torque and /diagnostics, and calls the services.
 // Every wait is on a condition with a deadline; nothing sleeps to synchronise.
+#include <sensor_msgs/Imu.h>
+
 #include "hil_fixture.h"
 
 namespace walker_driver_hil {
@@ -640,6 +642,118 @@ TEST_F(Hil, GaitEstimatorMatchesTheGroundTruth) {
       "hil: estimator %zu heel strikes, truth %zu; time error worst %.3f ms, mean %.3f ms; step "
       "length error worst %.2f mm; %zu knee strikes",
       found.size(), truth.size(), worst_dt * 1e3, mean_dt * 1e3, worst_dl * 1e3, found_knee.size());
+}
+
+// walker_gait_estimator with ~imu_topic (hil_gait_estimator_imu.test): an IMU on base_link made
+// from the emulator's ground truth (base_link's pitch: the outer thighs' paper angle, a level
+// floor), every 20th sample preceded by a hostile one (a NaN, a non-unit quaternion, one stamped
+// an hour ahead or before the last, in turn). The odometry takes the IMU's pitch (diagnostics),
+// refuses and counts the hostile samples, stays finite and never jumps, and follows the emulator's
+// hip over 20 steps.
+TEST_F(Hil, GaitEstimatorTakesTheImusPitchAndRefusesHostileSamples) {
+  ros::NodeHandle nh;
+  ros::Publisher imu = nh.advertise<sensor_msgs::Imu>("/walker/imu", 1000);
+  std::uint64_t sent = 0, hostile = 0;
+  struct PathPoint {
+    double t_s, x_m, z_m;
+  };
+  std::vector<PathPoint> odometry, truth_path;
+  bool non_finite_state = false;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = [&](const walker_msgs::WalkerState& m) {
+      truth_path.push_back({m.header.stamp.toSec(), m.hip_position_m.x, m.hip_position_m.z});
+      const double pitch =
+          m.slope_rad + (m.stance_leg == walker_msgs::WalkerState::LEG_OUTER ? m.theta_rad[0] - M_PI
+                                                                             : m.theta_rad[1]);
+      sensor_msgs::Imu msg;
+      msg.header.stamp = m.header.stamp;
+      msg.header.frame_id = "base_link";
+      msg.orientation.y = std::sin(0.5 * pitch);
+      msg.orientation.w = std::cos(0.5 * pitch);
+      if (++sent % 20 == 0) {
+        sensor_msgs::Imu bad = msg;
+        switch ((sent / 20) % 4) {
+          case 0:
+            bad.orientation.x = std::nan("");
+            break;
+          case 1:
+            bad.orientation.w *= 1.5;
+            break;
+          case 2:
+            bad.header.stamp += ros::Duration(3600.0);
+            break;
+          default:
+            bad.header.stamp -= ros::Duration(0.5);
+            break;
+        }
+        imu.publish(bad);
+        ++hostile;
+      }
+      imu.publish(msg);
+    };
+  }
+  const ScopeExit no_truth_callback([this] {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    obs_.on_truth = nullptr;
+  });
+  const ros::Subscriber states = nh.subscribe<walker_msgs::WalkerState>(
+      "/walker/estimated_state", 5000, [&](const walker_msgs::WalkerState::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(obs_.m);
+        non_finite_state |=
+            !std::isfinite(m->hip_position_m.x) || !std::isfinite(m->hip_position_m.z);
+        odometry.push_back({m->header.stamp.toSec(), m->hip_position_m.x, m->hip_position_m.z});
+      });
+  waitEnabled();
+  walk(2, 30.0);
+  double from_s, x0_est, x0_true;
+  {
+    std::lock_guard<std::mutex> lock(obs_.m);
+    ASSERT_FALSE(odometry.empty());
+    from_s = odometry.back().t_s;
+    x0_est = odometry.back().x_m;
+    x0_true = truth_path.back().x_m;
+  }
+  walk(20, 60.0);
+  const char* kEstimator = "walker_gait_estimator";
+  const char* kTask = "gait estimator";
+  // The estimator's diagnostics once they count this walk's samples.
+  ASSERT_TRUE(obs_.waitFor(
+      5.0, [&] { return obs_.number(kEstimator, kTask, "IMU samples accepted") > 1000.0; }))
+      << "diagnostics: " << obs_.describe(kEstimator, kTask);
+  std::lock_guard<std::mutex> lock(obs_.m);
+  EXPECT_EQ(obs_.value(kEstimator, kTask, "pitch"), "the IMU's");
+  const double orientations =
+      obs_.number(kEstimator, kTask, "rejected IMU: orientation (none, non-finite, not unit)");
+  const double stamps = obs_.number(kEstimator, kTask, "rejected IMU: stamp out of range");
+  const double out_of_order = obs_.number(kEstimator, kTask, "rejected IMU: out of order");
+  EXPECT_GT(orientations, 0.0);
+  EXPECT_GT(stamps, 0.0);
+  EXPECT_GT(out_of_order, 0.0);
+  EXPECT_FALSE(non_finite_state);
+  double largest_move_m = 0.0;
+  for (std::size_t i = 1; i < odometry.size(); ++i)
+    if (odometry[i].t_s > from_s)
+      largest_move_m = std::max(largest_move_m, std::hypot(odometry[i].x_m - odometry[i - 1].x_m,
+                                                           odometry[i].z_m - odometry[i - 1].z_m));
+  const double travel_est = odometry.back().x_m - x0_est;
+  const double travel_true = truth_path.back().x_m - x0_true;
+  EXPECT_GT(travel_true, 1.0);
+  EXPECT_LT(std::abs(travel_est - travel_true), 0.05 * travel_true)
+      << "odometry " << travel_est << " m, the emulator's hip " << travel_true << " m";
+  EXPECT_LT(largest_move_m, 0.02) << "the odometry jumps";
+  RecordProperty("imu_sent", static_cast<int>(sent));
+  RecordProperty("imu_hostile_sent", static_cast<int>(hostile));
+  RecordProperty("imu_refused", static_cast<int>(orientations + stamps + out_of_order));
+  RecordProperty("odometry_travel_mm", static_cast<int>(std::lround(travel_est * 1e3)));
+  RecordProperty("truth_travel_mm", static_cast<int>(std::lround(travel_true * 1e3)));
+  RecordProperty("odometry_largest_move_um", static_cast<int>(std::lround(largest_move_m * 1e6)));
+  ROS_INFO(
+      "hil: IMU pitch: %llu samples sent, %llu hostile (refused: %.0f orientations, %.0f stamps, "
+      "%.0f out of order); odometry %.3f m against the emulator's hip %.3f m over 20 steps; "
+      "largest move between two states %.2f mm",
+      static_cast<unsigned long long>(sent), static_cast<unsigned long long>(hostile), orientations,
+      stamps, out_of_order, travel_est, travel_true, largest_move_m * 1e3);
 }
 
 }  // namespace walker_driver_hil
