@@ -124,7 +124,10 @@ class BagReportErrors(BagReportTestCase):
         b = self.run_report(odd, '--json', '--no-plots')
         self.assertEqual(a.returncode, 0, a.stderr)
         self.assertEqual(b.returncode, 0, b.stderr)
-        self.assertEqual(json.loads(a.stdout), json.loads(b.stdout))
+        ma, mb = json.loads(a.stdout), json.loads(b.stdout)
+        self.assertEqual(ma.pop('provenance')['bag']['path'], self.good)  # the one difference
+        self.assertEqual(mb.pop('provenance')['bag']['path'], odd)
+        self.assertEqual(ma, mb)
 
     def test_empty_file(self):
         bag = self.path('empty.bag')

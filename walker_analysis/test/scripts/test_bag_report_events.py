@@ -7,6 +7,7 @@ rosunit runs it (catkin's run_tests). WALKER_BAG_REPORT: another copy of the scr
 older one, to see this fail: before walker_msgs.conventions the report named an integration
 failure "type 11" and did not list it as a fall)."""
 
+import hashlib
 import json
 import os
 
@@ -80,6 +81,23 @@ class BagReportEvents(BagReportTestCase):
         self.assertEqual([(f['time_s'], f['type'], f['description']) for f in m['falls']], falls)
         self.assertIn((1.0 + (600 + 10 * GaitEvent.INTEGRATION_FAILED) / 1000.0, 'integration failed',
                        'a INTEGRATION_FAILED here'), [(f['time_s'], f['type'], f['description']) for f in m['falls']])
+
+    def test_json_says_what_made_it(self):
+        # Provenance as walker_analysis's JSON has it: program, version, commit, command line, the
+        # URDF read (its SHA-256) and the bag; --model identified reads walker_identified.urdf.
+        p = run_report([self.bag, '--no-plots', '--json', '--model', 'identified'], shown=None)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        prov = json.loads(p.stdout)['provenance']
+        self.assertEqual(prov['program'], 'walker_bag_report')
+        self.assertNotEqual(prov['version'], 'unknown')
+        self.assertNotEqual(prov['git_commit'], 'unknown')
+        self.assertEqual(prov['command_line'][1:], [self.bag, '--no-plots', '--json', '--model', 'identified'])
+        self.assertEqual(len(prov['urdfs']), 1)
+        urdf = prov['urdfs'][0]['path']
+        self.assertEqual(os.path.basename(urdf), 'walker_identified.urdf')
+        with open(urdf, 'rb') as f:
+            self.assertEqual(prov['urdfs'][0]['sha256'], hashlib.sha256(f.read()).hexdigest())
+        self.assertEqual(prov['bag'], {'path': os.path.abspath(self.bag), 'bytes': os.path.getsize(self.bag)})
 
     def test_a_resent_state_is_a_duplicate_not_a_state(self):
         # Found by its stamp (before, by its seq: a bag with resends had more states than the
