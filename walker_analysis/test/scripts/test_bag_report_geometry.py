@@ -77,8 +77,10 @@ class BagReportGeometry(BagReportTestCase):
         self.assertEqual(p.stderr, '')
         self.assertEqual(sorted(os.listdir(out)), PNGS)
         self.assertEqual(json.loads(p.stdout)['plots'], [os.path.join(out, f) for f in PNGS])
-        # A bag without gait events: its steps from /joint_states (bag-steps), then the model block.
-        self.assertEqual(self.calls(), [self.bag_steps('--model robot'), 'model --urdf %s --json' % urdf])
+        # A bag without gait events: its steps from /joint_states (bag-steps), then the model block,
+        # and for the JSON's provenance walker_analysis's version.
+        self.assertEqual(self.calls(),
+                         [self.bag_steps('--model robot'), 'model --urdf %s --json' % urdf, '--version'])
 
     def test_the_link_lengths_and_knee_offsets_of_the_urdfs(self):
         for model, offset_deg in (('robot', 2.0), ('uniform', 0.0)):
