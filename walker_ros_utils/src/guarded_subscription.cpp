@@ -114,6 +114,20 @@ std::vector<std::string> resolveNodeNames(const ros::NodeHandle& nh, const std::
   return names;
 }
 
+std::vector<std::string> readSourceNodes(ParamChecker& p, const ros::NodeHandle& nh,
+                                         const std::string& param, const std::string& text,
+                                         const std::string& nodelet_name) {
+  std::vector<std::string> names;
+  try {
+    names = resolveNodeNames(nh, text);
+  } catch (const ros::InvalidNameException& e) {
+    p.fail(param, "'" + text + "' names something that is not a node name: " + e.what());
+  }
+  if (!names.empty() && !nodelet_name.empty() && ros::this_node::getName() != nodelet_name)
+    names.push_back(ros::this_node::getName());
+  return names;
+}
+
 namespace {
 
 constexpr std::uint32_t kMaxHeaderBytes = 64 * 1024;  // a connection header is a few hundred

@@ -42,15 +42,8 @@ bool ControllerNodelet::loadOptions(ControllerOptions* options, std::string* err
        }},
       {"state_source",
        [&] {
-         try {
-           state_sources_ = walker_ros_utils::resolveNodeNames(getNodeHandle(), read.state_source);
-         } catch (const ros::InvalidNameException& e) {
-           p.fail("state_source", "'" + read.state_source +
-                                      "' names something that is not a node name: " + e.what());
-         }
-         // In a nodelet manager a publisher of this process carries the manager's name.
-         if (!state_sources_.empty() && ros::this_node::getName() != getName())
-           state_sources_.push_back(ros::this_node::getName());
+         state_sources_ = walker_ros_utils::readSourceNodes(p, getNodeHandle(), "state_source",
+                                                            read.state_source, getName());
        }},
   };
   walker_ros_utils::readTable(p, controllerParams(), &read, checks);

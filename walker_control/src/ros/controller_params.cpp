@@ -1,5 +1,7 @@
 #include "walker_control/ros/controller_params.h"
 
+#include "walker_control/ros/joint_state_params.h"
+
 #include "walker_control/joint_plausibility.h"
 #include "walker_control/ros/controller_logic.h"
 
@@ -29,11 +31,7 @@ const walker_ros_utils::ParamTable& controllerParams() {
       numberParam("state_timeout", 0.05, 0.0, 10.0, "s",
                   "(wall) no joint state for this long -> one zero command and a warning", kOpen)
           .to(&O::state_timeout_s),
-      numberParam("max_stamp_ahead", 10.0, 0.0, 3600.0, "s",
-                  "a joint state stamped further ahead of the clock (or of the source's last "
-                  "state, when that is later) is rejected (counted)",
-                  kOpen)
-          .to<O>([](auto& o) -> auto& { return o.logic.stamp_window.max_ahead_s; }),
+      maxStampAheadParam<O>(),
       numberParam("knee_free_above", 0.02, 0.0, 0.5, "rad",
                   "above the stopper: the swing knee counts as free (hysteresis)", kOpen)
           .to<O>([](auto& o) -> auto& { return o.logic.phase.free_above_rad; }),
@@ -42,15 +40,8 @@ const walker_ros_utils::ParamTable& controllerParams() {
                   "knee_free_above)",
                   kClosed, kOpen)
           .to<O>([](auto& o) -> auto& { return o.logic.phase.locked_below_rad; }),
-      numberParam("joint_angle_margin", kDefaultJointAngleMarginRad, 0.0, 0.5, "rad",
-                  "a joint state with an angle this far outside the URDF's range is rejected "
-                  "(counted)")
-          .to<O>([](auto& o) -> auto& { return o.margins.angle_margin_rad; }),
-      numberParam("joint_velocity_factor", kDefaultJointVelocityFactor, 1.0, 10.0,
-                  "x the URDF's velocity limit",
-                  "a joint state with a rate beyond the URDF's limit times this is rejected "
-                  "(counted)")
-          .to<O>([](auto& o) -> auto& { return o.margins.velocity_factor; }),
+      jointAngleMarginParam<O>(),
+      jointVelocityFactorParam<O>(),
       textParam("state_source", "walker_sim walker_driver",
                 "node names (space/comma-separated, resolved in the node's namespace) whose "
                 "joint_states and walker/state are read, no other publisher is connected (in a "

@@ -75,36 +75,18 @@ class GaitEstimatorNodelet : public nodelet::Nodelet {
     const walker_ros_utils::ParamHooks checks = {
         {"state_source",
          [&] {
-           try {
-             state_sources_ = walker_ros_utils::resolveNodeNames(nh, read.state_source);
-           } catch (const ros::InvalidNameException& e) {
-             p.fail("state_source", "'" + read.state_source +
-                                        "' names something that is not a node name: " + e.what());
-           }
-           if (!state_sources_.empty() && ros::this_node::getName() != getName())
-             state_sources_.push_back(ros::this_node::getName());
+           state_sources_ = walker_ros_utils::readSourceNodes(p, nh, "state_source",
+                                                              read.state_source, getName());
          }},
         {"imu_source",
          [&] {
-           try {
-             imu_sources_ = walker_ros_utils::resolveNodeNames(nh, read.imu_source);
-           } catch (const ros::InvalidNameException& e) {
-             p.fail("imu_source", "'" + read.imu_source +
-                                      "' names something that is not a node name: " + e.what());
-           }
-           if (!imu_sources_.empty() && ros::this_node::getName() != getName())
-             imu_sources_.push_back(ros::this_node::getName());
+           imu_sources_ =
+               walker_ros_utils::readSourceNodes(p, nh, "imu_source", read.imu_source, getName());
          }},
         {"command_source",
          [&] {
-           try {
-             command_sources_ = walker_ros_utils::resolveNodeNames(nh, read.command_source);
-           } catch (const ros::InvalidNameException& e) {
-             p.fail("command_source", "'" + read.command_source +
-                                          "' names something that is not a node name: " + e.what());
-           }
-           if (!command_sources_.empty() && ros::this_node::getName() != getName())
-             command_sources_.push_back(ros::this_node::getName());
+           command_sources_ = walker_ros_utils::readSourceNodes(p, nh, "command_source",
+                                                                read.command_source, getName());
          }},
     };
     walker_ros_utils::readTable(p, gaitEstimatorParams(), &read, checks);

@@ -1,5 +1,7 @@
 #include "walker_control/ros/gait_estimator_params.h"
 
+#include "walker_control/ros/joint_state_params.h"
+
 namespace walker_control {
 const walker_ros_utils::ParamTable& gaitEstimatorParams() {
   using walker_ros_utils::booleanParam;
@@ -36,20 +38,9 @@ const walker_ros_utils::ParamTable& gaitEstimatorParams() {
                   "older than this is lost)",
                   kOpen)
           .to<O>([](auto& o) -> auto& { return o.logic.estimator.history_s; }),
-      numberParam("max_stamp_ahead", 10.0, 0.0, 3600.0, "s",
-                  "a joint state stamped further ahead of the clock (or of the source's last "
-                  "state, when that is later) is rejected (counted)",
-                  kOpen)
-          .to<O>([](auto& o) -> auto& { return o.logic.stamp_window.max_ahead_s; }),
-      numberParam("joint_angle_margin", kDefaultJointAngleMarginRad, 0.0, 0.5, "rad",
-                  "a joint state with an angle this far outside the URDF's range is rejected "
-                  "(counted)")
-          .to<O>([](auto& o) -> auto& { return o.margins.angle_margin_rad; }),
-      numberParam("joint_velocity_factor", kDefaultJointVelocityFactor, 1.0, 10.0,
-                  "x the URDF's velocity limit",
-                  "a joint state with a rate beyond the URDF's limit times this is rejected "
-                  "(counted)")
-          .to<O>([](auto& o) -> auto& { return o.margins.velocity_factor; }),
+      maxStampAheadParam<O>(),
+      jointAngleMarginParam<O>(),
+      jointVelocityFactorParam<O>(),
       textParam("state_source", "walker_driver",
                 "node names (space/comma-separated, resolved in the node's namespace) whose "
                 "joint_states are read, no other publisher is connected; '': every publisher "

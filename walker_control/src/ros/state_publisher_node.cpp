@@ -98,13 +98,8 @@ int main(int argc, char** argv) {
       p.number("publish_frequency", 50.0, 0.0, 1000.0, "Hz", walker_ros_utils::ParamChecker::kOpen);
   const std::string sources_text = p.text("state_source", "walker_sim walker_driver");
   const std::string description_param = p.text("robot_description_param", "robot_description");
-  std::vector<std::string> sources;
-  try {
-    sources = walker_ros_utils::resolveNodeNames(nh, sources_text);
-  } catch (const ros::InvalidNameException& e) {
-    p.fail("state_source",
-           "'" + sources_text + "' names something that is not a node name: " + e.what());
-  }
+  const std::vector<std::string> sources =
+      walker_ros_utils::readSourceNodes(p, nh, "state_source", sources_text);
   std::string urdf;
   walker_control::JointTransforms joints;
   if (!nh.getParam(description_param, urdf)) {

@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "walker_ros_utils/message_bounds.h"
+#include "walker_ros_utils/param_checks.h"
 
 namespace ros {
 class Subscription;
@@ -246,5 +247,13 @@ class GuardedSubscriber {
 // Node names in text (space- or comma-separated; "" is none), each resolved in `nh`'s namespace
 // as caller ids are full names. Throws ros::InvalidNameException for a name that cannot be one.
 std::vector<std::string> resolveNodeNames(const ros::NodeHandle& nh, const std::string& text);
+
+// A node's list of source nodes (~state_source, ~command_source, ...: resolveNodeNames of `text`)
+// for its guarded subscriptions, read as its parameter checks read: a name that is no node name
+// fails `param` in `p`. Given the nodelet's name (its getName()), a nodelet in a manager also
+// accepts the manager's name, which a publisher of its own process carries.
+std::vector<std::string> readSourceNodes(ParamChecker& p, const ros::NodeHandle& nh,
+                                         const std::string& param, const std::string& text,
+                                         const std::string& nodelet_name = std::string());
 
 }  // namespace walker_ros_utils
