@@ -91,6 +91,17 @@ void checkFinite(const JointSample& s, const std::string& where) {
                                 ", not a finite angle");
   }
 }
+// A regular file that rosbag can open for reading, or an error naming `what`.
+void openBag(const std::string& path, const std::string& what, rosbag::Bag* bag) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::invalid_argument(what + ": no such file (or not a regular file)");
+  try {
+    bag->open(path, rosbag::bagmode::Read);
+  } catch (const ros::Exception& e) {
+    throw std::invalid_argument(what + ": not a readable bag (" + e.what() + ")");
+  }
+}
 }  // namespace
 
 const std::vector<std::string>& walkerJointNames() {
@@ -101,15 +112,8 @@ const std::vector<std::string>& walkerJointNames() {
 
 std::vector<JointSample> readJointStatesBag(const std::string& path, const std::string& topic) {
   const std::string what = "--bag " + path;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument(what + ": no such file (or not a regular file)");
   rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Read);
-  } catch (const ros::Exception& e) {
-    throw std::invalid_argument(what + ": not a readable bag (" + e.what() + ")");
-  }
+  openBag(path, what, &bag);
   std::vector<JointSample> out;
   try {
     rosbag::View view(bag, rosbag::TopicQuery(topic));
@@ -145,15 +149,8 @@ std::vector<JointSample> readJointStatesBag(const std::string& path, const std::
 std::vector<RecordedHeelStrike> readGaitEventsBag(const std::string& path,
                                                   const std::string& topic) {
   const std::string what = "--bag " + path;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw std::invalid_argument(what + ": no such file (or not a regular file)");
   rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Read);
-  } catch (const ros::Exception& e) {
-    throw std::invalid_argument(what + ": not a readable bag (" + e.what() + ")");
-  }
+  openBag(path, what, &bag);
   std::vector<RecordedHeelStrike> out;
   const std::string where = what + ": " + topic;
   try {

@@ -65,28 +65,29 @@ const std::vector<std::string>& gaitFigureNames() {
 }
 
 namespace {
-// The mean length of the cycle's steps with `stance` standing (the mean of all without one).
-double legStepLength(const LimitCycle& c, Leg stance) {
+// The mean of a step figure over the cycle's steps with `stance` standing (`otherwise` without
+// one).
+template <typename Figure>
+double legMean(const LimitCycle& c, Leg stance, Figure figure, double otherwise) {
   double sum = 0.0;
   int n = 0;
   for (const StepRecord& s : c.steps)
     if (s.stance == stance) {
-      sum += s.length_m;
+      sum += figure(s);
       ++n;
     }
-  return n > 0 ? sum / n : c.step_length_m;
+  return n > 0 ? sum / n : otherwise;
 }
 
-// The mean duration of the cycle's steps with `stance` standing (half the period without one).
+// The mean length and duration of the cycle's steps with `stance` standing (the mean step, half
+// the period, without one).
+double legStepLength(const LimitCycle& c, Leg stance) {
+  return legMean(
+      c, stance, [](const StepRecord& s) { return s.length_m; }, c.step_length_m);
+}
 double legStepDuration(const LimitCycle& c, Leg stance) {
-  double sum = 0.0;
-  int n = 0;
-  for (const StepRecord& s : c.steps)
-    if (s.stance == stance) {
-      sum += s.duration_s;
-      ++n;
-    }
-  return n > 0 ? sum / n : 0.5 * c.period_s;
+  return legMean(
+      c, stance, [](const StepRecord& s) { return s.duration_s; }, 0.5 * c.period_s);
 }
 }  // namespace
 

@@ -75,17 +75,21 @@ std::vector<HeelStrike> detectHeelStrikes(const std::vector<JointSample>& sample
   return out;
 }
 
+size_t sortByStampDroppingRepeats(std::vector<JointSample>* samples) {
+  std::stable_sort(samples->begin(), samples->end(),
+                   [](const JointSample& a, const JointSample& b) { return a.t_s < b.t_s; });
+  const size_t read = samples->size();
+  samples->erase(
+      std::unique(samples->begin(), samples->end(),
+                  [](const JointSample& a, const JointSample& b) { return a.t_s == b.t_s; }),
+      samples->end());
+  return read - samples->size();
+}
+
 RecordedWalk analyseRecordedWalk(std::vector<JointSample> samples, const RecordedWalkOptions& o) {
   // A driver publishes a state twice now and then (the same stamp): the first one is kept.
-  std::stable_sort(samples.begin(), samples.end(),
-                   [](const JointSample& a, const JointSample& b) { return a.t_s < b.t_s; });
-  const size_t read = samples.size();
-  samples.erase(
-      std::unique(samples.begin(), samples.end(),
-                  [](const JointSample& a, const JointSample& b) { return a.t_s == b.t_s; }),
-      samples.end());
   RecordedWalk walk;
-  walk.repeated_stamps = read - samples.size();
+  walk.repeated_stamps = sortByStampDroppingRepeats(&samples);
   walk.duration_s = samples.size() > 1 ? samples.back().t_s - samples.front().t_s : 0.0;
   const std::vector<HeelStrike> hs = detectHeelStrikes(samples, o.heel_strikes);
   walk.heel_strikes = hs.size();

@@ -32,6 +32,10 @@ struct HeelStrike {
   Leg stance = Leg::kInner;  // the leg standing after it (the other knee flexes)
 };
 
+// The samples in time order, a state published twice (the same stamp) kept once, the first;
+// returns how many were dropped.
+size_t sortByStampDroppingRepeats(std::vector<JointSample>* samples);
+
 // Every heel strike after the first knee flexion, in time order (walker_control's
 // locateHeelStrikes). Samples in time order.
 std::vector<HeelStrike> detectHeelStrikes(const std::vector<JointSample>& samples,

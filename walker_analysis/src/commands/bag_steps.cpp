@@ -64,13 +64,7 @@ Report bagSteps(const OptionParser& p) {
       from == "joint_states" ? std::vector<RecordedHeelStrike>() : readGaitEvents(bag, ev_topic);
   const bool use_events = from == "gait_event" || (from == "auto" && !events.empty());
 
-  std::stable_sort(samples.begin(), samples.end(),
-                   [](const JointSample& a, const JointSample& b) { return a.t_s < b.t_s; });
-  const size_t read = samples.size();
-  samples.erase(
-      std::unique(samples.begin(), samples.end(),
-                  [](const JointSample& a, const JointSample& b) { return a.t_s == b.t_s; }),
-      samples.end());
+  const size_t repeated = sortByStampDroppingRepeats(&samples);
 
   std::vector<StepRecord> steps;
   size_t heel_strikes = 0;
@@ -92,8 +86,8 @@ Report bagSteps(const OptionParser& p) {
   m.set("source", use_events ? "gait_event" : "joint_states");
   m.set("source_topic", use_events ? ev_topic : js_topic);
   m.set("model", model.name);
-  m.set("joint_states", read);
-  m.set("repeated_stamps", read - samples.size());
+  m.set("joint_states", samples.size() + repeated);
+  m.set("repeated_stamps", repeated);
   m.set("gait_event_heel_strikes", events.size());
   m.set("heel_strikes", heel_strikes);
   m.set("steps", steps.size());
