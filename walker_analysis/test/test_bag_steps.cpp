@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "main_run.h"
 #include "walker_analysis/bag_steps.h"
 #include "walker_analysis/bag_walk.h"
 #include "walker_analysis/commands.h"
@@ -76,24 +77,8 @@ void writeBag(const std::string& path, const Walk& w, bool events) {
   }
 }
 
-struct MainRun {
-  int exit_code = 0;
-  std::string out, err;
-};
-MainRun runMain(std::vector<std::string> args) {
-  setJointStateReader(readJointStatesBag);
-  setGaitEventReader(readGaitEventsBag);
-  args.insert(args.begin(), "walker_analysis");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  MainRun r;
-  r.exit_code = walkerAnalysisMain(static_cast<int>(argv.size()), argv.data());
-  r.out = testing::internal::GetCapturedStdout();
-  r.err = testing::internal::GetCapturedStderr();
-  return r;
-}
+using test::MainRun;
+using test::runMain;
 
 GaitModel robotModel() {
   ModelSpec spec;

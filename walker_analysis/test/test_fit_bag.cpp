@@ -14,6 +14,7 @@
 #include <fstream>
 #include <limits>
 
+#include "main_run.h"
 #include "walker_analysis/bag_walk.h"
 #include "walker_analysis/cli.h"
 #include "walker_analysis/commands.h"
@@ -129,25 +130,8 @@ void writeBag(const std::string& path, const std::vector<JointSample>& samples,
   }
 }
 
-struct MainRun {
-  int exit_code = 0;
-  std::string out, err;
-};
-
-// The tool's main in this process (its exit code, stdout and stderr), with the bag reader.
-MainRun runMain(std::vector<std::string> args) {
-  setJointStateReader(readJointStatesBag);
-  args.insert(args.begin(), "walker_analysis");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  MainRun r;
-  r.exit_code = walkerAnalysisMain(static_cast<int>(argv.size()), argv.data());
-  r.out = testing::internal::GetCapturedStdout();
-  r.err = testing::internal::GetCapturedStderr();
-  return r;
-}
+using test::MainRun;
+using test::runMain;
 
 GaitModel hiddenUniformModel() {
   ModelSpec spec;
