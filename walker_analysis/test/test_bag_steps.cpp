@@ -167,3 +167,19 @@ TEST(BagSteps, ABagItCannotReadIsOneLineAndExitStatusTwo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--bag FILE is required"), std::string::npos) << r.err;
 }
+
+// Hostile option values: one line naming the option, exit 2, before any bag is read.
+TEST(BagSteps, RefusesHostileOptionValues) {
+  walker_ros_utils::TempDir dir("walker_bag_steps_options_");
+  const std::string bag = dir.file("absent.bag");
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--steps-from", "sideways"}, {"--steps-from", ""},      {"--skip-steps", "-1"},
+      {"--skip-steps", "nan"},      {"--skip-steps", "1e300"}, {"--skip-steps", "2.5"},
+      {"--skip-steps", "0x10"}};
+  for (const auto& [option, value] : bad) {
+    const MainRun r = runMain({"bag-steps", "--bag", bag, option, value});
+    EXPECT_EQ(r.exit_code, 2) << option << " " << value;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << r.err;
+  }
+}
